@@ -1,0 +1,10 @@
+# trajex — the command line over the libraries.
+add_executable(trajex
+  src/main.cpp
+  src/common.cpp
+  src/info_command.cpp
+  src/positions_command.cpp
+  src/convert_command.cpp
+)
+target_link_libraries(trajex PRIVATE trajex::core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+trajex_set_warnings(trajex)

@@ -1,0 +1,15 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace trajex::cli {
+
+// Each subcommand registers itself and returns the action to run when it was chosen.
+using Action = std::function<int()>;
+
+Action addInfoCommand(CLI::App& app);
+Action addPositionsCommand(CLI::App& app);
+Action addConvertCommand(CLI::App& app);
+
+}  // namespace trajex::cli

@@ -1,0 +1,26 @@
+#include <fmt/core.h>
+
+#include "commands.h"
+#include "common.h"
+#include "trajex/core/io/bvh.h"
+
+namespace trajex::cli {
+
+Action addConvertCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("convert", "Write a take (BVH or ASF/AMC) as BVH");
+  auto options = std::make_shared<TakeOptions>();
+  auto output = std::make_shared<std::string>();
+  addTakeOptions(*cmd, *options);
+  cmd->add_option("-o,--output", *output, "BVH file to write")->required();
+  return [options, output] {
+    const core::io::Take take = loadTake(*options);
+    checkOutputIsNotInput(*output, take);
+    const core::io::Take bvh = core::io::toBvh(take);
+    core::io::writeBvh(*output, bvh.skeleton, bvh.motion);
+    fmt::print("wrote {} ({} joints, {} channels, {} frames)\n", *output, bvh.skeleton.jointCount(),
+               bvh.skeleton.channelCount(), bvh.motion.frameCount());
+    return 0;
+  };
+}
+
+}  // namespace trajex::cli

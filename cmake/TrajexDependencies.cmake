@@ -1,0 +1,54 @@
+# Finds every dependency as a Debian package and stops with the package name when one is missing.
+
+macro(trajex_require found package_name what)
+  if(NOT ${found})
+    message(FATAL_ERROR "trajex: ${what} not found. Install the Debian package: "
+                        "apt-get install -y ${package_name}  (or run scripts/setup-deps as root)")
+  endif()
+endmacro()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+trajex_require(Eigen3_FOUND libeigen3-dev "Eigen 3.4")
+
+find_package(Threads REQUIRED)
+
+if(TRAJEX_BUILD_CLI OR TRAJEX_BUILD_VIS)
+  find_package(CLI11 QUIET CONFIG)
+  trajex_require(CLI11_FOUND libcli11-dev "CLI11")
+  find_package(nlohmann_json 3 QUIET CONFIG)
+  trajex_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
+  find_package(fmt QUIET CONFIG)
+  trajex_require(fmt_FOUND libfmt-dev "fmt")
+endif()
+
+find_package(TBB QUIET CONFIG)
+trajex_require(TBB_FOUND libtbb-dev "oneTBB")
+
+if(TRAJEX_BUILD_VIS)
+  # Debian's VTK 9.1 is built for X11/GLX; its config needs MPI's C component (C is enabled above).
+  find_package(VTK 9.1 QUIET COMPONENTS
+    CommonCore CommonDataModel CommonColor CommonTransforms FiltersCore FiltersSources
+    FiltersGeneral RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+    RenderingContext2D RenderingContextOpenGL2 InteractionStyle ChartsCore ViewsContext2D
+    IOImage IOMovie ImagingCore)
+  trajex_require(VTK_FOUND libvtk9-dev "VTK 9.1 (with the components trajex renders with)")
+endif()
+
+if(TRAJEX_BUILD_GUI)
+  if(NOT TRAJEX_BUILD_VIS)
+    message(FATAL_ERROR "trajex: TRAJEX_BUILD_GUI needs TRAJEX_BUILD_VIS=ON")
+  endif()
+  find_package(Qt6 6.4 QUIET COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
+  trajex_require(Qt6_FOUND "qt6-base-dev libqt6opengl6-dev" "Qt 6 (Widgets, OpenGLWidgets)")
+endif()
+
+if(BUILD_TESTING)
+  find_package(GTest QUIET CONFIG)
+  trajex_require(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
+  include(GoogleTest)
+endif()
+
+if(TRAJEX_BUILD_BENCH)
+  find_package(benchmark QUIET CONFIG)
+  trajex_require(benchmark_FOUND libbenchmark-dev "Google Benchmark")
+endif()

@@ -1,0 +1,80 @@
+#pragma once
+
+// A take's motion: frame timing, the raw channel values as they were read (or as they will be
+// written), and their decoded form — per-joint local rotations as unit quaternions and local
+// translations for the joints whose translation changes over time. Decoded values are stored
+// joint-major: all frames of one joint are contiguous.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "trajex/core/skeleton.h"
+
+namespace trajex::core {
+
+// One row per frame, one column per channel in skeleton order (Skeleton::channelOffset).
+using ChannelMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class Motion {
+ public:
+  Motion() = default;
+
+  // Decodes raw channel values (angles in the skeleton's angle unit). Throws
+  // std::invalid_argument when the shape does not match the skeleton or frameTime <= 0.
+  static Motion fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values);
+
+  // Builds a motion from local rotations and translations (joint-major, jointCount × frames
+  // each; translations are used only where the skeleton animates them) and encodes the raw
+  // channels. The skeleton must be BVH-compatible. Euler angles are chosen continuous over
+  // time (nearest to the previous frame), so curves written to a BVH have no 360° jumps.
+  static Motion fromPose(const Skeleton& skeleton, double frameTime,
+                         std::span<const Eigen::Quaterniond> rotations,
+                         std::span<const Eigen::Vector3d> translations);
+
+  int frameCount() const { return frames_; }
+  int jointCount() const { return joints_; }
+  double frameTime() const { return frameTime_; }
+  double fps() const { return 1.0 / frameTime_; }
+  double duration() const { return frames_ * frameTime_; }  // seconds; frames × frame time
+  double timeOf(int frame) const { return frame * frameTime_; }
+
+  const ChannelMatrix& channels() const { return channels_; }
+
+  const Eigen::Quaterniond& localRotation(int joint, int frame) const {
+    return rotations_[static_cast<std::size_t>(joint) * frames_ + frame];
+  }
+  std::span<const Eigen::Quaterniond> localRotations(int joint) const {
+    return {rotations_.data() + static_cast<std::size_t>(joint) * frames_,
+            static_cast<std::size_t>(frames_)};
+  }
+  // The translation from the parent joint (the root's world position for a root).
+  const Eigen::Vector3d& localTranslation(int joint, int frame) const {
+    const int slot = translationSlot_[joint];
+    return slot < 0 ? restOffsets_[joint]
+                    : translations_[static_cast<std::size_t>(slot) * frames_ + frame];
+  }
+  bool hasAnimatedTranslation(int joint) const { return translationSlot_[joint] >= 0; }
+
+  // Bytes held by this motion (raw channels plus decoded rotations and translations).
+  std::size_t memoryBytes() const;
+
+  // A copy holding frames [first, first + count).
+  Motion slice(int first, int count) const;
+
+ private:
+  void decode(const Skeleton& skeleton);
+
+  int frames_ = 0;
+  int joints_ = 0;
+  double frameTime_ = 1.0 / 120.0;
+  ChannelMatrix channels_;
+  std::vector<Eigen::Quaterniond> rotations_;
+  std::vector<Eigen::Vector3d> translations_;
+  std::vector<int> translationSlot_;
+  std::vector<Eigen::Vector3d> restOffsets_;
+};
+
+}  // namespace trajex::core

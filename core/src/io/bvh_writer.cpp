@@ -1,0 +1,115 @@
+#include <stdexcept>
+
+#include "number_format.h"
+#include "trajex/core/error.h"
+#include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/bvh.h"
+
+namespace trajex::core::io {
+
+using detail::appendNumber;
+
+namespace {
+
+void appendVector(std::string& out, const Eigen::Vector3d& v, int precision) {
+  appendNumber(out, v.x(), precision);
+  out += ' ';
+  appendNumber(out, v.y(), precision);
+  out += ' ';
+  appendNumber(out, v.z(), precision);
+}
+
+void writeJoint(std::string& out, const Skeleton& s, const std::vector<std::vector<int>>& children,
+                int j, int depth, int precision) {
+  const std::string indent(depth, '\t');
+  const Joint& joint = s.joint(j);
+  out += indent;
+  out += joint.parent < 0 ? "ROOT " : "JOINT ";
+  out += joint.name;
+  out += '\n' + indent + "{\n" + indent + "\tOFFSET ";
+  appendVector(out, joint.offset, precision);
+  out += '\n' + indent + "\tCHANNELS " + std::to_string(joint.channels.size());
+  for (Channel c : joint.channels) {
+    out += ' ';
+    out += channelName(c);
+  }
+  out += '\n';
+  for (int c : children[j]) writeJoint(out, s, children, c, depth + 1, precision);
+  if (joint.endSite) {
+    out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + "\t\tOFFSET ";
+    appendVector(out, *joint.endSite, precision);
+    out += '\n' + indent + "\t}\n";
+  }
+  out += indent + "}\n";
+}
+
+}  // namespace
+
+std::string formatBvh(const Skeleton& skeleton, const Motion& motion,
+                      const BvhWriteOptions& options) {
+  if (!skeleton.isBvhCompatible())
+    throw std::invalid_argument("formatBvh needs a BVH-compatible skeleton (use toBvh first)");
+  if (motion.channels().cols() != skeleton.channelCount())
+    throw std::invalid_argument("motion and skeleton have different channel counts");
+  std::vector<std::vector<int>> children(skeleton.jointCount());
+  for (int j = 0; j < skeleton.jointCount(); ++j)
+    if (skeleton.parent(j) >= 0) children[skeleton.parent(j)].push_back(j);
+
+  std::string out;
+  const auto& values = motion.channels();
+  out.reserve(4096 + static_cast<std::size_t>(values.size()) * 12);
+  out += "HIERARCHY\n";
+  for (int r : skeleton.roots()) writeJoint(out, skeleton, children, r, 0, options.precision);
+  out += "MOTION\nFrames: " + std::to_string(motion.frameCount()) + "\nFrame Time: ";
+  appendNumber(out, motion.frameTime(), options.precision);
+  out += '\n';
+  for (Eigen::Index f = 0; f < values.rows(); ++f) {
+    for (Eigen::Index c = 0; c < values.cols(); ++c) {
+      if (c) out += ' ';
+      appendNumber(out, values(f, c), options.precision);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void writeBvh(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+              const BvhWriteOptions& options) {
+  writeFileAtomically(path, formatBvh(skeleton, motion, options));
+}
+
+Take toBvh(const Take& take) {
+  if (take.skeleton.isBvhCompatible()) return take;
+  const Skeleton& s = take.skeleton;
+  std::vector<Joint> joints;
+  joints.reserve(s.jointCount());
+  for (int j = 0; j < s.jointCount(); ++j) {
+    const Joint& from = s.joint(j);
+    Joint to;
+    to.name = from.name;
+    to.parent = from.parent;
+    to.offset = from.offset;
+    to.endSite = from.endSite;
+    if (from.parent < 0 || s.hasAnimatedTranslation(j))
+      to.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+    to.channels.insert(to.channels.end(), {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation});
+    joints.push_back(std::move(to));
+  }
+  Take out;
+  out.skeleton = Skeleton(std::move(joints), s.lengthUnit(), AngleUnit::Degrees);
+  const int frames = take.motion.frameCount();
+  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(s.jointCount()) * frames);
+  std::vector<Eigen::Vector3d> translations(rotations.size());
+  for (int j = 0; j < s.jointCount(); ++j)
+    for (int f = 0; f < frames; ++f) {
+      rotations[static_cast<std::size_t>(j) * frames + f] = take.motion.localRotation(j, f);
+      translations[static_cast<std::size_t>(j) * frames + f] = take.motion.localTranslation(j, f);
+    }
+  out.motion = Motion::fromPose(out.skeleton, take.motion.frameTime(), rotations, translations);
+  out.format = Format::Bvh;
+  out.motionPath = take.motionPath;
+  out.skeletonPath = take.skeletonPath;
+  return out;
+}
+
+}  // namespace trajex::core::io

@@ -1,0 +1,77 @@
+#include "text.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace trajex::core::io::detail {
+
+std::string readWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw InputError(path, 0, "cannot read the file (not a regular file?)");
+  std::string data(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  in.read(data.data(), size);
+  if (!in) throw InputError(path, 0, "cannot read the file");
+  return data;
+}
+
+std::string quote(std::string_view token) {
+  std::string out = "'";
+  const std::size_t limit = 40;
+  for (std::size_t i = 0; i < token.size() && i < limit; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c < 0x20 || c >= 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (token.size() > limit) out += "...";
+  return out + "'";
+}
+
+Lexer::Token Lexer::next() {
+  if (peeked_) {
+    Token t = *peeked_;
+    peeked_.reset();
+    return t;
+  }
+  while (pos_ < text_.size() && isSpace(text_[pos_])) {
+    if (text_[pos_] == '\n') ++line_;
+    ++pos_;
+  }
+  if (pos_ >= text_.size()) return {std::string_view(), line_};
+  const std::size_t start = pos_;
+  if (text_[pos_] == '{' || text_[pos_] == '}') {
+    ++pos_;
+    return {text_.substr(start, 1), line_};
+  }
+  while (pos_ < text_.size() && !isSpace(text_[pos_]) && text_[pos_] != '{' &&
+         text_[pos_] != '}')
+    ++pos_;
+  return {text_.substr(start, pos_ - start), line_};
+}
+
+Lexer::Token Lexer::peek() {
+  if (!peeked_) peeked_ = next();
+  return *peeked_;
+}
+
+double Lexer::number(const char* what) {
+  const Token t = next();
+  if (t.end()) fail(t.line, std::string("expected ") + what + ", found the end of the file");
+  auto v = toDouble(t.text);
+  if (!v) fail(t.line, std::string("expected ") + what + ", found " + quote(t.text));
+  if (!std::isfinite(*v)) fail(t.line, std::string(what) + " is not finite: " + quote(t.text));
+  return *v;
+}
+
+}  // namespace trajex::core::io::detail

@@ -1,0 +1,76 @@
+#pragma once
+
+// Small text-scanning helpers shared by the readers (internal to trajex::core).
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "trajex/core/error.h"
+
+namespace trajex::core::io::detail {
+
+std::string readWholeFile(const std::string& path);
+
+inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// Parses a whole token as a finite double. Accepts a leading '+'.
+inline std::optional<double> toDouble(std::string_view token) {
+  const char* first = token.data();
+  const char* last = first + token.size();
+  if (first != last && *first == '+') ++first;
+  double v = 0;
+  auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || ptr != last || first == last) return std::nullopt;
+  return v;
+}
+
+inline std::optional<long long> toInteger(std::string_view token) {
+  const char* first = token.data();
+  const char* last = first + token.size();
+  if (first != last && *first == '+') ++first;
+  long long v = 0;
+  auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || ptr != last || first == last) return std::nullopt;
+  return v;
+}
+
+// Shows a token in an error message, shortened and with control bytes escaped.
+std::string quote(std::string_view token);
+
+// Splits text into white-space separated tokens, tracking 1-based line numbers. '{' and '}'
+// are tokens of their own even when written against a word.
+class Lexer {
+ public:
+  Lexer(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
+
+  struct Token {
+    std::string_view text;
+    long line = 0;
+    bool end() const { return text.empty(); }
+  };
+
+  Token next();
+  Token peek();
+  long line() const { return line_; }
+  std::size_t position() const { return pos_; }
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(long line, const std::string& message) const {
+    throw InputError(file_, line, message);
+  }
+  // Reads a finite number or fails naming `what`.
+  double number(const char* what);
+
+ private:
+  std::string_view text_;
+  std::string file_;
+  std::size_t pos_ = 0;
+  long line_ = 1;
+  std::optional<Token> peeked_;
+};
+
+}  // namespace trajex::core::io::detail

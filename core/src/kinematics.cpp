@@ -1,0 +1,75 @@
+#include "trajex/core/kinematics.h"
+
+#include <stdexcept>
+
+namespace trajex::core {
+
+WorldMotion forwardKinematics(const Skeleton& skeleton, const Motion& motion,
+                              const FkOptions& options) {
+  if (motion.jointCount() != skeleton.jointCount())
+    throw std::invalid_argument("motion and skeleton have different joint counts");
+  const int n = skeleton.jointCount();
+  const int frames = motion.frameCount();
+  WorldMotion out;
+  out.positions = Trajectories(n, frames);
+  // World rotations of every joint are needed for its children; joints come parent first, so
+  // one pass per joint over all frames reads finished parent data and streams through memory.
+  std::vector<Eigen::Quaterniond> world(static_cast<std::size_t>(n) * frames);
+  Eigen::MatrixXd& pos = out.positions.data();
+  for (int j = 0; j < n; ++j) {
+    const int p = skeleton.parent(j);
+    Eigen::Quaterniond* w = world.data() + static_cast<std::size_t>(j) * frames;
+    const Eigen::Quaterniond* local = motion.localRotations(j).data();
+    double* x = pos.col(3 * j).data();
+    double* y = pos.col(3 * j + 1).data();
+    double* z = pos.col(3 * j + 2).data();
+    if (p < 0) {
+      for (int f = 0; f < frames; ++f) {
+        w[f] = local[f];
+        const Eigen::Vector3d& t = motion.localTranslation(j, f);
+        x[f] = t.x();
+        y[f] = t.y();
+        z[f] = t.z();
+      }
+      continue;
+    }
+    const Eigen::Quaterniond* wp = world.data() + static_cast<std::size_t>(p) * frames;
+    const double* px = pos.col(3 * p).data();
+    const double* py = pos.col(3 * p + 1).data();
+    const double* pz = pos.col(3 * p + 2).data();
+    for (int f = 0; f < frames; ++f) {
+      w[f] = wp[f] * local[f];
+      const Eigen::Vector3d d = wp[f] * motion.localTranslation(j, f);
+      x[f] = px[f] + d.x();
+      y[f] = py[f] + d.y();
+      z[f] = pz[f] + d.z();
+    }
+  }
+  if (options.rotations) out.rotations = std::move(world);
+  return out;
+}
+
+Trajectories jointPositions(const Skeleton& skeleton, const Motion& motion) {
+  return forwardKinematics(skeleton, motion).positions;
+}
+
+Trajectories endSitePositions(const Skeleton& skeleton, const Motion& motion,
+                              const WorldMotion& world) {
+  if (world.rotations.empty())
+    throw std::invalid_argument("endSitePositions needs world rotations (FkOptions::rotations)");
+  const int frames = motion.frameCount();
+  Trajectories out(skeleton.endSiteCount(), frames);
+  int e = 0;
+  for (int j = 0; j < skeleton.jointCount(); ++j) {
+    const auto& site = skeleton.joint(j).endSite;
+    if (!site) continue;
+    for (int f = 0; f < frames; ++f) {
+      const Eigen::Quaterniond& w = world.rotations[static_cast<std::size_t>(j) * frames + f];
+      out.setPosition(e, f, world.positions.position(j, f) + w * *site);
+    }
+    ++e;
+  }
+  return out;
+}
+
+}  // namespace trajex::core
