@@ -1,1 +1,39 @@
+# GoogleTest suites, one executable per module and kind, labelled for ctest -L.
 
+set(TRAJEX_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/mocap" CACHE PATH
+    "Real mocap takes used by the realdata tests (overridden by $TRAJEX_DATA_DIR)")
+
+add_library(trajex_test_support INTERFACE)
+target_include_directories(trajex_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(trajex_test_support INTERFACE
+  TRAJEX_DEFAULT_DATA_DIR="${TRAJEX_DEFAULT_DATA_DIR}"
+  TRAJEX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TRAJEX_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(trajex_test_support INTERFACE GTest::gtest GTest::gtest_main GTest::gmock)
+
+# trajex_add_test(<name> LABEL <label> SOURCES ... LIBS ...)
+function(trajex_add_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE trajex_test_support ${T_LIBS})
+  trajex_set_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+trajex_add_test(core_unit_tests LABEL unit
+  SOURCES core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp
+  LIBS trajex::core)
+trajex_add_test(core_io_tests LABEL io
+  SOURCES core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp
+  LIBS trajex::core)
+trajex_add_test(core_realdata_tests LABEL realdata
+  SOURCES core/realdata_test.cpp
+  LIBS trajex::core)
+
+if(TRAJEX_BUILD_CLI)
+  trajex_add_test(cli_tests LABEL cli SOURCES cli/cli_test.cpp LIBS trajex::core)
+  target_compile_definitions(cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")
+  add_dependencies(cli_tests trajex)
+endif()
+
+add_subdirectory(fuzz)
