@@ -23,6 +23,10 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TrajexDependencies)
 include(TrajexWarnings)
 
+if(TRAJEX_BUILD_FUZZ)
+  # Coverage instrumentation everywhere, so libFuzzer sees inside the readers.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(TRAJEX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

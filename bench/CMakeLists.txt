@@ -1,1 +1,7 @@
-
+# Google Benchmark programs; scripts/bench builds and runs them all.
+add_executable(trajex_core_bench core_bench.cpp)
+target_link_libraries(trajex_core_bench PRIVATE trajex::core benchmark::benchmark)
+target_compile_definitions(trajex_core_bench PRIVATE
+  TRAJEX_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/mocap"
+  TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh")
+trajex_set_warnings(trajex_core_bench)

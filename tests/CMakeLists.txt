@@ -31,7 +31,7 @@ trajex_add_test(core_realdata_tests LABEL realdata
   LIBS trajex::core)
 
 if(TRAJEX_BUILD_CLI)
-  trajex_add_test(cli_tests LABEL cli SOURCES cli/cli_test.cpp LIBS trajex::core)
+  trajex_add_test(cli_tests LABEL cli SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")
   add_dependencies(cli_tests trajex)
 endif()

@@ -7,7 +7,8 @@
 namespace trajex::cli {
 
 void addTakeOptions(CLI::App& command, TakeOptions& options) {
-  command.add_option("FILE", options.file, "Take to read: a .bvh file, or an .amc file")->required();
+  command.add_option("FILE", options.file, "Take to read: a .bvh file, or an .amc file")
+      ->required();
   command.add_option("--skeleton", options.skeleton,
                      "ASF skeleton of an AMC take (default: the one .asf beside it)");
   command.add_option("--fps", options.fps, "Frame rate of an AMC take (AMC stores none)")

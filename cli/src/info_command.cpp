@@ -24,10 +24,11 @@ nlohmann::json infoJson(const core::io::Take& take) {
   nlohmann::json hierarchy = nlohmann::json::array();
   for (int j = 0; j < s.jointCount(); ++j) {
     names.push_back(s.name(j));
-    nlohmann::json joint = {{"name", s.name(j)},
-                            {"parent", s.parent(j) < 0 ? nlohmann::json(nullptr) : nlohmann::json(s.name(s.parent(j)))},
-                            {"offset", {s.joint(j).offset.x(), s.joint(j).offset.y(), s.joint(j).offset.z()}},
-                            {"channels", nlohmann::json::array()}};
+    nlohmann::json joint = {
+        {"name", s.name(j)},
+        {"parent", s.parent(j) < 0 ? nlohmann::json(nullptr) : nlohmann::json(s.name(s.parent(j)))},
+        {"offset", {s.joint(j).offset.x(), s.joint(j).offset.y(), s.joint(j).offset.z()}},
+        {"channels", nlohmann::json::array()}};
     for (core::Channel c : s.joint(j).channels) joint["channels"].push_back(core::channelName(c));
     if (s.joint(j).endSite) {
       const auto& e = *s.joint(j).endSite;
@@ -68,7 +69,8 @@ void printText(const core::io::Take& take) {
   fmt::print("duration:  {:.3f} s\n", m.duration());
   fmt::print("channels:  {}\n", s.channelCount());
   fmt::print("units:     length {} = {:.6g} m per unit; angles in {}\n", s.lengthUnit().description,
-             s.lengthUnit().metresPerUnit, s.angleUnit() == core::AngleUnit::Degrees ? "degrees" : "radians");
+             s.lengthUnit().metresPerUnit,
+             s.angleUnit() == core::AngleUnit::Degrees ? "degrees" : "radians");
   fmt::print("hierarchy:\n");
   std::vector<int> depth(s.jointCount(), 0);
   for (int j = 0; j < s.jointCount(); ++j) {
@@ -81,7 +83,8 @@ void printText(const core::io::Take& take) {
 }  // namespace
 
 Action addInfoCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Joints, frames, frame rate, duration, channels and units of a take");
+  auto* cmd = app.add_subcommand(
+      "info", "Joints, frames, frame rate, duration, channels and units of a take");
   auto options = std::make_shared<TakeOptions>();
   auto json = std::make_shared<bool>(false);
   addTakeOptions(*cmd, *options);

@@ -8,7 +8,8 @@
 namespace trajex::cli {
 
 Action addPositionsCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("positions", "World positions of every joint on every frame, as CSV");
+  auto* cmd =
+      app.add_subcommand("positions", "World positions of every joint on every frame, as CSV");
   auto options = std::make_shared<TakeOptions>();
   auto output = std::make_shared<std::string>();
   auto units = std::make_shared<std::string>("file");
@@ -16,7 +17,8 @@ Action addPositionsCommand(CLI::App& app) {
   cmd->add_option("--units", *units, "Length unit of the output: the file's own, or metres")
       ->check(CLI::IsMember({"file", "m"}))
       ->capture_default_str();
-  cmd->add_option("-o,--output", *output, "CSV to write (frame,time,joint,x,y,z; frames 0-based)")->required();
+  cmd->add_option("-o,--output", *output, "CSV to write (frame,time,joint,x,y,z; frames 0-based)")
+      ->required();
   return [options, output, units] {
     const core::io::Take take = loadTake(*options);
     checkOutputIsNotInput(*output, take);
@@ -31,7 +33,8 @@ Action addPositionsCommand(CLI::App& app) {
                    take.skeleton.lengthUnit().description);
     }
     core::io::writePositionsCsv(*output, names, positions, take.motion.frameTime(), csv);
-    fmt::print("wrote {} ({} joints x {} frames)\n", *output, positions.jointCount(), positions.frameCount());
+    fmt::print("wrote {} ({} joints x {} frames)\n", *output, positions.jointCount(),
+               positions.frameCount());
     return 0;
   };
 }

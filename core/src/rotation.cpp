@@ -13,10 +13,17 @@ EulerOrder EulerOrder::fromString(const std::string& s) {
   EulerOrder order;
   for (int i = 0; i < 3; ++i) {
     switch (std::toupper(static_cast<unsigned char>(s[i]))) {
-      case 'X': order.axes[i] = Axis::X; break;
-      case 'Y': order.axes[i] = Axis::Y; break;
-      case 'Z': order.axes[i] = Axis::Z; break;
-      default: throw std::invalid_argument("rotation order letters must be X, Y or Z: " + s);
+      case 'X':
+        order.axes[i] = Axis::X;
+        break;
+      case 'Y':
+        order.axes[i] = Axis::Y;
+        break;
+      case 'Z':
+        order.axes[i] = Axis::Z;
+        break;
+      default:
+        throw std::invalid_argument("rotation order letters must be X, Y or Z: " + s);
     }
   }
   if (!order.valid()) throw std::invalid_argument("rotation order repeats an axis: " + s);
@@ -81,8 +88,7 @@ Eigen::Vector3d quaternionToEuler(const Eigen::Quaterniond& q, const EulerOrder&
   } else {
     // Gimbal lock: only a ± c is determined. Keep a where the caller had it and solve for c.
     a = near[0];
-    const Eigen::Matrix3d rest = (axisRotation(order.axes[0], a) *
-                                  axisRotation(order.axes[1], b))
+    const Eigen::Matrix3d rest = (axisRotation(order.axes[0], a) * axisRotation(order.axes[1], b))
                                      .toRotationMatrix()
                                      .transpose() *
                                  r;
@@ -90,8 +96,7 @@ Eigen::Vector3d quaternionToEuler(const Eigen::Quaterniond& q, const EulerOrder&
   }
 
   // The two Tait-Bryan solutions: (a, b, c) and (a + π, π − b, c + π).
-  Eigen::Vector3d first(nearestTurn(a, near[0]), nearestTurn(b, near[1]),
-                        nearestTurn(c, near[2]));
+  Eigen::Vector3d first(nearestTurn(a, near[0]), nearestTurn(b, near[1]), nearestTurn(c, near[2]));
   Eigen::Vector3d second(nearestTurn(a + kPi, near[0]), nearestTurn(kPi - b, near[1]),
                          nearestTurn(c + kPi, near[2]));
   return (first - near).squaredNorm() <= (second - near).squaredNorm() ? first : second;

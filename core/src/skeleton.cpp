@@ -17,25 +17,36 @@ bool isTranslation(Channel c) {
 int channelAxis(Channel c) {
   switch (c) {
     case Channel::Xposition:
-    case Channel::Xrotation: return 0;
+    case Channel::Xrotation:
+      return 0;
     case Channel::Yposition:
-    case Channel::Yrotation: return 1;
+    case Channel::Yrotation:
+      return 1;
     case Channel::Zposition:
-    case Channel::Zrotation: return 2;
-    case Channel::Length: return -1;
+    case Channel::Zrotation:
+      return 2;
+    case Channel::Length:
+      return -1;
   }
   return -1;
 }
 
 std::string_view channelName(Channel c) {
   switch (c) {
-    case Channel::Xposition: return "Xposition";
-    case Channel::Yposition: return "Yposition";
-    case Channel::Zposition: return "Zposition";
-    case Channel::Xrotation: return "Xrotation";
-    case Channel::Yrotation: return "Yrotation";
-    case Channel::Zrotation: return "Zrotation";
-    case Channel::Length: return "length";
+    case Channel::Xposition:
+      return "Xposition";
+    case Channel::Yposition:
+      return "Yposition";
+    case Channel::Zposition:
+      return "Zposition";
+    case Channel::Xrotation:
+      return "Xrotation";
+    case Channel::Yrotation:
+      return "Yrotation";
+    case Channel::Zrotation:
+      return "Zrotation";
+    case Channel::Length:
+      return "length";
   }
   return "?";
 }
@@ -52,7 +63,8 @@ Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUn
   animatedTranslation_.assign(n, 0);
   for (int j = 0; j < n; ++j) {
     Joint& joint = joints_[j];
-    if (joint.name.empty()) throw std::invalid_argument("joint " + std::to_string(j) + " has no name");
+    if (joint.name.empty())
+      throw std::invalid_argument("joint " + std::to_string(j) + " has no name");
     if (joint.parent < -1 || joint.parent >= j)
       throw std::invalid_argument("joint '" + joint.name + "' must come after its parent");
     if (!byName_.emplace(joint.name, j).second)
@@ -80,7 +92,8 @@ Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUn
         if (joint.convention != ChannelConvention::Asf)
           throw std::invalid_argument("joint '" + joint.name + "': length channels are ASF only");
         if (joint.lengthDirection.norm() < 1e-12)
-          throw std::invalid_argument("joint '" + joint.name + "': length channel needs a direction");
+          throw std::invalid_argument("joint '" + joint.name +
+                                      "': length channel needs a direction");
       }
     }
     if (joint.convention == ChannelConvention::Asf)

@@ -1,1 +1,198 @@
+// End-to-end tests of the trajex command line: exit codes, outputs and error messages.
+
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_data.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("trajex-cli-" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+           std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  Result run(const std::string& args) {
+    const fs::path out = dir / "stdout.txt";
+    const fs::path err = dir / "stderr.txt";
+    const std::string cmd =
+        std::string(TRAJEX_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path write(const std::string& name, const std::string& content) {
+    const fs::path p = dir / name;
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+
+  static std::string smallBvh() {
+    return "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition "
+           "Zrotation "
+           "Yrotation Xrotation\n\tJOINT Spine\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation "
+           "Yrotation "
+           "Xrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 8 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 3\n"
+           "Frame Time: 0.04\n0 90 0 0 0 0 0 0 0\n1 90 0 0 0 0 0 0 90\n2 90 0 0 0 0 0 0 0\n";
+  }
+
+  fs::path dir;
+};
+
+TEST_F(Cli, InfoPrintsTextAndJson) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  Result r = run("info " + bvh.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("joints:    2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames:    3"), std::string::npos) << r.out;
+  r = run("info --json " + bvh.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["joints"], 2);
+  EXPECT_EQ(j["frames"], 3);
+  EXPECT_DOUBLE_EQ(j["fps"].get<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), 0.12);
+  EXPECT_EQ(j["channels"], 9);
+  EXPECT_EQ(j["joint_names"], (nlohmann::json{"Hips", "Spine"}));
+  EXPECT_TRUE(j.contains("units"));
+}
+
+TEST_F(Cli, PositionsWritesTheDocumentedCsv) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  const fs::path csv = dir / "pos.csv";
+  Result r = run("positions " + bvh.string() + " -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(slurp(csv));
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(lines, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 1u + 3 * 2);
+  EXPECT_EQ(rows[0], "frame,time,joint,x,y,z");
+  EXPECT_EQ(rows[1], "0,0,Hips,0,90,0");
+  EXPECT_EQ(rows[2], "0,0,Spine,0,100,0");
+  EXPECT_EQ(rows[3], "1,0.04,Hips,1,90,0");
+  EXPECT_EQ(rows[6], "2,0.08,Spine,2,100,0");
+}
+
+TEST_F(Cli, PositionsInMetresUsesTheGuessedUnitAndSaysSo) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  const fs::path csv = dir / "pos.csv";
+  Result r = run("positions " + bvh.string() + " --units m -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("does not state its length unit"), std::string::npos) << r.err;
+  const double scale =
+      nlohmann::json::parse(run("info --json " + bvh.string()).out)["units"]["metres_per_unit"];
+  std::istringstream rows(slurp(csv));
+  std::string header, first;
+  std::getline(rows, header);
+  std::getline(rows, first);
+  std::vector<std::string> fields;
+  std::istringstream row(first);
+  for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+  ASSERT_EQ(fields.size(), 6u) << first;
+  EXPECT_EQ(fields[2], "Hips");
+  EXPECT_NEAR(std::stod(fields[4]), 90 * scale, 1e-8) << first;
+}
+
+TEST_F(Cli, ConvertWritesABvhThatReadsBack) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  const fs::path out = dir / "out.bvh";
+  Result r = run("convert " + bvh.string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("info --json " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 3);
+}
+
+TEST_F(Cli, BadInputExitsWithCodeTwoAndNamesFileAndLine) {
+  std::string text = smallBvh();
+  text.replace(text.find("2 90 0 0 0 0 0 0 0"), 18, "2 90 0 0 0 0 0 0");
+  const fs::path bvh = write("bad.bvh", text);
+  const fs::path csv = dir / "pos.csv";
+  Result r = run("positions " + bvh.string() + " -o " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(bvh.string() + ":21: expected 9 channel values on frame 2, found 8"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(csv)) << "no output on error";
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << "temporary file left";
+}
+
+TEST_F(Cli, MissingFileUnknownOptionAndMissingOutput) {
+  EXPECT_EQ(run("info " + (dir / "nope.bvh").string()).code, 2);
+  EXPECT_EQ(run("info --no-such-flag x.bvh").code, 2);
+  const fs::path bvh = write("small.bvh", smallBvh());
+  EXPECT_EQ(run("positions " + bvh.string()).code, 2);
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("positions " + bvh.string() + " --units furlongs -o x.csv").code, 2);
+}
+
+TEST_F(Cli, NeverOverwritesTheInput) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  Result r = run("convert " + bvh.string() + " -o " + bvh.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("refusing to overwrite an input file"), std::string::npos);
+  EXPECT_EQ(slurp(bvh), smallBvh());
+}
+
+TEST_F(Cli, AmcWithoutSkeletonNeedsExactlyOneAsfBeside) {
+  write("take.amc", ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\n");
+  Result r = run("info " + (dir / "take.amc").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no .asf file"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, RealAmcFindsItsAsfAndConvertsToBvh) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_01.amc";
+  Result r = run("info --json " + amc);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["joints"], 31);
+  EXPECT_EQ(j["frames"], 343);
+  EXPECT_DOUBLE_EQ(j["fps"].get<double>(), 120.0);
+  EXPECT_TRUE(j["units"]["length_known"].get<bool>());
+  const fs::path out = dir / "02_01.bvh";
+  r = run("convert " + amc + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("info --json " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["channels"], 96);
+  // --fps overrides the AMC default.
+  r = run("info --json --fps 60 " + amc);
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["duration_s"].get<double>(), 343 / 60.0);
+}
+
+}  // namespace

@@ -78,8 +78,8 @@ Loaded load() {
 }
 
 void expectNear(const Eigen::Vector3d& got, const Eigen::Vector3d& want, const char* what) {
-  EXPECT_LT((got - want).norm(), 1e-12) << what << ": got " << got.transpose() << ", want "
-                                        << want.transpose();
+  EXPECT_LT((got - want).norm(), 1e-12)
+      << what << ": got " << got.transpose() << ", want " << want.transpose();
 }
 
 TEST(AsfAmc, ReadsTheHandMadeSkeleton) {
@@ -142,7 +142,8 @@ TEST(AsfAmc, ConvertsToBvhWithTheSamePositions) {
 
 TEST(AsfAmc, RadiansInTheAmcAreConverted) {
   const Skeleton s = parseAsf(kAsf, "test.asf");
-  const std::string amc = ":RADIANS\n1\nroot 0 0 0 0 0 1.5707963267948966\nspine 0\narm 0 0\nhand 0\n";
+  const std::string amc =
+      ":RADIANS\n1\nroot 0 0 0 0 0 1.5707963267948966\nspine 0\narm 0 0\nhand 0\n";
   const Motion m = parseAmc(amc, "rad.amc", s);
   EXPECT_NEAR(m.channels()(0, 5), 90.0, 1e-12);
 }

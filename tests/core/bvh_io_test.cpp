@@ -15,7 +15,8 @@ TEST(Bvh, TabsCrlfAndMixedLineEndings) {
   const std::string text =
       "HIERARCHY\r\nROOT Hips\r\n{\r\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition "
       "Zrotation Xrotation Yrotation\r\n\tJOINT Chest\n\t{\r\n\t\tOFFSET 0 10 0\r\n\t\tCHANNELS 3 "
-      "Zrotation Xrotation Yrotation\n\t\tEnd Site\r\n\t\t{\n\t\t\tOFFSET 0 5 0\r\n\t\t}\n\t}\r\n}\n"
+      "Zrotation Xrotation Yrotation\n\t\tEnd Site\r\n\t\t{\n\t\t\tOFFSET 0 5 "
+      "0\r\n\t\t}\n\t}\r\n}\n"
       "MOTION\r\nFrames:\t2\nFrame Time: 0.5\r\n0 1 2 0 0 0 0 0 0\r\n\t3 4 5  90 0 0   0 0 90 \n\n";
   const Take t = parseBvh(text, "mixed.bvh");
   EXPECT_EQ(t.skeleton.jointCount(), 2);
@@ -43,7 +44,8 @@ TEST(Bvh, TranslationChannelsOnAJointReplaceItsOffset) {
 TEST(Bvh, SeveralRootsAreSupported) {
   const std::string text =
       "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\nEnd Site\n{\n"
-      "OFFSET 0 1 0\n}\n}\nROOT b\n{\nOFFSET 5 0 0\nCHANNELS 1 Yrotation\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\n"
+      "OFFSET 0 1 0\n}\n}\nROOT b\n{\nOFFSET 5 0 0\nCHANNELS 1 Yrotation\nEnd Site\n{\nOFFSET 0 1 "
+      "0\n}\n}\n"
       "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3 45\n";
   const Take t = parseBvh(text, "roots.bvh");
   EXPECT_EQ(t.skeleton.roots(), (std::vector<int>{0, 1}));
@@ -59,24 +61,30 @@ TEST(Bvh, SeveralRootsAreSupported) {
 TEST(Bvh, RoundTripIsExactForEveryRotationOrder) {
   for (const EulerOrder& order : kAllEulerOrders) {
     std::string channels;
-    for (Axis a : order.axes) channels += std::string(" ") + "XYZ"[static_cast<int>(a)] + "rotation";
-    const std::string text = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition" +
-                             channels + "\nJOINT c\n{\nOFFSET 1 2 3\nCHANNELS 3" + channels +
-                             "\nEnd Site\n{\nOFFSET 0 0 1\n}\n}\n}\nMOTION\nFrames: 2\nFrame Time: .0083333\n"
-                             "0.1 0.2 0.3 10 20 30 -40 50 -60\n1e-3 -2.5 3 170 -89.9 100 0.123456789012 7 8\n";
+    for (Axis a : order.axes)
+      channels += std::string(" ") + "XYZ"[static_cast<int>(a)] + "rotation";
+    const std::string text =
+        "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition" + channels +
+        "\nJOINT c\n{\nOFFSET 1 2 3\nCHANNELS 3" + channels +
+        "\nEnd Site\n{\nOFFSET 0 0 1\n}\n}\n}\nMOTION\nFrames: 2\nFrame Time: .0083333\n"
+        "0.1 0.2 0.3 10 20 30 -40 50 -60\n1e-3 -2.5 3 170 -89.9 100 0.123456789012 7 8\n";
     const Take t = parseBvh(text, order.toString() + ".bvh");
     const std::string written = formatBvh(t.skeleton, t.motion);
     const Take back = parseBvh(written, "back.bvh");
     EXPECT_EQ(formatBvh(back.skeleton, back.motion), written) << order.toString();
-    EXPECT_EQ(maxDifference(jointPositions(t.skeleton, t.motion), jointPositions(back.skeleton, back.motion)), 0.0);
+    EXPECT_EQ(maxDifference(jointPositions(t.skeleton, t.motion),
+                            jointPositions(back.skeleton, back.motion)),
+              0.0);
     EXPECT_EQ(back.motion.channels(), t.motion.channels());
   }
 }
 
 TEST(Bvh, JointsWithoutChannelsAndPartialRotations) {
   const std::string text =
-      "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\nJOINT fixed\n{\n"
-      "OFFSET 0 1 0\nCHANNELS 0\nJOINT bend\n{\nOFFSET 0 1 0\nCHANNELS 2 Xrotation Zrotation\nEnd Site\n{\n"
+      "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\nJOINT "
+      "fixed\n{\n"
+      "OFFSET 0 1 0\nCHANNELS 0\nJOINT bend\n{\nOFFSET 0 1 0\nCHANNELS 2 Xrotation Zrotation\nEnd "
+      "Site\n{\n"
       "OFFSET 0 1 0\n}\n}\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0 90\n";
   const Take t = parseBvh(text, "partial.bvh");
   EXPECT_FALSE(t.skeleton.isBvhCompatible());  // 2 rotation channels: re-laid out on writing
@@ -85,9 +93,12 @@ TEST(Bvh, JointsWithoutChannelsAndPartialRotations) {
   const WorldMotion a = forwardKinematics(t.skeleton, t.motion, {.rotations = true});
   const WorldMotion b = forwardKinematics(back.skeleton, back.motion, {.rotations = true});
   EXPECT_LT(maxDifference(a.positions, b.positions), 1e-12);
-  EXPECT_LT(maxDifference(endSitePositions(t.skeleton, t.motion, a), endSitePositions(back.skeleton, back.motion, b)), 1e-12);
+  EXPECT_LT(maxDifference(endSitePositions(t.skeleton, t.motion, a),
+                          endSitePositions(back.skeleton, back.motion, b)),
+            1e-12);
   // Zrotation 90 on "bend" turns its end site (0,1,0) to (-1,0,0).
-  EXPECT_TRUE(endSitePositions(t.skeleton, t.motion, a).position(0, 0).isApprox(Eigen::Vector3d(-1, 2, 0)));
+  EXPECT_TRUE(
+      endSitePositions(t.skeleton, t.motion, a).position(0, 0).isApprox(Eigen::Vector3d(-1, 2, 0)));
 }
 
 TEST(Bvh, ErrorsNameFileAndLine) {

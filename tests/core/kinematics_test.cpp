@@ -78,8 +78,10 @@ TEST(Kinematics, FromPoseEncodesChannelsThatDecodeToTheSamePose) {
   std::vector<Eigen::Vector3d> translations(2 * frames);
   for (int f = 0; f < frames; ++f) {
     // A spin about Y that goes past 180°: the encoded angles must stay continuous.
-    rotations[f] = eulerToQuaternion(Eigen::Vector3d(0.1 * f, 0.2, -0.1), EulerOrder::fromString("YXZ"));
-    rotations[frames + f] = Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d(1, 2, 3).normalized()));
+    rotations[f] =
+        eulerToQuaternion(Eigen::Vector3d(0.1 * f, 0.2, -0.1), EulerOrder::fromString("YXZ"));
+    rotations[frames + f] =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * f, Eigen::Vector3d(1, 2, 3).normalized()));
     translations[f] = Eigen::Vector3d(f, 1, -f);
     translations[frames + f] = child.offset;
   }

@@ -105,7 +105,8 @@ std::map<std::string, double> asfLengths(const std::string& path) {
   const std::string text = ss.str();
   std::map<std::string, double> out;
   const std::regex bone(R"(name\s+(\S+)\s+direction[^\n]*\n\s*length\s+(\S+))");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), bone); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), bone); it != std::sregex_iterator();
+       ++it)
     out[(*it)[1]] = std::stod((*it)[2]);
   return out;
 }
@@ -140,7 +141,8 @@ TEST_F(CmuWalk, BothFeetReachTheGroundPeriodically) {
   const double fps = take.motion.fps();
   // A foot's height: the lower of its ankle (foot joint) and toe joints, in metres.
   auto footHeight = [&](const char* foot, const char* toes, int f) {
-    return metres * std::min(positions.position(joint(foot), f).y(), positions.position(joint(toes), f).y());
+    return metres *
+           std::min(positions.position(joint(foot), f).y(), positions.position(joint(toes), f).y());
   };
   double lowest = 1e9;
   for (int f = 0; f < frames; ++f)
@@ -197,7 +199,8 @@ TEST_F(CmuWalk, BoneLengthsAreConstantAndMatchTheAsf) {
     }
     ++checked;
   }
-  EXPECT_EQ(checked, 27);  // every joint but the root and its three children (hip joints, lowerback)
+  EXPECT_EQ(checked,
+            27);  // every joint but the root and its three children (hip joints, lowerback)
   // The seven leaf bones end in end sites.
   const WorldMotion w = forwardKinematics(s, take.motion, {.rotations = true});
   const Trajectories ends = endSitePositions(s, take.motion, w);
@@ -206,7 +209,8 @@ TEST_F(CmuWalk, BoneLengthsAreConstantAndMatchTheAsf) {
     if (!s.joint(j).endSite) continue;
     const double expected = lengths.at(s.name(j)) / 0.45 * 0.0254;
     for (int f = 0; f < positions.frameCount(); ++f)
-      ASSERT_NEAR(metres * (ends.position(e, f) - positions.position(j, f)).norm(), expected, 1e-9 * expected)
+      ASSERT_NEAR(metres * (ends.position(e, f) - positions.position(j, f)).norm(), expected,
+                  1e-9 * expected)
           << s.name(j) << " frame " << f;
     ++e;
   }

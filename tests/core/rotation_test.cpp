@@ -15,12 +15,24 @@ struct Expected {
   double m[9];
 };
 constexpr Expected kExpected[] = {
-    {"XYZ", {0.353553390593, -0.612372435696, 0.707106781187, 0.926776695297, 0.126826484044, -0.353553390593, 0.126826484044, 0.780330085890, 0.612372435696}},
-    {"XZY", {0.353553390593, -0.707106781187, 0.612372435696, 0.739198919740, 0.612372435696, 0.280330085890, -0.573223304703, 0.353553390593, 0.739198919740}},
-    {"YXZ", {0.739198919740, -0.573223304703, 0.353553390593, 0.612372435696, 0.353553390593, -0.707106781187, 0.280330085890, 0.739198919740, 0.612372435696}},
-    {"YZX", {0.612372435696, 0.126826484044, 0.780330085890, 0.707106781187, 0.353553390593, -0.612372435696, -0.353553390593, 0.926776695297, 0.126826484044}},
-    {"ZXY", {0.126826484044, -0.353553390593, 0.926776695297, 0.780330085890, 0.612372435696, 0.126826484044, -0.612372435696, 0.707106781187, 0.353553390593}},
-    {"ZYX", {0.612372435696, 0.280330085890, 0.739198919740, 0.353553390593, 0.739198919740, -0.573223304703, -0.707106781187, 0.612372435696, 0.353553390593}},
+    {"XYZ",
+     {0.353553390593, -0.612372435696, 0.707106781187, 0.926776695297, 0.126826484044,
+      -0.353553390593, 0.126826484044, 0.780330085890, 0.612372435696}},
+    {"XZY",
+     {0.353553390593, -0.707106781187, 0.612372435696, 0.739198919740, 0.612372435696,
+      0.280330085890, -0.573223304703, 0.353553390593, 0.739198919740}},
+    {"YXZ",
+     {0.739198919740, -0.573223304703, 0.353553390593, 0.612372435696, 0.353553390593,
+      -0.707106781187, 0.280330085890, 0.739198919740, 0.612372435696}},
+    {"YZX",
+     {0.612372435696, 0.126826484044, 0.780330085890, 0.707106781187, 0.353553390593,
+      -0.612372435696, -0.353553390593, 0.926776695297, 0.126826484044}},
+    {"ZXY",
+     {0.126826484044, -0.353553390593, 0.926776695297, 0.780330085890, 0.612372435696,
+      0.126826484044, -0.612372435696, 0.707106781187, 0.353553390593}},
+    {"ZYX",
+     {0.612372435696, 0.280330085890, 0.739198919740, 0.353553390593, 0.739198919740,
+      -0.573223304703, -0.707106781187, 0.612372435696, 0.353553390593}},
 };
 
 const Eigen::Vector3d kAngles(degToRad(30), degToRad(45), degToRad(60));
@@ -28,15 +40,19 @@ const Eigen::Vector3d kAngles(degToRad(30), degToRad(45), degToRad(60));
 TEST(Rotation, ElementaryRotationsAreRightHanded) {
   // A quarter turn about Z takes +X to +Y, about X takes +Y to +Z, about Y takes +Z to +X.
   const double q = std::numbers::pi / 2;
-  EXPECT_TRUE((axisRotation(Axis::Z, q) * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-15));
-  EXPECT_TRUE((axisRotation(Axis::X, q) * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ(), 1e-15));
-  EXPECT_TRUE((axisRotation(Axis::Y, q) * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), 1e-15));
+  EXPECT_TRUE((axisRotation(Axis::Z, q) * Eigen::Vector3d::UnitX())
+                  .isApprox(Eigen::Vector3d::UnitY(), 1e-15));
+  EXPECT_TRUE((axisRotation(Axis::X, q) * Eigen::Vector3d::UnitY())
+                  .isApprox(Eigen::Vector3d::UnitZ(), 1e-15));
+  EXPECT_TRUE((axisRotation(Axis::Y, q) * Eigen::Vector3d::UnitZ())
+                  .isApprox(Eigen::Vector3d::UnitX(), 1e-15));
 }
 
 TEST(Rotation, EulerToQuaternionMatchesHandComputedMatricesForAllOrders) {
   for (const Expected& e : kExpected) {
     SCOPED_TRACE(e.order);
-    const Eigen::Matrix3d r = eulerToQuaternion(kAngles, EulerOrder::fromString(e.order)).toRotationMatrix();
+    const Eigen::Matrix3d r =
+        eulerToQuaternion(kAngles, EulerOrder::fromString(e.order)).toRotationMatrix();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(r(i, j), e.m[3 * i + j], 1e-11) << i << "," << j;
   }

@@ -17,8 +17,9 @@ Joint joint(std::string name, int parent, std::vector<Channel> channels,
 }
 
 TEST(Skeleton, ChannelLayoutAndLookups) {
-  Skeleton s({joint("hips", -1, {Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                                  Channel::Zrotation, Channel::Xrotation, Channel::Yrotation}),
+  Skeleton s({joint("hips", -1,
+                    {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                     Channel::Xrotation, Channel::Yrotation}),
               joint("spine", 0, {Channel::Yrotation}), joint("head", 1, {}),
               joint("leg", 0, {Channel::Xrotation, Channel::Zrotation})},
              {}, AngleUnit::Degrees);
@@ -64,9 +65,9 @@ TEST(Skeleton, RejectsStructuralErrors) {
                std::invalid_argument);
   EXPECT_THROW(Skeleton({joint("a", 1, {}), joint("b", -1, {})}, {}, AngleUnit::Degrees),
                std::invalid_argument);
-  EXPECT_THROW(Skeleton({joint("a", -1, {Channel::Xrotation, Channel::Xrotation})}, {},
-                        AngleUnit::Degrees),
-               std::invalid_argument);
+  EXPECT_THROW(
+      Skeleton({joint("a", -1, {Channel::Xrotation, Channel::Xrotation})}, {}, AngleUnit::Degrees),
+      std::invalid_argument);
   Joint bad = joint("a", -1, {});
   bad.offset.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(Skeleton({bad}, {}, AngleUnit::Degrees), std::invalid_argument);

@@ -21,8 +21,12 @@ inline std::string realDataDir() {
   return std::filesystem::is_directory(fallback) ? fallback : "";
 }
 
-inline std::string testDataDir() { return TRAJEX_TEST_DATA_DIR; }
-inline std::string projectDataDir() { return TRAJEX_PROJECT_DATA_DIR; }
+inline std::string testDataDir() {
+  return TRAJEX_TEST_DATA_DIR;
+}
+inline std::string projectDataDir() {
+  return TRAJEX_PROJECT_DATA_DIR;
+}
 inline bool runningInCi() {
   const char* ci = std::getenv("CI");
   return ci && *ci && std::string(ci) != "0" && std::string(ci) != "false";
@@ -31,11 +35,11 @@ inline bool runningInCi() {
 }  // namespace trajex::test
 
 // Skips the test on a user's machine without the real takes; fails in CI, which always has them.
-#define TRAJEX_REQUIRE_REAL_DATA(dir)                                                           \
-  const std::string dir = ::trajex::test::realDataDir();                                        \
-  if (dir.empty()) {                                                                            \
-    if (::trajex::test::runningInCi())                                                          \
-      FAIL() << "real mocap data not found (set TRAJEX_DATA_DIR or put ../shared beside the "  \
-                "checkout); CI must have it";                                                   \
-    GTEST_SKIP() << "real mocap data not found: set TRAJEX_DATA_DIR to ../shared/data/mocap";   \
+#define TRAJEX_REQUIRE_REAL_DATA(dir)                                                         \
+  const std::string dir = ::trajex::test::realDataDir();                                      \
+  if (dir.empty()) {                                                                          \
+    if (::trajex::test::runningInCi())                                                        \
+      FAIL() << "real mocap data not found (set TRAJEX_DATA_DIR or put ../shared beside the " \
+                "checkout); CI must have it";                                                 \
+    GTEST_SKIP() << "real mocap data not found: set TRAJEX_DATA_DIR to ../shared/data/mocap"; \
   }

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <charconv>
 #include <cstring>
 #include <unordered_map>
 
@@ -41,9 +42,10 @@ class AmcParser {
       if (frame < 0) return;
       for (int j = 0; j < skeleton_.jointCount(); ++j)
         if (!skeleton_.joint(j).channels.empty() && seenInFrame[j] != frame)
-          throw InputError(name_, atLine, "frame " + std::to_string(expectedNumber - 1) +
-                                              " (starting on line " + std::to_string(frameLine) +
-                                              ") has no line for bone " + quote(skeleton_.name(j)));
+          throw InputError(name_, frameLine,
+                           "frame " + std::to_string(expectedNumber - 1) +
+                               " has no line for bone " + quote(skeleton_.name(j)) +
+                               " (the frame ends on line " + std::to_string(atLine) + ")");
       values.insert(values.end(), row.begin(), row.end());
     };
 
@@ -56,12 +58,15 @@ class AmcParser {
       if (!eol) eol = end;
       const char* q = p;
       const char* lineEnd = eol;
-      p = eol + 1;
+      p = eol < end ? eol + 1 : end;
       while (q < lineEnd && detail::isBlank(*q)) ++q;
       while (lineEnd > q && detail::isBlank(lineEnd[-1])) --lineEnd;
       if (q == lineEnd || *q == '#') continue;
       if (*q == ':') {
-        if (frame >= 0) throw InputError(name_, line, "header keyword " + quote(std::string_view(q, lineEnd - q)) + " after the first frame");
+        if (frame >= 0)
+          throw InputError(name_, line,
+                           "header keyword " + quote(std::string_view(q, lineEnd - q)) +
+                               " after the first frame");
         std::string_view key(q, lineEnd - q);
         if (key == ":RADIANS" || key == ":radians") valuesUnit = AngleUnit::Radians;
         if (key == ":DEGREES" || key == ":degrees") valuesUnit = AngleUnit::Degrees;
@@ -72,11 +77,15 @@ class AmcParser {
         long long number = 0;
         auto [ptr, ec] = std::from_chars(q, lineEnd, number);
         if (ec != std::errc() || ptr != lineEnd)
-          throw InputError(name_, line, "expected a frame number or a bone line, found " +
-                                            quote(std::string_view(q, lineEnd - q)));
+          throw InputError(name_, line,
+                           "expected a frame number or a bone line, found " +
+                               quote(std::string_view(q, lineEnd - q)));
+        if (number > kMaxFrameNumber)
+          throw InputError(name_, line, "frame number " + std::to_string(number) + " is too large");
         if (frame >= 0 && number != expectedNumber)
-          throw InputError(name_, line, "expected frame number " + std::to_string(expectedNumber) +
-                                            ", found " + std::to_string(number));
+          throw InputError(name_, line,
+                           "expected frame number " + std::to_string(expectedNumber) + ", found " +
+                               std::to_string(number));
         finishFrame(line);
         if (frame >= 0 && values.size() / columns > kMaxFrames)
           throw InputError(name_, line, "more than " + std::to_string(kMaxFrames) + " frames");
@@ -86,15 +95,17 @@ class AmcParser {
         frameLine = line;
         if (frame == 1 && values.capacity() < 2 * static_cast<std::size_t>(columns)) {
           // Estimate the frame count from the first frame's size.
-          const std::size_t frameBytes = std::max<std::size_t>(1, static_cast<std::size_t>(q - text_.data()) - firstFrameStart_);
+          const std::size_t frameBytes = std::max<std::size_t>(
+              1, static_cast<std::size_t>(q - text_.data()) - firstFrameStart_);
           values.reserve((text_.size() / frameBytes + 2) * columns);
         }
         if (frame == 0) firstFrameStart_ = static_cast<std::size_t>(q - text_.data());
         continue;
       }
       if (frame < 0)
-        throw InputError(name_, line, "expected a frame number before the first bone line, found " +
-                                          quote(std::string_view(q, lineEnd - q)));
+        throw InputError(name_, line,
+                         "expected a frame number before the first bone line, found " +
+                             quote(std::string_view(q, lineEnd - q)));
       // Bone line: name, then its dof values.
       const char* nameEnd = q;
       while (nameEnd < lineEnd && !detail::isBlank(*nameEnd)) ++nameEnd;
@@ -111,8 +122,9 @@ class AmcParser {
         joint = it->second;
       }
       if (seenInFrame[joint] == frame)
-        throw InputError(name_, line, "bone " + quote(boneName) + " appears twice in frame " +
-                                          std::to_string(expectedNumber - 1));
+        throw InputError(name_, line,
+                         "bone " + quote(boneName) + " appears twice in frame " +
+                             std::to_string(expectedNumber - 1));
       seenInFrame[joint] = static_cast<int>(frame);
       if (frame == 0) lineOrder.push_back(joint);
       ++linesInFrame;
@@ -125,28 +137,35 @@ class AmcParser {
         while (v < lineEnd && detail::isBlank(*v)) ++v;
         if (v >= lineEnd) break;
         if (got == want)
-          throw InputError(name_, line, "bone " + quote(boneName) + " has " + std::to_string(want) +
-                                            " dofs, found more values");
+          throw InputError(name_, line,
+                           "bone " + quote(boneName) + " has " + std::to_string(want) +
+                               " dofs, found more values");
         const char* start = v;
-        if (*v == '+') ++v;
-        auto [ptr, ec] = std::from_chars(v, lineEnd, out[got]);
-        if (ec != std::errc() || (ptr < lineEnd && !detail::isBlank(*ptr))) {
+        v = detail::skipPlus(v, lineEnd);
+        std::from_chars_result r{start, std::errc::invalid_argument};
+        if (v) r = std::from_chars(v, lineEnd, out[got]);
+        const char* ptr = r.ptr;
+        if (r.ec != std::errc() || (ptr < lineEnd && !detail::isBlank(*ptr))) {
           const char* tokenEnd = start;
           while (tokenEnd < lineEnd && !detail::isBlank(*tokenEnd)) ++tokenEnd;
-          throw InputError(name_, line, "expected a number for bone " + quote(boneName) + ", found " +
-                                            quote(std::string_view(start, tokenEnd - start)));
+          throw InputError(name_, line,
+                           "expected a number for bone " + quote(boneName) + ", found " +
+                               quote(std::string_view(start, tokenEnd - start)));
         }
         if (!std::isfinite(out[got]))
-          throw InputError(name_, line, "value " + std::to_string(got + 1) + " of bone " +
-                                            quote(boneName) + " is not finite");
+          throw InputError(name_, line,
+                           "value " + std::to_string(got + 1) + " of bone " + quote(boneName) +
+                               " is not finite");
         ++got;
         v = ptr;
       }
       if (got != want)
-        throw InputError(name_, line, "bone " + quote(boneName) + " has " + std::to_string(want) +
-                                          " dofs, found " + std::to_string(got) + " values");
+        throw InputError(name_, line,
+                         "bone " + quote(boneName) + " has " + std::to_string(want) +
+                             " dofs, found " + std::to_string(got) + " values");
     }
-    if (frame < 0) throw InputError(name_, line, "no frames: expected a frame number followed by bone lines");
+    if (frame < 0)
+      throw InputError(name_, line, "no frames: expected a frame number followed by bone lines");
     finishFrame(line);
     const Eigen::Index frames = static_cast<Eigen::Index>(values.size() / std::max(columns, 1));
     ChannelMatrix m = Eigen::Map<const ChannelMatrix>(values.data(), frames, columns);
@@ -155,6 +174,7 @@ class AmcParser {
 
  private:
   static constexpr std::size_t kMaxFrames = 100'000'000;
+  static constexpr long long kMaxFrameNumber = 1'000'000'000'000LL;
 
   struct Hash {
     using is_transparent = void;
@@ -175,11 +195,16 @@ bool looksLikeAmc(std::string_view head) {
          head.find(":RADIANS") != std::string_view::npos;
 }
 
-Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& skeleton, double fps) {
-  if (!(fps > 0) || !std::isfinite(fps)) throw InputError(name, 0, "the frame rate must be positive");
+Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& skeleton,
+                double fps) {
+  if (!(fps > 0) || !std::isfinite(fps))
+    throw InputError(name, 0, "the frame rate must be positive");
   if (text.empty()) throw InputError(name, 0, "the file is empty; expected AMC frames");
-  if (text.find('\0') != std::string_view::npos)
-    throw InputError(name, 0, "binary data (a NUL byte) in an AMC text file");
+  if (skeleton.channelCount() == 0)
+    throw InputError(name, 0, "the skeleton has no dofs, so an AMC file has nothing to animate");
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw InputError(name, detail::lineOf(text, nul),
+                     "binary data (a NUL byte) in an AMC text file");
   AngleUnit unit;
   ChannelMatrix values = AmcParser(text, name, skeleton).parse(unit);
   if (unit != skeleton.angleUnit()) {

@@ -66,7 +66,8 @@ struct Bone {
 
 class AsfParser {
  public:
-  AsfParser(std::string_view text, std::string name) : name_(std::move(name)), lines_(tokenize(text)) {}
+  AsfParser(std::string_view text, std::string name)
+      : name_(std::move(name)), lines_(tokenize(text)) {}
 
   Skeleton parse() {
     if (lines_.empty()) fail(0, "the file is empty; expected an ASF skeleton");
@@ -90,8 +91,9 @@ class AsfParser {
         // Unknown sections (e.g. :skin) are skipped with their lines.
         while (i_ < lines_.size() && lines_[i_].tokens[0][0] != ':') ++i_;
       } else {
-        fail(l.number, "expected a ':' section keyword (:units, :root, :bonedata, :hierarchy), found " +
-                           quote(l.tokens[0]));
+        fail(l.number,
+             "expected a ':' section keyword (:units, :root, :bonedata, :hierarchy), found " +
+                 quote(l.tokens[0]));
       }
     }
     if (!haveRoot_) fail(0, "no :root section");
@@ -132,9 +134,12 @@ class AsfParser {
         haveLength_ = true;
       } else if (key == "angle") {
         const std::string v = lower(l.tokens[1]);
-        if (v == "deg" || v == "degree" || v == "degrees") angleUnit_ = AngleUnit::Degrees;
-        else if (v == "rad" || v == "radian" || v == "radians") angleUnit_ = AngleUnit::Radians;
-        else fail(l.number, "expected 'angle deg' or 'angle rad', found " + quote(l.tokens[1]));
+        if (v == "deg" || v == "degree" || v == "degrees")
+          angleUnit_ = AngleUnit::Degrees;
+        else if (v == "rad" || v == "radian" || v == "radians")
+          angleUnit_ = AngleUnit::Radians;
+        else
+          fail(l.number, "expected 'angle deg' or 'angle rad', found " + quote(l.tokens[1]));
       } else if (key == "mass") {
         number(l, 1, "a mass multiplier");
       }
@@ -155,20 +160,23 @@ class AsfParser {
           const std::string d = lower(l.tokens[t]);
           auto ch = dofChannel(d);
           if (!ch || *ch == Channel::Length)
-            fail(l.number, "expected TX, TY, TZ, RX, RY or RZ in the root order, found " + quote(l.tokens[t]));
+            fail(l.number, "expected TX, TY, TZ, RX, RY or RZ in the root order, found " +
+                               quote(l.tokens[t]));
           if (std::find(rootOrder_.begin(), rootOrder_.end(), *ch) != rootOrder_.end())
             fail(l.number, "the root order lists " + quote(l.tokens[t]) + " twice");
           rootOrder_.push_back(*ch);
         }
       } else if (key == "axis") {
-        if (l.tokens.size() != 2) fail(l.number, "expected a rotation order such as XYZ after 'axis'");
+        if (l.tokens.size() != 2)
+          fail(l.number, "expected a rotation order such as XYZ after 'axis'");
         rootAxis_ = orderFrom(l, l.tokens[1]);
       } else if (key == "position") {
         rootPosition_ = vector3(l, "position");
       } else if (key == "orientation") {
         rootOrientation_ = vector3(l, "orientation");
       } else {
-        fail(l.number, "expected order, axis, position or orientation in :root, found " + quote(l.tokens[0]));
+        fail(l.number,
+             "expected order, axis, position or orientation in :root, found " + quote(l.tokens[0]));
       }
     }
   }
@@ -198,7 +206,8 @@ class AsfParser {
   void parseBones() {
     while (!atSectionEnd()) {
       const Line& l = lines_[i_++];
-      if (lower(l.tokens[0]) != "begin") fail(l.number, "expected 'begin' of a bone in :bonedata, found " + quote(l.tokens[0]));
+      if (lower(l.tokens[0]) != "begin")
+        fail(l.number, "expected 'begin' of a bone in :bonedata, found " + quote(l.tokens[0]));
       Bone bone;
       bone.line = l.number;
       bool closed = false;
@@ -210,7 +219,8 @@ class AsfParser {
           break;
         }
         if (key[0] == ':' || key == "begin")
-          fail(b.number, "expected 'end' to close the bone that starts on line " + std::to_string(bone.line));
+          fail(b.number,
+               "expected 'end' to close the bone that starts on line " + std::to_string(bone.line));
         if (key == "id" || key == "bodymass" || key == "cofmass") {
           continue;
         } else if (key == "name") {
@@ -224,13 +234,17 @@ class AsfParser {
           if (bone.length < 0) fail(b.number, "a bone length must not be negative");
           bone.haveLength = true;
         } else if (key == "axis") {
-          if (b.tokens.size() != 5) fail(b.number, "expected 'axis a b c ORDER' (three angles and e.g. XYZ)");
-          bone.axisAngles = {number(b, 1, "an axis angle"), number(b, 2, "an axis angle"), number(b, 3, "an axis angle")};
+          if (b.tokens.size() != 5)
+            fail(b.number, "expected 'axis a b c ORDER' (three angles and e.g. XYZ)");
+          bone.axisAngles = {number(b, 1, "an axis angle"), number(b, 2, "an axis angle"),
+                             number(b, 3, "an axis angle")};
           bone.axisOrder = orderFrom(b, b.tokens[4]);
         } else if (key == "dof") {
           for (std::size_t t = 1; t < b.tokens.size(); ++t) {
             auto ch = dofChannel(lower(b.tokens[t]));
-            if (!ch) fail(b.number, "unknown dof " + quote(b.tokens[t]) + "; expected rx, ry, rz, tx, ty, tz or l");
+            if (!ch)
+              fail(b.number,
+                   "unknown dof " + quote(b.tokens[t]) + "; expected rx, ry, rz, tx, ty, tz or l");
             if (std::find(bone.dofs.begin(), bone.dofs.end(), *ch) != bone.dofs.end())
               fail(b.number, "dof " + quote(b.tokens[t]) + " is listed twice");
             bone.dofs.push_back(*ch);
@@ -277,7 +291,8 @@ class AsfParser {
         if (i > s) numbers.tokens.push_back(view.substr(s, i - s));
       }
       if (numbers.tokens.size() != 2) fail(l.number, "expected a limit pair '(lo hi)'");
-      ChannelLimit lim{number(numbers, 0, "a lower limit", true), number(numbers, 1, "an upper limit", true)};
+      ChannelLimit lim{number(numbers, 0, "a lower limit", true),
+                       number(numbers, 1, "an upper limit", true)};
       if (lim.lo > lim.hi) fail(l.number, "a lower limit is above its upper limit");
       bone.limits.push_back(lim);
     };
@@ -303,7 +318,8 @@ class AsfParser {
         fail(l.number, "unknown bone " + quote(parent) + " in :hierarchy");
       for (std::size_t t = 1; t < l.tokens.size(); ++t) {
         const std::string child(l.tokens[t]);
-        if (!boneIndex_.count(child)) fail(l.number, "unknown bone " + quote(child) + " in :hierarchy");
+        if (!boneIndex_.count(child))
+          fail(l.number, "unknown bone " + quote(child) + " in :hierarchy");
         if (parentOf_.count(child)) fail(l.number, "bone " + quote(child) + " has two parents");
         parentOf_[child] = parent;
         children_[parent].push_back(child);
@@ -330,7 +346,8 @@ class AsfParser {
     root.offset = rootPosition_;
     root.channels = rootOrder_;
     root.convention = ChannelConvention::Asf;
-    root.axis = axisFrame(rootOrientation_.unaryExpr([&](double v) { return toRadians(v); }), rootAxis_);
+    root.axis =
+        axisFrame(rootOrientation_.unaryExpr([&](double v) { return toRadians(v); }), rootAxis_);
     // `axis XYZ` is the order the root rotations are applied in; matrix order is the reverse.
     EulerOrder order = EulerOrder::fromString(rootAxis_);
     std::reverse(order.axes.begin(), order.axes.end());
@@ -342,7 +359,8 @@ class AsfParser {
     auto pushChildren = [&](const std::string& parent, int parentJoint) {
       auto it = children_.find(parent);
       if (it == children_.end()) return;
-      for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) stack.emplace_back(*c, parentJoint);
+      for (auto c = it->second.rbegin(); c != it->second.rend(); ++c)
+        stack.emplace_back(*c, parentJoint);
     };
     pushChildren("root", 0);
     std::vector<char> visited(bones_.size(), 0);
@@ -359,24 +377,29 @@ class AsfParser {
       j.convention = ChannelConvention::Asf;
       j.channels = bone.dofs;
       j.limits = bone.limits;  // raw units, like the channel values they bound
-      j.axis = axisFrame(bone.axisAngles.unaryExpr([&](double v) { return toRadians(v); }), bone.axisOrder);
-      const Eigen::Vector3d dir = bone.direction.norm() > 0 ? Eigen::Vector3d(bone.direction.normalized())
-                                                            : Eigen::Vector3d::Zero();
+      j.axis = axisFrame(bone.axisAngles.unaryExpr([&](double v) { return toRadians(v); }),
+                         bone.axisOrder);
+      const Eigen::Vector3d dir = bone.direction.norm() > 0
+                                      ? Eigen::Vector3d(bone.direction.normalized())
+                                      : Eigen::Vector3d::Zero();
       j.lengthDirection = dir;
       // The joint sits at the start of its bone, which is the end of the parent bone.
-      j.offset = parentJoint == 0 ? Eigen::Vector3d::Zero() : endOf(bones_[boneIndex_.at(joints[parentJoint].name)]);
+      j.offset = parentJoint == 0 ? Eigen::Vector3d::Zero()
+                                  : endOf(bones_[boneIndex_.at(joints[parentJoint].name)]);
       if (!children_.count(bone.name)) j.endSite = endOf(bone);
       joints.push_back(std::move(j));
       pushChildren(bone.name, static_cast<int>(joints.size()) - 1);
     }
     for (std::size_t b = 0; b < bones_.size(); ++b)
       if (!visited[b])
-        fail(bones_[b].line, "bone " + quote(bones_[b].name) + " is not reached from the root in :hierarchy");
+        fail(bones_[b].line,
+             "bone " + quote(bones_[b].name) + " is not reached from the root in :hierarchy");
 
     LengthUnit unit;
     if (haveLength_) {
-      unit = {0.0254 / lengthMultiplier_, true,
-              "inches x " + std::to_string(lengthMultiplier_).substr(0, 6) + " (ASF :units length)"};
+      unit = {
+          0.0254 / lengthMultiplier_, true,
+          "inches x " + std::to_string(lengthMultiplier_).substr(0, 6) + " (ASF :units length)"};
     }
     try {
       if (!haveLength_) {
@@ -424,11 +447,14 @@ bool looksLikeAsf(std::string_view head) {
 }
 
 Skeleton parseAsf(std::string_view text, const std::string& name) {
-  if (text.find('\0') != std::string_view::npos)
-    throw InputError(name, 0, "binary data (a NUL byte) in an ASF text file");
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw InputError(name, detail::lineOf(text, nul),
+                     "binary data (a NUL byte) in an ASF text file");
   return AsfParser(text, name).parse();
 }
 
-Skeleton readAsf(const std::string& path) { return parseAsf(detail::readWholeFile(path), path); }
+Skeleton readAsf(const std::string& path) {
+  return parseAsf(detail::readWholeFile(path), path);
+}
 
 }  // namespace trajex::core::io

@@ -25,7 +25,8 @@ std::optional<Channel> parseChannelName(std::string_view s) {
   };
   if (s.size() != 9) return std::nullopt;
   char lower[9];
-  for (int i = 0; i < 9; ++i) lower[i] = static_cast<char>(std::tolower(static_cast<unsigned char>(s[i])));
+  for (int i = 0; i < 9; ++i)
+    lower[i] = static_cast<char>(std::tolower(static_cast<unsigned char>(s[i])));
   for (auto& [name, ch] : kNames)
     if (std::string_view(lower, 9) == name) return ch;
   return std::nullopt;
@@ -48,9 +49,9 @@ class HierarchyParser {
         if (joints_.empty()) lex_.fail(t.line, "expected a ROOT joint before MOTION");
         return std::move(joints_);
       } else {
-        lex_.fail(t.line, std::string(joints_.empty() ? "expected ROOT" : "expected ROOT or MOTION") +
-                              ", found " +
-                              (t.end() ? std::string("the end of the file") : quote(t.text)));
+        lex_.fail(t.line,
+                  std::string(joints_.empty() ? "expected ROOT" : "expected ROOT or MOTION") +
+                      ", found " + (t.end() ? std::string("the end of the file") : quote(t.text)));
       }
     }
   }
@@ -58,25 +59,24 @@ class HierarchyParser {
  private:
   std::string jointName(long keywordLine) {
     auto t = lex_.next();
-    if (t.end() || t.text == "{" || t.text == "}")
-      lex_.fail(keywordLine, "expected a joint name");
+    if (t.end() || t.text == "{" || t.text == "}") lex_.fail(keywordLine, "expected a joint name");
     std::string name(t.text);
-    if (!names_.insert(name).second) lex_.fail(t.line, "joint name " + quote(name) + " is used twice");
+    if (!names_.insert(name).second)
+      lex_.fail(t.line, "joint name " + quote(name) + " is used twice");
     return name;
   }
 
   void expect(std::string_view what, std::string_view context) {
     auto t = lex_.next();
     if (t.text != what)
-      lex_.fail(t.line, "expected '" + std::string(what) + "' " + std::string(context) + ", found " +
+      lex_.fail(t.line, "expected '" + std::string(what) + "' " + std::string(context) +
+                            ", found " +
                             (t.end() ? std::string("the end of the file") : quote(t.text)));
   }
 
-  Eigen::Vector3d offset() {
+  Eigen::Vector3d offset(const Lexer::Token& keyword) {
     Eigen::Vector3d v;
-    v.x() = lex_.number("3 numbers after OFFSET");
-    v.y() = lex_.number("3 numbers after OFFSET");
-    v.z() = lex_.number("3 numbers after OFFSET");
+    lex_.numbersOnLine(keyword, v.data(), 3);
     return v;
   }
 
@@ -96,8 +96,9 @@ class HierarchyParser {
     while (true) {
       auto t = lex_.next();
       if (t.text == "OFFSET") {
-        if (haveOffset) lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has two OFFSETs");
-        joints_[index].offset = offset();
+        if (haveOffset)
+          lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has two OFFSETs");
+        joints_[index].offset = offset(t);
         haveOffset = true;
       } else if (t.text == "CHANNELS") {
         if (haveChannels)
@@ -113,15 +114,19 @@ class HierarchyParser {
         if (joints_[index].endSite)
           lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has two End Sites");
         expect("{", "after End Site");
-        expect("OFFSET", "in End Site");
-        joints_[index].endSite = offset();
+        const auto keyword = lex_.next();
+        if (keyword.text != "OFFSET")
+          lex_.fail(keyword.line,
+                    "expected 'OFFSET' in End Site, found " +
+                        (keyword.end() ? std::string("the end of the file") : quote(keyword.text)));
+        joints_[index].endSite = offset(keyword);
         expect("}", "to close End Site");
       } else if (t.text == "}") {
         if (!haveOffset)
           lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has no OFFSET");
         if (!haveChild && !joints_[index].endSite)
-          lex_.fail(t.line, "joint " + quote(joints_[index].name) +
-                                " has no child JOINT and no End Site");
+          lex_.fail(t.line,
+                    "joint " + quote(joints_[index].name) + " has no child JOINT and no End Site");
         return;
       } else {
         lex_.fail(t.line, "expected OFFSET, CHANNELS, JOINT, End Site or '}' in joint " +
@@ -144,8 +149,8 @@ class HierarchyParser {
         if (c.line != line || c.end() || c.text == "JOINT" || c.text == "End" || c.text == "}")
           lex_.fail(line, "CHANNELS " + std::to_string(*count) + " lists " + std::to_string(i) +
                               " channel names");
-        lex_.fail(c.line, "expected a channel name (Xposition ... Zrotation), found " +
-                              quote(c.text));
+        lex_.fail(c.line,
+                  "expected a channel name (Xposition ... Zrotation), found " + quote(c.text));
       }
       if (std::find(joint.channels.begin(), joint.channels.end(), *ch) != joint.channels.end())
         lex_.fail(c.line, "joint " + quote(joint.name) + " lists " + quote(c.text) + " twice");
@@ -212,7 +217,8 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
   // Each value needs at least two bytes ("0 "), which bounds what a short file can hold and
   // keeps a huge 'Frames:' header from allocating before the lines are read.
   const std::size_t remaining = text.size() - pos;
-  const long long possible = static_cast<long long>(remaining / (2 * static_cast<std::size_t>(columns))) + 1;
+  const long long possible =
+      static_cast<long long>(remaining / (2 * static_cast<std::size_t>(columns))) + 1;
   const long long rows = std::min(frames, possible);
   ChannelMatrix values(rows, columns);
   long long frame = 0;
@@ -220,13 +226,18 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
   const char* const end = text.data() + text.size();
   // The header's last value ends its line; frame lines start on the next one.
   while (p < end && *p != '\n') {
-    if (!detail::isBlank(*p))
-      throw InputError(name, line, "unexpected text after the frame time: " +
-                                       quote(std::string_view(p, std::min<std::size_t>(20, end - p))));
+    if (!detail::isBlank(*p)) {
+      const char* e = p;
+      while (e < end && *e != '\n' && *e != '\r') ++e;
+      throw InputError(
+          name, line, "unexpected text after the frame time: " + quote(std::string_view(p, e - p)));
+    }
     ++p;
   }
+  long lastContentLine = line;
   while (p < end) {
     ++p;  // the '\n'
+    if (p == end) break;
     ++line;
     const char* eol = static_cast<const char*>(std::memchr(p, '\n', end - p));
     if (!eol) eol = end;
@@ -236,44 +247,50 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
       p = eol;
       continue;
     }
+    lastContentLine = line;
     if (frame >= frames)
-      throw InputError(name, line, "more frame lines than 'Frames: " + std::to_string(frames) + "'");
+      throw InputError(name, line,
+                       "more frame lines than 'Frames: " + std::to_string(frames) + "'");
     double* row = values.row(frame).data();
     int c = 0;
     while (q < eol) {
       if (c == columns) {
-        throw InputError(name, line, "expected " + std::to_string(columns) +
-                                         " channel values on frame " + std::to_string(frame) +
-                                         ", found more");
+        throw InputError(name, line,
+                         "expected " + std::to_string(columns) + " channel values on frame " +
+                             std::to_string(frame) + ", found more");
       }
       const char* start = q;
-      if (*q == '+') ++q;
-      auto [ptr, ec] = std::from_chars(q, eol, row[c]);
-      if (ec != std::errc() || (ptr < eol && !detail::isBlank(*ptr))) {
+      q = detail::skipPlus(q, eol);
+      std::from_chars_result r{start, std::errc::invalid_argument};
+      if (q) r = std::from_chars(q, eol, row[c]);
+      const char* ptr = r.ptr;
+      if (r.ec != std::errc() || (ptr < eol && !detail::isBlank(*ptr))) {
         const char* tokenEnd = start;
         while (tokenEnd < eol && !detail::isBlank(*tokenEnd)) ++tokenEnd;
-        throw InputError(name, line, "expected a number (channel " + std::to_string(c + 1) +
-                                         " of frame " + std::to_string(frame) + "), found " +
-                                         quote(std::string_view(start, tokenEnd - start)));
+        throw InputError(name, line,
+                         "expected a number (channel " + std::to_string(c + 1) + " of frame " +
+                             std::to_string(frame) + "), found " +
+                             quote(std::string_view(start, tokenEnd - start)));
       }
       if (!std::isfinite(row[c]))
-        throw InputError(name, line, "channel " + std::to_string(c + 1) + " of frame " +
-                                         std::to_string(frame) + " is not finite: " +
-                                         quote(std::string_view(start, ptr - start)));
+        throw InputError(name, line,
+                         "channel " + std::to_string(c + 1) + " of frame " + std::to_string(frame) +
+                             " is not finite: " + quote(std::string_view(start, ptr - start)));
       ++c;
       q = ptr;
       while (q < eol && detail::isBlank(*q)) ++q;
     }
     if (c != columns)
-      throw InputError(name, line, "expected " + std::to_string(columns) +
-                                       " channel values on frame " + std::to_string(frame) +
-                                       ", found " + std::to_string(c));
+      throw InputError(name, line,
+                       "expected " + std::to_string(columns) + " channel values on frame " +
+                           std::to_string(frame) + ", found " + std::to_string(c));
     ++frame;
     p = eol;
   }
   if (frame < frames)
-    throw InputError(name, line, "the file ends after " + std::to_string(frame) +
-                                     " frames; 'Frames:' says " + std::to_string(frames));
+    throw InputError(name, lastContentLine,
+                     "the file ends after " + std::to_string(frame) + " frames; 'Frames:' says " +
+                         std::to_string(frames));
   return values;
 }
 
@@ -289,8 +306,8 @@ bool looksLikeBvh(std::string_view head) {
 Take parseBvh(std::string_view text, const std::string& name) {
   if (text.empty()) throw InputError(name, 0, "the file is empty; expected a BVH HIERARCHY");
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  if (text.find('\0') != std::string_view::npos)
-    throw InputError(name, 1 + static_cast<long>(std::count(text.begin(), text.begin() + text.find('\0'), '\n')),
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw InputError(name, detail::lineOf(text, nul),
                      "binary data (a NUL byte) in a BVH text file");
   Lexer lex(text, name);
   std::vector<Joint> joints = HierarchyParser(lex).parse();
@@ -298,7 +315,7 @@ Take parseBvh(std::string_view text, const std::string& name) {
 
   int columns = 0;
   for (const Joint& j : joints) columns += static_cast<int>(j.channels.size());
-  if (columns == 0) throw InputError(name, lex.line(), "the skeleton has no channels to animate");
+  if (columns == 0) throw InputError(name, 0, "the skeleton has no channels to animate");
 
   ChannelMatrix values =
       parseFrames(text, lex.position(), lex.line(), header.frames, columns, name);

@@ -92,7 +92,8 @@ Take toBvh(const Take& take) {
     to.endSite = from.endSite;
     if (from.parent < 0 || s.hasAnimatedTranslation(j))
       to.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
-    to.channels.insert(to.channels.end(), {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation});
+    to.channels.insert(to.channels.end(),
+                       {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation});
     joints.push_back(std::move(to));
   }
   Take out;

@@ -10,8 +10,9 @@ namespace trajex::core::io::detail {
 inline void appendNumber(std::string& out, double v, int precision = 0) {
   if (v == 0) v = 0;  // drops the sign of -0
   char buf[32];
-  auto r = precision > 0 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision)
-                         : std::to_chars(buf, buf + sizeof buf, v);
+  auto r = precision > 0
+               ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision)
+               : std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
 }
 

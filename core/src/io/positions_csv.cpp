@@ -13,8 +13,8 @@ std::string formatPositionsCsv(const std::vector<std::string>& jointNames,
   if (static_cast<int>(jointNames.size()) != positions.jointCount())
     throw std::invalid_argument("one joint name per trajectory is needed");
   std::string out = "frame,time,joint,x,y,z\n";
-  out.reserve(out.size() + static_cast<std::size_t>(positions.frameCount()) *
-                               positions.jointCount() * 64);
+  out.reserve(out.size() +
+              static_cast<std::size_t>(positions.frameCount()) * positions.jointCount() * 64);
   for (int f = 0; f < positions.frameCount(); ++f) {
     const int frame = options.firstFrame + f;
     std::string prefix = std::to_string(frame) + ",";

@@ -42,23 +42,28 @@ std::string findSkeletonFor(const std::string& amcPath) {
   std::sort(found.begin(), found.end());
   if (found.size() == 1) return found.front();
   if (found.empty())
-    throw InputError(amcPath, 0, "an AMC file needs its skeleton: no .asf file in " + folder.string() +
-                                     "; give one with --skeleton");
+    throw InputError(amcPath, 0,
+                     "an AMC file needs its skeleton: no .asf file in " + folder.string() +
+                         "; give one with --skeleton");
   std::string list;
   for (const auto& f : found) list += (list.empty() ? "" : ", ") + f;
-  throw InputError(amcPath, 0, "several .asf files beside the AMC (" + list + "); choose one with --skeleton");
+  throw InputError(amcPath, 0,
+                   "several .asf files beside the AMC (" + list + "); choose one with --skeleton");
 }
 
 Take readTake(const std::string& path, const ReadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, 0, "no such file");
-  if (fs::is_directory(path, ec)) throw InputError(path, 0, "is a folder, expected a BVH or AMC file");
+  if (fs::is_directory(path, ec))
+    throw InputError(path, 0, "is a folder, expected a BVH or AMC file");
   const std::string ext = extensionOf(path);
   bool bvh = ext == ".bvh";
   bool amc = ext == ".amc";
   if (ext == ".asf")
-    throw InputError(path, 0, "an ASF file holds only a skeleton; open its AMC motion file "
-                              "(with --skeleton " + path + ")");
+    throw InputError(path, 0,
+                     "an ASF file holds only a skeleton; open its AMC motion file "
+                     "(with --skeleton " +
+                         path + ")");
   if (!bvh && !amc) {
     const std::string h = head(path);
     bvh = looksLikeBvh(h);
@@ -70,7 +75,8 @@ Take readTake(const std::string& path, const ReadOptions& options) {
     return readBvh(path);
   }
   if (amc) {
-    const std::string asf = options.skeletonPath.empty() ? findSkeletonFor(path) : options.skeletonPath;
+    const std::string asf =
+        options.skeletonPath.empty() ? findSkeletonFor(path) : options.skeletonPath;
     return readAsfAmc(asf, path, options.amcFps);
   }
   throw InputError(path, 0, "unknown format: expected a .bvh file or an .amc file with its .asf");

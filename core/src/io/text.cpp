@@ -1,5 +1,6 @@
 #include "text.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -18,6 +19,12 @@ std::string readWholeFile(const std::string& path) {
   in.read(data.data(), size);
   if (!in) throw InputError(path, 0, "cannot read the file");
   return data;
+}
+
+long lineOf(std::string_view text, std::size_t pos) {
+  pos = std::min(pos, text.size());
+  return 1 + static_cast<long>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
 }
 
 std::string quote(std::string_view token) {
@@ -48,14 +55,14 @@ Lexer::Token Lexer::next() {
     if (text_[pos_] == '\n') ++line_;
     ++pos_;
   }
-  if (pos_ >= text_.size()) return {std::string_view(), line_};
+  if (pos_ >= text_.size()) return {std::string_view(), lastTokenLine_};
+  lastTokenLine_ = line_;
   const std::size_t start = pos_;
   if (text_[pos_] == '{' || text_[pos_] == '}') {
     ++pos_;
     return {text_.substr(start, 1), line_};
   }
-  while (pos_ < text_.size() && !isSpace(text_[pos_]) && text_[pos_] != '{' &&
-         text_[pos_] != '}')
+  while (pos_ < text_.size() && !isSpace(text_[pos_]) && text_[pos_] != '{' && text_[pos_] != '}')
     ++pos_;
   return {text_.substr(start, pos_ - start), line_};
 }
@@ -70,8 +77,19 @@ double Lexer::number(const char* what) {
   if (t.end()) fail(t.line, std::string("expected ") + what + ", found the end of the file");
   auto v = toDouble(t.text);
   if (!v) fail(t.line, std::string("expected ") + what + ", found " + quote(t.text));
-  if (!std::isfinite(*v)) fail(t.line, std::string(what) + " is not finite: " + quote(t.text));
+  if (!std::isfinite(*v))
+    fail(t.line, std::string("expected ") + what + ", found the non-finite value " + quote(t.text));
   return *v;
+}
+
+void Lexer::numbersOnLine(const Token& keyword, double* out, int count) {
+  const std::string what = std::to_string(count) + " numbers after " + std::string(keyword.text);
+  for (int i = 0; i < count; ++i) {
+    const Token t = peek();
+    if (t.end() || t.line != keyword.line)
+      fail(keyword.line, "expected " + what + ", found " + std::to_string(i));
+    out[i] = number(what.c_str());
+  }
 }
 
 }  // namespace trajex::core::io::detail

@@ -14,14 +14,27 @@ namespace trajex::core::io::detail {
 
 std::string readWholeFile(const std::string& path);
 
-inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
-inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool isSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
+inline bool isBlank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 // Parses a whole token as a finite double. Accepts a leading '+'.
+// A leading '+' is skipped; a sign after it ("+-1") is not a number.
+inline const char* skipPlus(const char* first, const char* last) {
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && (*first == '-' || *first == '+')) return nullptr;
+  }
+  return first;
+}
+
 inline std::optional<double> toDouble(std::string_view token) {
-  const char* first = token.data();
-  const char* last = first + token.size();
-  if (first != last && *first == '+') ++first;
+  const char* first = skipPlus(token.data(), token.data() + token.size());
+  const char* last = token.data() + token.size();
+  if (!first) return std::nullopt;
   double v = 0;
   auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr != last || first == last) return std::nullopt;
@@ -29,14 +42,17 @@ inline std::optional<double> toDouble(std::string_view token) {
 }
 
 inline std::optional<long long> toInteger(std::string_view token) {
-  const char* first = token.data();
-  const char* last = first + token.size();
-  if (first != last && *first == '+') ++first;
+  const char* first = skipPlus(token.data(), token.data() + token.size());
+  const char* last = token.data() + token.size();
+  if (!first) return std::nullopt;
   long long v = 0;
   auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr != last || first == last) return std::nullopt;
   return v;
 }
+
+// 1-based line number of byte `pos`.
+long lineOf(std::string_view text, std::size_t pos);
 
 // Shows a token in an error message, shortened and with control bytes escaped.
 std::string quote(std::string_view token);
@@ -64,12 +80,15 @@ class Lexer {
   }
   // Reads a finite number or fails naming `what`.
   double number(const char* what);
+  // Reads `count` finite numbers that must all be on the line of `keyword`.
+  void numbersOnLine(const Token& keyword, double* out, int count);
 
  private:
   std::string_view text_;
   std::string file_;
   std::size_t pos_ = 0;
   long line_ = 1;
+  long lastTokenLine_ = 1;  // the end-of-file token reports the last line with content
   std::optional<Token> peeked_;
 };
 

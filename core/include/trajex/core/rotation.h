@@ -49,7 +49,11 @@ Eigen::Quaterniond eulerToQuaternion(const Eigen::Vector3d& radians, const Euler
 Eigen::Vector3d quaternionToEuler(const Eigen::Quaterniond& q, const EulerOrder& order,
                                   const Eigen::Vector3d& near = Eigen::Vector3d::Zero());
 
-constexpr double degToRad(double d) { return d * 0.017453292519943295769; }
-constexpr double radToDeg(double r) { return r * 57.295779513082320877; }
+constexpr double degToRad(double d) {
+  return d * 0.017453292519943295769;
+}
+constexpr double radToDeg(double r) {
+  return r * 57.295779513082320877;
+}
 
 }  // namespace trajex::core

@@ -59,16 +59,18 @@ enum class AngleUnit : std::uint8_t { Degrees, Radians };
 struct ChannelLimit {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
-  bool bounded() const { return lo > -std::numeric_limits<double>::infinity() ||
-                                hi < std::numeric_limits<double>::infinity(); }
+  bool bounded() const {
+    return lo > -std::numeric_limits<double>::infinity() ||
+           hi < std::numeric_limits<double>::infinity();
+  }
 };
 
 struct Joint {
   std::string name;
   int parent = -1;  // -1 for a root
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  std::vector<Channel> channels;      // in file order
-  std::vector<ChannelLimit> limits;   // empty, or one per channel (raw channel units)
+  std::vector<Channel> channels;     // in file order
+  std::vector<ChannelLimit> limits;  // empty, or one per channel (raw channel units)
   Eigen::Quaterniond axis = Eigen::Quaterniond::Identity();
   ChannelConvention convention = ChannelConvention::Bvh;
   Eigen::Vector3d lengthDirection = Eigen::Vector3d::Zero();  // unit, for a Length channel
@@ -82,7 +84,8 @@ struct Joint {
 struct LengthUnit {
   double metresPerUnit = 1.0;
   bool known = false;
-  std::string description;  // e.g. "inches x 0.45 (ASF :units length 0.45)", "centimetres (guessed)"
+  std::string
+      description;  // e.g. "inches x 0.45 (ASF :units length 0.45)", "centimetres (guessed)"
 };
 
 class Skeleton {
@@ -108,7 +111,9 @@ class Skeleton {
 
   const LengthUnit& lengthUnit() const { return unit_; }
   AngleUnit angleUnit() const { return angleUnit_; }
-  double toRadians(double raw) const { return angleUnit_ == AngleUnit::Degrees ? degToRad(raw) : raw; }
+  double toRadians(double raw) const {
+    return angleUnit_ == AngleUnit::Degrees ? degToRad(raw) : raw;
+  }
 
   // Matrix-order rotation axes of joint j (see rotation.h). Axes without a channel have angle 0.
   const EulerOrder& rotationOrder(int j) const { return rotationOrders_[j]; }

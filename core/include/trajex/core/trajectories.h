@@ -11,7 +11,8 @@ namespace trajex::core {
 class Trajectories {
  public:
   Trajectories() = default;
-  Trajectories(int joints, int frames) : joints_(joints), frames_(frames), data_(frames, 3 * joints) {
+  Trajectories(int joints, int frames)
+      : joints_(joints), frames_(frames), data_(frames, 3 * joints) {
     data_.setZero();
   }
 
@@ -27,9 +28,9 @@ class Trajectories {
     data_(frame, 3 * joint + 2) = p.z();
   }
 
-  auto joint(int j) { return data_.middleCols(3 * j, 3); }              // frames × 3
+  auto joint(int j) { return data_.middleCols(3 * j, 3); }  // frames × 3
   auto joint(int j) const { return data_.middleCols(3 * j, 3); }
-  auto channel(int j, int axis) { return data_.col(3 * j + axis); }     // frames
+  auto channel(int j, int axis) { return data_.col(3 * j + axis); }  // frames
   auto channel(int j, int axis) const { return data_.col(3 * j + axis); }
 
   Eigen::MatrixXd& data() { return data_; }

@@ -34,7 +34,6 @@ Skeleton parseAsf(std::string_view text, const std::string& name);
 
 Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& skeleton,
                 double fps = kCmuFrameRate);
-Take readAsfAmc(const std::string& asfPath, const std::string& amcPath,
-                double fps = kCmuFrameRate);
+Take readAsfAmc(const std::string& asfPath, const std::string& amcPath, double fps = kCmuFrameRate);
 
 }  // namespace trajex::core::io

@@ -11,8 +11,8 @@
 namespace trajex::core::io {
 
 struct PositionsCsvOptions {
-  double scale = 1.0;   // multiplies x, y, z (e.g. metres per file unit)
-  int firstFrame = 0;   // frame number of row 0 of the trajectories
+  double scale = 1.0;  // multiplies x, y, z (e.g. metres per file unit)
+  int firstFrame = 0;  // frame number of row 0 of the trajectories
 };
 
 std::string formatPositionsCsv(const std::vector<std::string>& jointNames,

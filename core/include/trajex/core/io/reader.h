@@ -11,8 +11,8 @@
 namespace trajex::core::io {
 
 struct ReadOptions {
-  std::string skeletonPath;        // the ASF for an AMC; found beside the AMC when empty
-  double amcFps = kCmuFrameRate;   // AMC files store no frame rate
+  std::string skeletonPath;       // the ASF for an AMC; found beside the AMC when empty
+  double amcFps = kCmuFrameRate;  // AMC files store no frame rate
 };
 
 // Picks the reader by extension (.bvh, .amc), falling back to the file's first bytes.

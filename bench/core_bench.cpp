@@ -1,0 +1,128 @@
+// Reader and kinematics throughput: BVH and AMC parsing in MB/s, forward kinematics in
+// joint-frames/s, and the memory a loaded clip costs relative to its decoded channel values.
+//
+// Goals (one core): BVH parse >= 300 MB/s, AMC parse >= 200 MB/s, FK >= 20 M joint-frames/s,
+// a clip <= ~2x its decoded size.
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "trajex/core/io/asf_amc.h"
+#include "trajex/core/io/bvh.h"
+#include "trajex/core/kinematics.h"
+
+namespace fs = std::filesystem;
+using namespace trajex::core;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string dataDir() {
+  if (const char* env = std::getenv("TRAJEX_DATA_DIR")) return env;
+  return TRAJEX_DEFAULT_DATA_DIR;
+}
+
+// A long BVH made from the bundled walk: its hierarchy, then `frames` frame lines that cycle
+// through the walk's frames.
+const std::string& syntheticBvh(int frames) {
+  static std::map<int, std::string> cache;
+  auto it = cache.find(frames);
+  if (it != cache.end()) return it->second;
+  const io::Take walk = io::readBvh(TRAJEX_DEMO_CLIP);
+  const std::string full = io::formatBvh(walk.skeleton, walk.motion);
+  std::string text = full.substr(0, full.find("MOTION"));
+  text += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: 0.0083333\n";
+  const std::string body = full.substr(full.find('\n', full.find("Frame Time:")) + 1);
+  std::vector<std::string> lines;
+  std::istringstream in(body);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  for (int f = 0; f < frames; ++f) (text += lines[f % lines.size()]) += '\n';
+  return cache[frames] = std::move(text);
+}
+
+void reportMemory(benchmark::State& state, const Skeleton& s, const Motion& m) {
+  const double decoded = static_cast<double>(m.frameCount()) * s.channelCount() * sizeof(double);
+  state.counters["memory_x_decoded"] = static_cast<double>(m.memoryBytes()) / decoded;
+}
+
+void BM_BvhParseSynthetic(benchmark::State& state) {
+  const std::string& text = syntheticBvh(static_cast<int>(state.range(0)));
+  io::Take take;
+  for (auto _ : state) {
+    take = io::parseBvh(text, "synthetic.bvh");
+    benchmark::DoNotOptimize(take.motion.channels().data());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));
+  reportMemory(state, take.skeleton, take.motion);
+}
+BENCHMARK(BM_BvhParseSynthetic)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_BvhParseRealFiles(benchmark::State& state) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const char* sub : {"bvh/cmu-cgspeed", "bvh/cmu-other", "bvh/bandai-namco"}) {
+    const fs::path dir = fs::path(dataDir()) / sub;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".bvh") files.emplace_back(e.path().string(), slurp(e.path()));
+  }
+  if (files.empty()) {
+    state.SkipWithError("real BVH files not found (set TRAJEX_DATA_DIR)");
+    return;
+  }
+  std::size_t bytes = 0;
+  for (auto& f : files) bytes += f.second.size();
+  for (auto _ : state)
+    for (auto& [name, text] : files)
+      benchmark::DoNotOptimize(io::parseBvh(text, name).motion.frameCount());
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+  state.counters["files"] = static_cast<double>(files.size());
+}
+BENCHMARK(BM_BvhParseRealFiles)->Unit(benchmark::kMillisecond);
+
+void BM_AmcParse(benchmark::State& state) {
+  const fs::path asf = fs::path(dataDir()) / "asf-amc/86/86.asf";
+  const fs::path amc = fs::path(dataDir()) / "asf-amc/86/86_01.amc";
+  if (!fs::exists(asf) || !fs::exists(amc)) {
+    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
+    return;
+  }
+  const Skeleton skeleton = io::readAsf(asf.string());
+  const std::string text = slurp(amc);
+  Motion motion;
+  for (auto _ : state) {
+    motion = io::parseAmc(text, amc.string(), skeleton);
+    benchmark::DoNotOptimize(motion.channels().data());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));
+  reportMemory(state, skeleton, motion);
+}
+BENCHMARK(BM_AmcParse)->Unit(benchmark::kMillisecond);
+
+void BM_ForwardKinematics(benchmark::State& state) {
+  const io::Take take =
+      io::parseBvh(syntheticBvh(static_cast<int>(state.range(0))), "synthetic.bvh");
+  for (auto _ : state) {
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    benchmark::DoNotOptimize(p.data().data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * take.skeleton.jointCount() *
+                          take.motion.frameCount());
+  state.counters["joint_frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * take.skeleton.jointCount() *
+                             take.motion.frameCount(),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ForwardKinematics)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
