@@ -5,6 +5,9 @@ add_executable(trajex
   src/info_command.cpp
   src/positions_command.cpp
   src/convert_command.cpp
+  src/filter_options.cpp
+  src/filter_command.cpp
+  src/stretch_command.cpp
 )
 target_link_libraries(trajex PRIVATE trajex::core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 trajex_set_warnings(trajex)

@@ -5,6 +5,10 @@ add_library(trajex_core
   src/skeleton.cpp
   src/motion.cpp
   src/kinematics.cpp
+  src/log_kernel.cpp
+  src/convolution.cpp
+  src/trajectory_filter.cpp
+  src/endpoint_fit.cpp
   src/io/text.cpp
   src/io/atomic_file.cpp
   src/io/bvh_reader.cpp
@@ -17,5 +21,17 @@ add_library(trajex_core
 add_library(trajex::core ALIAS trajex_core)
 target_include_directories(trajex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trajex_core PUBLIC Eigen3::Eigen)
+# Eigen's FFT module runs on FFTW when it is there (several times faster than the built-in
+# kissfft on long takes); the results agree either way. FFTW is GPL-2+: set TRAJEX_FFTW=OFF
+# for a build without it.
+option(TRAJEX_FFTW "Use FFTW as the backend of Eigen's FFT module" ON)
+if(TRAJEX_FFTW)
+  find_path(FFTW3_INCLUDE_DIR fftw3.h)
+  find_library(FFTW3_LIBRARY fftw3)
+  trajex_require(FFTW3_LIBRARY libfftw3-dev "FFTW 3 (or configure with -DTRAJEX_FFTW=OFF)")
+  target_compile_definitions(trajex_core PRIVATE TRAJEX_USE_FFTW)
+  target_include_directories(trajex_core PRIVATE ${FFTW3_INCLUDE_DIR})
+  target_link_libraries(trajex_core PRIVATE ${FFTW3_LIBRARY})
+endif()
 target_compile_features(trajex_core PUBLIC cxx_std_20)
 trajex_set_warnings(trajex_core)

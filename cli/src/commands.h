@@ -11,5 +11,7 @@ using Action = std::function<int()>;
 Action addInfoCommand(CLI::App& app);
 Action addPositionsCommand(CLI::App& app);
 Action addConvertCommand(CLI::App& app);
+Action addFilterCommand(CLI::App& app);
+Action addStretchCommand(CLI::App& app);
 
 }  // namespace trajex::cli

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   add(addInfoCommand);
   add(addPositionsCommand);
   add(addConvertCommand);
+  add(addFilterCommand);
+  add(addStretchCommand);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,99 @@
+#pragma once
+
+// Reaching a chosen end point by σ interpolation and a rigid rotation (the exaggeration paper).
+//
+// For joint k over frames [a, b], the seed filter (trajectory_filter.h) is run with two widths
+// σ1 and σ2 and both results are translated to start at j_k(a). Their end displacements
+// d1 = s1(b) − j(a) and d2 = s2(b) − j(a) lie near one line through the start (see
+// measureEndPointLine), so blending the curves, f = (1 − w)·s1 + w·s2, moves the end point along
+// that line. w is chosen so |d(w)| = |P − j(a)|, then f is rotated rigidly about j(a) by the
+// smallest rotation that turns d(w) onto P − j(a). So f(a) = j(a) and f(b) = P, and the shape
+// changes only by the blend and the rotation.
+//
+// Method reported per joint:
+//   interpolate — w in [0, 1];
+//   extrapolate — w outside [0, 1] but within [−limit, 1 + limit] (FitOptions::extrapolation);
+//   fallback    — no such w: w is clamped to that bound and the curve is also scaled about j(a)
+//                 by |P − j(a)| / |d(w)|, which changes the shape; the scale is reported.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "trajex/core/convolution.h"
+#include "trajex/core/log_kernel.h"
+#include "trajex/core/trajectories.h"
+
+namespace trajex::core {
+
+struct FrameRange {
+  int first = 0;
+  int last = 0;  // inclusive
+  int count() const { return last - first + 1; }
+};
+
+struct EndPointTarget {
+  int joint = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+struct FitOptions {
+  Sigma sigma1{0.4, SigmaUnit::Frames};
+  Sigma sigma2{1.0, SigmaUnit::Frames};
+  Boundary boundary = Boundary::Hold;
+  double extrapolation = 1.0;  // w may go this far beyond [0, 1] before the fallback
+};
+
+enum class FitMethod { Interpolate, Extrapolate, Fallback };
+const char* fitMethodName(FitMethod m);
+
+struct JointFit {
+  int joint = 0;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  FitMethod method = FitMethod::Interpolate;
+  double weight = 0;       // w of the σ blend
+  double rotationDeg = 0;  // angle of the rigid rotation about the start point
+  Eigen::Vector3d rotationAxis = Eigen::Vector3d::UnitZ();
+  double scale = 1;             // only the fallback scales
+  double endError = 0;          // |f(b) − P| in file units
+  double gain1 = 0, gain2 = 0;  // |d1|, |d2| over the chord length |j(b) − j(a)|
+};
+
+struct SegmentFit {
+  FrameRange range;
+  std::vector<JointFit> joints;
+  double bodyWeight = 0;  // w used for the joints without a target (mean of the targets' w)
+};
+
+struct FitResult {
+  Trajectories positions;  // every joint, every frame of the take
+  std::vector<SegmentFit> segments;
+};
+
+// One segment with absolute targets. Joints without a target get the mean w of the targets and
+// no rotation, so the whole body is exaggerated coherently. Frames outside [a, b] keep their
+// positions, shifted after b by each joint's end-point displacement so nothing jumps.
+FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
+                       std::span<const EndPointTarget> targets, const FitOptions& options = {});
+
+// Targets P_k = j_k(a) + K·(j_k(b) − j_k(a)) for the given joints (all joints when empty),
+// applied to each range in turn; each range starts where the previous result left the body.
+FitResult stretch(const Trajectories& positions, double fps, std::span<const FrameRange> ranges,
+                  std::span<const int> joints, double factor, const FitOptions& options = {});
+
+// The claim that makes the fit work, measured: translated end points of the seed filter for
+// `steps` widths evenly spaced in [σ1, σ2] (same unit), their largest distance from the best
+// fitting line through them divided by the chord length |j(b) − j(a)|, and the gains along the
+// chord ((e − j(a))·c / |c|²).
+struct EndPointLine {
+  std::vector<double> sigmas;
+  std::vector<Eigen::Vector3d> endPoints;
+  std::vector<double> gains;
+  double maxDistanceOverChord = 0;
+  double chord = 0;
+};
+EndPointLine measureEndPointLine(const Trajectories& positions, double fps, int joint,
+                                 const FrameRange& range, const Sigma& sigma1, const Sigma& sigma2,
+                                 int steps = 7, Boundary boundary = Boundary::Hold);
+
+}  // namespace trajex::core

@@ -1,0 +1,233 @@
+#include "trajex/core/endpoint_fit.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include "trajex/core/trajectory_filter.h"
+
+namespace trajex::core {
+
+const char* fitMethodName(FitMethod m) {
+  switch (m) {
+    case FitMethod::Interpolate:
+      return "interpolate";
+    case FitMethod::Extrapolate:
+      return "extrapolate";
+    case FitMethod::Fallback:
+      return "fallback";
+  }
+  return "?";
+}
+
+namespace {
+
+void checkRange(const Trajectories& positions, const FrameRange& range) {
+  if (range.first < 0 || range.last >= positions.frameCount() || range.last <= range.first)
+    throw std::invalid_argument("frame range " + std::to_string(range.first) + ":" +
+                                std::to_string(range.last) +
+                                " must hold at least two frames of the take's 0.." +
+                                std::to_string(positions.frameCount() - 1));
+}
+
+// The blend weight w whose end displacement d1 + w·(d2 − d1) has the target's length, and how it
+// was found (see the header).
+struct Blend {
+  double w = 0;
+  FitMethod method = FitMethod::Interpolate;
+};
+
+Blend chooseWeight(const Eigen::Vector3d& d1, const Eigen::Vector3d& d2, double targetLength,
+                   double limit) {
+  const Eigen::Vector3d e = d2 - d1;
+  const double lo = -limit;
+  const double hi = 1 + limit;
+  const double a = e.squaredNorm();
+  const double b = 2 * d1.dot(e);
+  const double c = d1.squaredNorm() - targetLength * targetLength;
+  std::vector<double> roots;
+  if (a > 1e-300) {
+    const double disc = b * b - 4 * a * c;
+    if (disc >= 0) {
+      const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+      roots.push_back(q / a);
+      if (q != 0) roots.push_back(c / q);
+    }
+  }
+  // Prefer a root inside [0, 1], then the one nearest to it.
+  auto distance = [](double w) { return w < 0 ? -w : (w > 1 ? w - 1 : 0.0); };
+  std::sort(roots.begin(), roots.end(),
+            [&](double x, double y) { return distance(x) < distance(y); });
+  if (!roots.empty() && roots.front() >= lo && roots.front() <= hi) {
+    const double w = roots.front();
+    return {w, distance(w) == 0 ? FitMethod::Interpolate : FitMethod::Extrapolate};
+  }
+  // No blend has the right length within bounds: the closest one, clamped, then scaled.
+  double w = a > 1e-300 ? -d1.dot(e) / a : 0.5;
+  if (!roots.empty()) w = roots.front();
+  return {std::clamp(w, lo, hi), FitMethod::Fallback};
+}
+
+}  // namespace
+
+FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
+                       std::span<const EndPointTarget> targets, const FitOptions& options) {
+  checkRange(positions, range);
+  if (targets.empty()) throw std::invalid_argument("give at least one end-point target");
+  std::set<int> seen;
+  for (const EndPointTarget& t : targets) {
+    if (t.joint < 0 || t.joint >= positions.jointCount())
+      throw std::invalid_argument("target joint out of range");
+    if (!seen.insert(t.joint).second) throw std::invalid_argument("a joint has two targets");
+    if (!t.point.allFinite()) throw std::invalid_argument("target point is not finite");
+  }
+  const int a = range.first;
+  const int n = range.count();
+  const Trajectories s1 = seedFilter(positions, options.sigma1, fps, options.boundary, a, n);
+  const Trajectories s2 = seedFilter(positions, options.sigma2, fps, options.boundary, a, n);
+
+  FitResult result;
+  result.positions = positions;
+  SegmentFit segment;
+  segment.range = range;
+  Trajectories& out = result.positions;
+
+  auto write = [&](int joint, double w, const Eigen::Quaterniond& rotation, double scale) {
+    const Eigen::RowVector3d start = positions.joint(joint).row(a);
+    const Eigen::Matrix3d r = rotation.toRotationMatrix() * scale;
+    for (int f = 0; f < n; ++f) {
+      const Eigen::Vector3d blend =
+          ((1 - w) * (s1.joint(joint).row(f) - start) + w * (s2.joint(joint).row(f) - start))
+              .transpose();
+      out.setPosition(joint, a + f, start.transpose() + r * blend);
+    }
+    // Later frames follow the joint's new end point.
+    const Eigen::RowVector3d shift =
+        out.joint(joint).row(range.last) - positions.joint(joint).row(range.last);
+    for (int f = range.last + 1; f < positions.frameCount(); ++f)
+      out.joint(joint).row(f) = positions.joint(joint).row(f) + shift;
+  };
+
+  const double chordScale = 1e-12 * std::max(1.0, positions.data().cwiseAbs().maxCoeff());
+  double sumW = 0;
+  for (const EndPointTarget& t : targets) {
+    JointFit fit;
+    fit.joint = t.joint;
+    fit.target = t.point;
+    const Eigen::Vector3d start = positions.position(t.joint, a);
+    const Eigen::Vector3d d1 = s1.position(t.joint, n - 1) - start;
+    const Eigen::Vector3d d2 = s2.position(t.joint, n - 1) - start;
+    const Eigen::Vector3d goal = t.point - start;
+    const double chord = (positions.position(t.joint, range.last) - start).norm();
+    fit.gain1 = chord > chordScale ? d1.norm() / chord : 0;
+    fit.gain2 = chord > chordScale ? d2.norm() / chord : 0;
+    if (goal.norm() <= chordScale)
+      throw std::invalid_argument("the target of joint " + std::to_string(t.joint) +
+                                  " is its start point; there is no path to exaggerate towards it");
+    const Blend blend = chooseWeight(d1, d2, goal.norm(), options.extrapolation);
+    const Eigen::Vector3d d = (1 - blend.w) * d1 + blend.w * d2;
+    if (d.norm() <= chordScale)
+      throw std::invalid_argument(
+          "joint " + std::to_string(t.joint) +
+          " does not move over the range; its end cannot be placed by rotation");
+    fit.method = blend.method;
+    fit.weight = blend.w;
+    fit.scale = blend.method == FitMethod::Fallback ? goal.norm() / d.norm() : 1.0;
+    const Eigen::Quaterniond rotation = Eigen::Quaterniond::FromTwoVectors(d, goal);
+    const Eigen::AngleAxisd aa(rotation);
+    fit.rotationDeg = radToDeg(aa.angle());
+    fit.rotationAxis = aa.axis();
+    write(t.joint, blend.w, rotation, fit.scale);
+    fit.endError = (out.position(t.joint, range.last) - t.point).norm();
+    sumW += blend.w;
+    segment.joints.push_back(fit);
+  }
+  segment.bodyWeight = std::clamp(sumW / static_cast<double>(targets.size()),
+                                  -options.extrapolation, 1 + options.extrapolation);
+  for (int j = 0; j < positions.jointCount(); ++j)
+    if (!seen.count(j)) write(j, segment.bodyWeight, Eigen::Quaterniond::Identity(), 1.0);
+  result.segments.push_back(std::move(segment));
+  return result;
+}
+
+FitResult stretch(const Trajectories& positions, double fps, std::span<const FrameRange> ranges,
+                  std::span<const int> joints, double factor, const FitOptions& options) {
+  if (ranges.empty()) throw std::invalid_argument("give at least one frame range");
+  if (!std::isfinite(factor)) throw std::invalid_argument("the stretch factor must be finite");
+  std::vector<FrameRange> sorted(ranges.begin(), ranges.end());
+  std::sort(sorted.begin(), sorted.end(),
+            [](const FrameRange& x, const FrameRange& y) { return x.first < y.first; });
+  for (std::size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i].first < sorted[i - 1].last) throw std::invalid_argument("frame ranges overlap");
+  std::vector<int> chosen(joints.begin(), joints.end());
+  if (chosen.empty())
+    for (int j = 0; j < positions.jointCount(); ++j) chosen.push_back(j);
+
+  FitResult result;
+  result.positions = positions;
+  for (const FrameRange& range : sorted) {
+    checkRange(result.positions, range);
+    std::vector<EndPointTarget> targets;
+    const double scale = 1e-9 * std::max(1.0, result.positions.data().cwiseAbs().maxCoeff());
+    for (int j : chosen) {
+      const Eigen::Vector3d start = result.positions.position(j, range.first);
+      const Eigen::Vector3d chord = result.positions.position(j, range.last) - start;
+      if (chord.norm() <= scale)
+        continue;  // a joint that ends where it starts has no chord to stretch
+      targets.push_back({j, start + factor * chord});
+    }
+    if (targets.empty())
+      throw std::invalid_argument("no chosen joint moves between frames " +
+                                  std::to_string(range.first) + " and " +
+                                  std::to_string(range.last));
+    FitResult step = fitEndPoints(result.positions, fps, range, targets, options);
+    result.positions = std::move(step.positions);
+    result.segments.push_back(std::move(step.segments.front()));
+  }
+  return result;
+}
+
+EndPointLine measureEndPointLine(const Trajectories& positions, double fps, int joint,
+                                 const FrameRange& range, const Sigma& sigma1, const Sigma& sigma2,
+                                 int steps, Boundary boundary) {
+  checkRange(positions, range);
+  if (steps < 2) throw std::invalid_argument("at least two widths are needed");
+  Trajectories one(1, positions.frameCount());
+  one.joint(0) = positions.joint(joint);
+  const Eigen::Vector3d start = one.position(0, range.first);
+  const Eigen::Vector3d chord = one.position(0, range.last) - start;
+  EndPointLine line;
+  line.chord = chord.norm();
+  const double s2 =
+      sigma2.unit == sigma1.unit
+          ? sigma2.value
+          : (sigma1.unit == SigmaUnit::Frames ? sigma2.frames(fps) : sigma2.seconds(fps));
+  for (int i = 0; i < steps; ++i) {
+    const Sigma s{sigma1.value + (s2 - sigma1.value) * i / (steps - 1), sigma1.unit};
+    const Trajectories f = seedFilter(one, s, fps, boundary, range.first, range.count());
+    line.sigmas.push_back(s.value);
+    line.endPoints.push_back(f.position(0, range.count() - 1));
+    line.gains.push_back(
+        line.chord > 0 ? (line.endPoints.back() - start).dot(chord) / chord.squaredNorm() : 0);
+  }
+  // Best-fitting line: through the centroid along the principal direction.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : line.endPoints) centroid += p;
+  centroid /= steps;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : line.endPoints) scatter += (p - centroid) * (p - centroid).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const Eigen::Vector3d direction = eig.eigenvectors().col(2);
+  double worst = 0;
+  for (const auto& p : line.endPoints) {
+    const Eigen::Vector3d v = p - centroid;
+    worst = std::max(worst, (v - v.dot(direction) * direction).norm());
+  }
+  line.maxDistanceOverChord = line.chord > 0 ? worst / line.chord : 0;
+  return line;
+}
+
+}  // namespace trajex::core
