@@ -48,7 +48,7 @@ double Kernel::sum() const {
 }
 
 int truncationRadius(double sigmaFrames) {
-  return std::max(1, static_cast<int>(std::ceil(4.0 * sigmaFrames)));
+  return std::max(1, static_cast<int>(std::ceil(5.0 * sigmaFrames)));
 }
 
 namespace {

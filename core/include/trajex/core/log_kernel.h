@@ -21,8 +21,10 @@
 //   through the cartoon filter x* = x − A·(x ⊗ G''). For x = sin ωt, x ⊗ G'' ≈ −ω² e^{−ω²σ²/2} x
 //   and the cartoon filter multiplies each frequency by 1 + A ω² e^{−ω²σ²/2} (A in s²).
 //
-// Both kernels are symmetric and truncated at |t| ≤ 4σ (radius ⌈4σ⌉ frames, at least 1), the
-// truncation SciPy's gaussian_filter1d uses; beyond it the Gaussian factor is below e^{−8}.
+// Both kernels are symmetric and truncated at |t| ≤ 5σ (radius ⌈5σ⌉ frames, at least 1): beyond
+// it the Gaussian factor is below e^{−12.5} ≈ 4e-6, so the zero-mean and second-moment
+// corrections of the LoG kernel change it by well under 0.1 % (at 4σ, SciPy's choice, the
+// t²-weighted tail alone would move its amplitude by about 1 %).
 
 #include <string>
 #include <string_view>

@@ -1,0 +1,131 @@
+// The filters on real takes from ../shared/data/mocap.
+
+#include <gtest/gtest.h>
+
+#include "test_data.h"
+#include "trajex/core/endpoint_fit.h"
+#include "trajex/core/io/reader.h"
+#include "trajex/core/kinematics.h"
+#include "trajex/core/trajectory_filter.h"
+
+namespace trajex::core {
+namespace {
+
+struct Loaded {
+  io::Take take;
+  Trajectories positions;
+  double fps = 0;
+  int joint(const char* name) const { return *take.skeleton.find(name); }
+};
+
+Loaded load(const std::string& dir, const char* path) {
+  Loaded l;
+  l.take = io::readTake(dir + "/" + path);
+  l.positions = jointPositions(l.take.skeleton, l.take.motion);
+  l.fps = l.take.motion.fps();
+  return l;
+}
+
+// The paper's claim, measured on CMU 02_05 (punch), right wrist, frames 300-420, ends held.
+TEST(PaperClaim, EndPointsLieOnALineForSigmaInFrames) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
+  const int wrist = punch.joint("rwrist");
+  const FrameRange range{300, 420};
+  const EndPointLine frames =
+      measureEndPointLine(punch.positions, punch.fps, wrist, range, {0.4, SigmaUnit::Frames},
+                          {1.0, SigmaUnit::Frames}, 7, Boundary::Hold);
+  EXPECT_LT(frames.maxDistanceOverChord, 0.022);
+  EXPECT_NEAR(frames.gains.front(), 10.1, 0.1);
+  EXPECT_NEAR(frames.gains.back(), 2.5, 0.05);
+  for (std::size_t i = 1; i < frames.gains.size(); ++i)
+    EXPECT_LT(frames.gains[i], frames.gains[i - 1]);
+  // With σ in seconds the same widths are 48-120 frames and the end points leave the line.
+  const EndPointLine seconds =
+      measureEndPointLine(punch.positions, punch.fps, wrist, range, {0.4, SigmaUnit::Seconds},
+                          {1.0, SigmaUnit::Seconds}, 7, Boundary::Hold);
+  EXPECT_GT(seconds.maxDistanceOverChord, 5 * frames.maxDistanceOverChord);
+  // Odd reflection at the ends puts them exactly on the chord line.
+  const EndPointLine reflect =
+      measureEndPointLine(punch.positions, punch.fps, wrist, range, {0.4, SigmaUnit::Frames},
+                          {1.0, SigmaUnit::Frames}, 7, Boundary::Reflect);
+  EXPECT_LT(reflect.maxDistanceOverChord, 1e-9);
+}
+
+TEST(PaperClaim, StretchOfThePunchInterpolatesAndHitsTheTarget) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
+  const std::vector<FrameRange> ranges{{300, 420}};
+  const std::vector<int> joints{punch.joint("rwrist"), punch.joint("lwrist")};
+  const FitResult r = stretch(punch.positions, punch.fps, ranges, joints, 5.0);
+  ASSERT_EQ(r.segments.size(), 1u);
+  for (const JointFit& fit : r.segments[0].joints) {
+    EXPECT_EQ(fit.method, FitMethod::Interpolate) << punch.take.skeleton.name(fit.joint);
+    EXPECT_LT(fit.endError, 1e-9);
+    EXPECT_LT(fit.rotationDeg, 5.0);  // the end points lie near the chord, so the rotation is small
+  }
+  EXPECT_TRUE(r.positions.data().allFinite());
+}
+
+TEST(RealTakes, FiltersRunWithoutNanAndKeepTheirEnds) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const char* path :
+       {"asf-amc/02/02_01.amc", "asf-amc/02/02_05.amc", "asf-amc/02/02_04.amc",
+        "bvh/bandai-namco/dataset-1_walk_childish_001.bvh", "bvh/cmu-cgspeed/131_03.bvh"}) {
+    SCOPED_TRACE(path);
+    const Loaded t = load(dir, path);
+    const double scale = t.positions.data().cwiseAbs().maxCoeff();
+    for (const Sigma& sigma : {Sigma{0.05, SigmaUnit::Seconds}, Sigma{0.5, SigmaUnit::Seconds},
+                               Sigma{1, SigmaUnit::Frames}}) {
+      const Trajectories cartoon =
+          cartoonFilter(t.positions, sigma, 2 * std::pow(sigma.seconds(t.fps), 2), t.fps);
+      ASSERT_TRUE(cartoon.data().allFinite());
+      // The default boundary (odd reflection) leaves the first and last frames where they were.
+      const int last = t.positions.frameCount() - 1;
+      for (int j = 0; j < t.positions.jointCount(); ++j) {
+        EXPECT_LT((cartoon.position(j, 0) - t.positions.position(j, 0)).norm(), 1e-9 * scale);
+        EXPECT_LT((cartoon.position(j, last) - t.positions.position(j, last)).norm(), 1e-9 * scale);
+      }
+      const Trajectories seed = seedFilter(t.positions, sigma, t.fps);
+      ASSERT_TRUE(seed.data().allFinite());
+      for (int j = 0; j < t.positions.jointCount(); ++j)
+        EXPECT_LT((seed.position(j, 0) - t.positions.position(j, 0)).norm(), 1e-9 * scale);
+      const BoneLengthSignals bones = boneLengths(t.take.skeleton, t.positions, cartoon);
+      EXPECT_TRUE(bones.relative.allFinite());
+      EXPECT_GT(bones.maxRelative(), 1e-4);  // filtering positions does change bone lengths
+    }
+  }
+}
+
+TEST(RealTakes, HandFootAndRootOfTheWalkAreExaggerated) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded walk = load(dir, "asf-amc/02/02_01.amc");
+  const Sigma sigma{0.1, SigmaUnit::Seconds};
+  const Trajectories response = logResponse(walk.positions, sigma, walk.fps);
+  const Trajectories cartoon = cartoonFilter(walk.positions, sigma, 0.01, walk.fps);
+  for (const char* name : {"lwrist", "rfoot", "root"}) {
+    const int j = walk.joint(name);
+    // Away from the ends the filter adds −A·response exactly, so motion is pushed past its turns.
+    const int mid = walk.positions.frameCount() / 2;
+    EXPECT_LT((cartoon.position(j, mid) -
+               (walk.positions.position(j, mid) - 0.01 * response.position(j, mid)))
+                  .norm(),
+              1e-9);
+    // The foot and hand swing: their acceleration response is far from zero.
+    const double peak = responseMagnitude(response).col(j).maxCoeff();
+    EXPECT_GT(peak, 1.0) << name;  // CMU units per s²
+  }
+}
+
+TEST(RealTakes, DirectAndFftAgreeOnARealTake) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
+  const Kernel k = logKernel({0.5, SigmaUnit::Seconds}, punch.fps);  // 60 frames: FFT by default
+  const Trajectories fft = convolve(punch.positions, k, Boundary::Reflect);
+  const Trajectories direct =
+      convolve(punch.positions, k, Boundary::Reflect, ConvolutionMethod::Direct);
+  EXPECT_LT((fft.data() - direct.data()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+}  // namespace
+}  // namespace trajex::core
