@@ -5,3 +5,7 @@ target_compile_definitions(trajex_core_bench PRIVATE
   TRAJEX_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/mocap"
   TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh")
 trajex_set_warnings(trajex_core_bench)
+
+add_executable(trajex_filter_bench filter_bench.cpp)
+target_link_libraries(trajex_filter_bench PRIVATE trajex::core benchmark::benchmark)
+trajex_set_warnings(trajex_filter_bench)

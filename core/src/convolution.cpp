@@ -101,56 +101,74 @@ void direct(const std::vector<double>& p, const Kernel& kernel, std::span<double
   const std::size_t n = y.size();
   const double* base = p.data() + r;
   const double k0 = kernel.at(0);
-  for (std::size_t i = 0; i < n; ++i) y[i] = k0 * base[i];
-  // One pass per tap keeps the inner loop a vectorisable axpy over contiguous memory.
-  for (int m = 1; m <= r; ++m) {
-    const double km = kernel.at(m);
-    const double* before = base - m;
-    const double* after = base + m;
-    for (std::size_t i = 0; i < n; ++i) y[i] += km * (before[i] + after[i]);
+  // Blocks small enough to stay in cache; within a block, one pass per tap keeps the inner loop
+  // a vectorisable axpy over contiguous memory.
+  constexpr std::size_t kBlock = 2048;
+  double* __restrict out = y.data();
+  for (std::size_t b0 = 0; b0 < n; b0 += kBlock) {
+    const std::size_t len = std::min(n, b0 + kBlock) - b0;
+    double* __restrict yb = out + b0;
+    const double* __restrict xb = base + b0;
+    for (std::size_t i = 0; i < len; ++i) yb[i] = k0 * xb[i];
+    for (int m = 1; m <= r; ++m) {
+      const double km = kernel.at(m);
+      const double* __restrict before = xb - m;
+      const double* __restrict after = xb + m;
+      for (std::size_t i = 0; i < len; ++i) yb[i] += km * (before[i] + after[i]);
+    }
   }
 }
 
-// The smallest size >= n whose only prime factors are 2, 3 and 5 (fast for every FFT backend).
-int smoothSize(int n) {
-  for (int m = std::max(n, 1);; ++m) {
-    int v = m;
-    for (int f : {2, 3, 5})
-      while (v % f == 0) v /= f;
-    if (v == 1) return m;
-  }
-}
-
-// Convolves one or two padded channels at once: two real signals ride in one complex
-// transform (real and imaginary parts), since the kernel's spectrum is real.
+// Overlap-save FFT convolution of one or two padded channels at once: two real signals ride in
+// one complex transform (real and imaginary parts), since a symmetric kernel's spectrum is real.
+// Blocks of a power-of-two size several times the kernel length keep the transforms small and
+// in cache; each block yields size − 2·radius outputs.
 class FftConvolver {
  public:
-  FftConvolver(const Kernel& kernel, int paddedLength) : size_(smoothSize(paddedLength)) {
+  FftConvolver(const Kernel& kernel, int paddedLength) : radius_(kernel.radius) {
+    int size = 1024;
+    while (size < 4 * (2 * radius_ + 1)) size *= 2;
+    int whole = 1;
+    while (whole < paddedLength) whole *= 2;
+    size_ = std::min(size, whole);
     std::vector<std::complex<double>> k(size_, 0.0);
     k[0] = kernel.at(0);
-    for (int m = 1; m <= kernel.radius; ++m) k[m] = k[size_ - m] = kernel.at(m);
+    for (int m = 1; m <= radius_; ++m) k[m] = k[size_ - m] = kernel.at(m);
     std::vector<std::complex<double>> spectrum;
     fft_.fwd(spectrum, k);
     spectrum_.resize(size_);
     for (int i = 0; i < size_; ++i) spectrum_[i] = spectrum[i].real();  // symmetric kernel
     in_.resize(size_);
+    freq_.resize(size_);
+    out_.resize(size_);
   }
 
-  void run(const std::vector<double>& a, const std::vector<double>* b, int r, std::span<double> ya,
+  // a (and b) are padded by radius on each side; ya (and yb) receive the unpadded outputs.
+  void run(const std::vector<double>& a, const std::vector<double>* b, std::span<double> ya,
            std::span<double> yb) {
-    const std::size_t l = a.size();
-    for (std::size_t i = 0; i < l; ++i) in_[i] = {a[i], b ? (*b)[i] : 0.0};
-    std::fill(in_.begin() + static_cast<std::ptrdiff_t>(l), in_.end(), 0.0);
-    fft_.fwd(freq_, in_);
-    for (int i = 0; i < size_; ++i) freq_[i] *= spectrum_[i];
-    fft_.inv(out_, freq_);
-    for (std::size_t i = 0; i < ya.size(); ++i) ya[i] = out_[r + i].real();
-    if (b)
-      for (std::size_t i = 0; i < yb.size(); ++i) yb[i] = out_[r + i].imag();
+    const std::size_t n = ya.size();
+    const std::size_t hop = static_cast<std::size_t>(size_ - 2 * radius_);
+    const std::size_t padded = a.size();
+    for (std::size_t start = 0; start < n; start += hop) {
+      // Block inputs: padded samples [start, start + size); outputs [start, start + hop).
+      const std::size_t avail = std::min<std::size_t>(size_, padded - start);
+      for (std::size_t i = 0; i < avail; ++i) in_[i] = {a[start + i], b ? (*b)[start + i] : 0.0};
+      std::fill(in_.begin() + static_cast<std::ptrdiff_t>(avail), in_.end(), 0.0);
+      fft_.fwd(freq_, in_);
+      std::complex<double>* f = freq_.data();
+      const double* k = spectrum_.data();
+      for (int i = 0; i < size_; ++i) f[i] *= k[i];
+      fft_.inv(out_, freq_);
+      const std::size_t count = std::min(hop, n - start);
+      for (std::size_t i = 0; i < count; ++i) ya[start + i] = out_[radius_ + i].real();
+      if (b)
+        for (std::size_t i = 0; i < count; ++i) yb[start + i] = out_[radius_ + i].imag();
+    }
   }
 
  private:
-  int size_;
+  int radius_;
+  int size_ = 0;
   Eigen::FFT<double> fft_;
   std::vector<double> spectrum_;
   std::vector<std::complex<double>> in_, freq_, out_;
@@ -179,7 +197,7 @@ void convolve(std::span<const double> x, const Kernel& kernel, Boundary boundary
     direct(p, kernel, y);
   } else {
     FftConvolver fft(kernel, static_cast<int>(p.size()));
-    fft.run(p, nullptr, kernel.radius, y, {});
+    fft.run(p, nullptr, y, {});
   }
 }
 
@@ -189,7 +207,7 @@ Trajectories convolve(const Trajectories& in, const Kernel& kernel, Boundary bou
   if (count < 0) count = in.frameCount() - first;
   if (first < 0 || count < 0 || first + count > in.frameCount())
     throw std::out_of_range("convolve: frame range outside the trajectories");
-  Trajectories out(in.jointCount(), count);
+  Trajectories out = Trajectories::uninitialized(in.jointCount(), count);
   if (count == 0) return out;
   const int channels = 3 * in.jointCount();
   const auto& src = in.data();
@@ -213,8 +231,7 @@ Trajectories convolve(const Trajectories& in, const Kernel& kernel, Boundary bou
     pad(channel(c), kernel.radius, boundary, pa);
     const bool pair = c + 1 < channels;
     if (pair) pad(channel(c + 1), kernel.radius, boundary, pb);
-    fft.run(pa, pair ? &pb : nullptr, kernel.radius, output(c),
-            pair ? output(c + 1) : std::span<double>());
+    fft.run(pa, pair ? &pb : nullptr, output(c), pair ? output(c + 1) : std::span<double>());
   }
   return out;
 }

@@ -95,20 +95,22 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   segment.range = range;
   Trajectories& out = result.positions;
 
+  // f = start + scale·R·((1 − w)·(s1 − start) + w·(s2 − start)), written channel by channel.
   auto write = [&](int joint, double w, const Eigen::Quaterniond& rotation, double scale) {
     const Eigen::RowVector3d start = positions.joint(joint).row(a);
     const Eigen::Matrix3d r = rotation.toRotationMatrix() * scale;
-    for (int f = 0; f < n; ++f) {
-      const Eigen::Vector3d blend =
-          ((1 - w) * (s1.joint(joint).row(f) - start) + w * (s2.joint(joint).row(f) - start))
-              .transpose();
-      out.setPosition(joint, a + f, start.transpose() + r * blend);
-    }
+    Eigen::MatrixXd blend(n, 3);
+    for (int c = 0; c < 3; ++c)
+      blend.col(c) =
+          (1 - w) * s1.channel(joint, c).array() + w * s2.channel(joint, c).array() - start[c];
+    auto target = out.joint(joint).middleRows(a, n);
+    target = blend * r.transpose();
+    target.rowwise() += start;
     // Later frames follow the joint's new end point.
     const Eigen::RowVector3d shift =
         out.joint(joint).row(range.last) - positions.joint(joint).row(range.last);
-    for (int f = range.last + 1; f < positions.frameCount(); ++f)
-      out.joint(joint).row(f) = positions.joint(joint).row(f) + shift;
+    const int after = positions.frameCount() - range.last - 1;
+    if (after > 0) out.joint(joint).bottomRows(after).rowwise() += shift;
   };
 
   const double chordScale = 1e-12 * std::max(1.0, positions.data().cwiseAbs().maxCoeff());

@@ -195,4 +195,108 @@ TEST_F(Cli, RealAmcFindsItsAsfAndConvertsToBvh) {
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["duration_s"].get<double>(), 343 / 60.0);
 }
 
+TEST_F(Cli, FilterWritesTrajectoriesResponseAndBoneLengths) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_01.amc";
+  const fs::path out = dir / "f.csv", response = dir / "r.csv", bones = dir / "b.csv";
+  Result r = run("filter " + amc + " --mode cartoon --sigma 0.1s --amount 0.01 -o " + out.string() +
+                 " --response " + response.string() + " --bone-lengths " + bones.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> v;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  const auto f = lines(slurp(out));
+  ASSERT_EQ(f.size(), 1u + 343 * 31);
+  EXPECT_EQ(f[0], "frame,time,joint,x,y,z");
+  EXPECT_EQ(f.back().rfind("342,", 0), 0u) << "the take's own frames, 0-based";
+  const auto rr = lines(slurp(response));
+  EXPECT_EQ(rr[0], "frame,time,joint,rx,ry,rz,magnitude");
+  EXPECT_EQ(rr.size(), 1u + 343 * 31);
+  const auto b = lines(slurp(bones));
+  EXPECT_EQ(b[0], "frame,time,bone,length,relative_change");
+  EXPECT_GT(b.size(), 1u + 343 * 20);
+  EXPECT_NE(r.out.find("largest bone-length change"), std::string::npos);
+  // Seed mode with σ in frames.
+  r = run("filter " + amc + " --mode seed --sigma 0.7f -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(Cli, FilterRejectsBadSigmaAndOptions) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  const fs::path out = dir / "f.csv";
+  for (const std::string sigma : {"0.5", "0s", "-1f", "nan s", "abc"}) {
+    Result r =
+        run("filter " + bvh.string() + " --mode seed --sigma '" + sigma + "' -o " + out.string());
+    EXPECT_EQ(r.code, 2) << sigma;
+    EXPECT_NE(r.err.find("--sigma"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run("filter " + bvh.string() + " --mode blur --sigma 1f -o " + out.string()).code, 2);
+  EXPECT_EQ(run("filter " + bvh.string() + " --mode cartoon --sigma 1f --boundary wrap -o " +
+                out.string())
+                .code,
+            2);
+  EXPECT_EQ(
+      run("filter " + bvh.string() + " --mode seed --sigma 1f --amount 2 -o " + out.string()).code,
+      2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, StretchReportsTheFitAndReachesTheTarget) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_05.amc";
+  const fs::path out = dir / "s.csv", report = dir / "s.json";
+  Result r = run("stretch " + amc + " --stretch 5 --joints rwrist,lwrist --frames 300:420 -o " +
+                 out.string() + " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(j["segments"].size(), 1u);
+  const auto& seg = j["segments"][0];
+  EXPECT_EQ(seg["first_frame"], 300);
+  EXPECT_EQ(seg["last_frame"], 420);
+  ASSERT_EQ(seg["joints"].size(), 2u);
+  for (const auto& joint : seg["joints"]) {
+    EXPECT_EQ(joint["method"], "interpolate");
+    EXPECT_LT(joint["end_point_error"].get<double>(), 1e-9);
+    EXPECT_TRUE(joint.contains("sigma_weight"));
+    EXPECT_TRUE(joint.contains("rotation_deg"));
+    EXPECT_LT(joint["end_point_line_max_distance_over_chord"].get<double>(), 0.05);
+  }
+  // An absolute target, read back from the CSV at the last frame of the range.
+  r = run("stretch " + amc + " --target rwrist=10,15,-20 --frames 300:420 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(slurp(out));
+  bool found = false;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("420,", 0) == 0 && line.find(",rwrist,") != std::string::npos) {
+      found = true;
+      EXPECT_NE(line.find(",rwrist,10,15,-20"), std::string::npos) << line;
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(Cli, StretchRejectsBadTargetsAndRanges) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_05.amc";
+  const fs::path out = dir / "s.csv";
+  Result r = run("stretch " + amc + " --target nose=1,2,3 -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown joint; the take's joints are: root, lhipjoint"), std::string::npos)
+      << r.err;
+  r = run("stretch " + amc + " --target rwrist=1,2,3 --target rwrist=4,5,6 -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("has two targets"), std::string::npos) << r.err;
+  r = run("stretch " + amc + " --stretch 2 --frames 40:40 -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is empty"), std::string::npos) << r.err;
+  EXPECT_EQ(run("stretch " + amc + " --stretch 2 --frames 10:99999 -o " + out.string()).code, 2);
+  EXPECT_EQ(run("stretch " + amc + " --stretch 2 --sigma-range 0.4,1.0 -o " + out.string()).code,
+            2);
+  EXPECT_EQ(run("stretch " + amc + " --target rwrist=1,2 -o " + out.string()).code, 2);
+  EXPECT_EQ(run("stretch " + amc + " -o " + out.string()).code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace

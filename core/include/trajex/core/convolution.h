@@ -28,7 +28,7 @@ const char* boundaryName(Boundary b);
 enum class ConvolutionMethod { Auto, Direct, Fft };
 
 // Kernels up to this radius are applied directly by Auto; longer ones by FFT.
-inline constexpr int kDirectRadiusLimit = 32;
+inline constexpr int kDirectRadiusLimit = 8;  // measured crossover (bench/filter_bench)
 
 // y = x ⊗ kernel over the whole signal (same length as x).
 void convolve(std::span<const double> x, const Kernel& kernel, Boundary boundary,

@@ -16,6 +16,15 @@ class Trajectories {
     data_.setZero();
   }
 
+  // For code that writes every value anyway: skips zeroing the storage.
+  static Trajectories uninitialized(int joints, int frames) {
+    Trajectories t;
+    t.joints_ = joints;
+    t.frames_ = frames;
+    t.data_.resize(frames, 3 * joints);
+    return t;
+  }
+
   int jointCount() const { return joints_; }
   int frameCount() const { return frames_; }
 
