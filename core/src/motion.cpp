@@ -1,9 +1,33 @@
 #include "trajex/core/motion.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
 namespace trajex::core {
+
+namespace {
+
+// q ⊗ (cos h, sin h · e_axis) without building the second quaternion: decoding every
+// joint-frame of a take is the hot loop of reading a file.
+inline void multiplyByAxisRotation(Eigen::Quaterniond& q, int axis, double halfAngle) {
+  const double c = std::cos(halfAngle);
+  const double s = std::sin(halfAngle);
+  double v[3] = {q.x(), q.y(), q.z()};
+  const double w = q.w();
+  const int a1 = (axis + 1) % 3;
+  const int a2 = (axis + 2) % 3;
+  // (w, v) ⊗ (c, s·e) = (w·c − s·v_axis, c·v + s·w·e + s·(v × e)); (v × e_axis) has v[a2] at a1
+  // and −v[a1] at a2.
+  const double nw = w * c - s * v[axis];
+  double nv[3];
+  nv[axis] = c * v[axis] + s * w;
+  nv[a1] = c * v[a1] + s * v[a2];
+  nv[a2] = c * v[a2] - s * v[a1];
+  q = Eigen::Quaterniond(nw, nv[0], nv[1], nv[2]);
+}
+
+}  // namespace
 
 Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values) {
   if (!(frameTime > 0) || !std::isfinite(frameTime))
@@ -24,7 +48,7 @@ Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelM
 void Motion::decode(const Skeleton& skeleton) {
   const int n = joints_;
   const std::size_t frames = static_cast<std::size_t>(frames_);
-  rotations_.assign(n * frames, Eigen::Quaterniond::Identity());
+  rotations_.resize(n * frames);
   translationSlot_.assign(n, -1);
   restOffsets_.resize(n);
   int slots = 0;
@@ -34,24 +58,52 @@ void Motion::decode(const Skeleton& skeleton) {
   }
   translations_.resize(static_cast<std::size_t>(slots) * frames);
 
+  // Rotations: frame by frame, so the row-major channel matrix is read in order.
+  struct RotationPlan {
+    int joint;
+    std::array<int, 3> column;  // channel column of each matrix-order axis, or -1
+    std::array<Axis, 3> axes;
+    bool hasAxis;
+    Eigen::Quaterniond axis;
+  };
+  std::vector<RotationPlan> plans;
+  for (int j = 0; j < n; ++j) {
+    if (skeleton.rotationChannelCount(j) == 0) {
+      std::fill_n(rotations_.begin() + static_cast<std::ptrdiff_t>(j * frames), frames,
+                  Eigen::Quaterniond::Identity());
+      continue;
+    }
+    const Joint& joint = skeleton.joint(j);
+    RotationPlan plan{j,
+                      {-1, -1, -1},
+                      skeleton.rotationOrder(j).axes,
+                      !joint.axis.isApprox(Eigen::Quaterniond::Identity(), 1e-15),
+                      joint.axis};
+    for (int m = 0; m < 3; ++m) {
+      const int c = skeleton.rotationChannels(j)[m];
+      if (c >= 0) plan.column[m] = skeleton.channelOffset(j) + c;
+    }
+    plans.push_back(plan);
+  }
+  const bool degrees = skeleton.angleUnit() == AngleUnit::Degrees;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const double* row = channels_.row(static_cast<Eigen::Index>(f)).data();
+    for (const RotationPlan& plan : plans) {
+      Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+      for (int m = 0; m < 3; ++m)
+        if (plan.column[m] >= 0 && row[plan.column[m]] != 0) {  // zero channels are common
+          const double v = row[plan.column[m]];
+          multiplyByAxisRotation(q, static_cast<int>(plan.axes[m]),
+                                 0.5 * (degrees ? degToRad(v) : v));
+        }
+      rotations_[plan.joint * frames + f] =
+          plan.hasAxis ? plan.axis * q * plan.axis.conjugate() : q;
+    }
+  }
+
   for (int j = 0; j < n; ++j) {
     const Joint& joint = skeleton.joint(j);
     const int base = skeleton.channelOffset(j);
-    const int rotationCount = skeleton.rotationChannelCount(j);
-    const EulerOrder& order = skeleton.rotationOrder(j);
-    const auto& rc = skeleton.rotationChannels(j);
-    const bool hasAxis = !joint.axis.isApprox(Eigen::Quaterniond::Identity(), 1e-15);
-    Eigen::Quaterniond* rotations = rotations_.data() + j * frames;
-    if (rotationCount > 0) {
-      for (std::size_t f = 0; f < frames; ++f) {
-        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-        for (int m = 0; m < 3; ++m)
-          if (rc[m] >= 0)
-            q = q * axisRotation(order.axes[m], skeleton.toRadians(channels_(f, base + rc[m])));
-        rotations[f] = hasAxis ? joint.axis * q * joint.axis.conjugate() : q;
-      }
-    }
-
     const int slot = translationSlot_[j];
     if (slot < 0) continue;
     Eigen::Vector3d* out = translations_.data() + slot * frames;
