@@ -9,6 +9,7 @@ add_library(trajex_core
   src/convolution.cpp
   src/trajectory_filter.cpp
   src/endpoint_fit.cpp
+  src/ik.cpp
   src/io/text.cpp
   src/io/atomic_file.cpp
   src/io/bvh_reader.cpp
@@ -20,7 +21,8 @@ add_library(trajex_core
 )
 add_library(trajex::core ALIAS trajex_core)
 target_include_directories(trajex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(trajex_core PUBLIC Eigen3::Eigen)
+# TBB runs long takes' IK in parallel chunks of frames.
+target_link_libraries(trajex_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # Eigen's FFT module runs on FFTW when it is there (several times faster than the built-in
 # kissfft on long takes); the results agree either way. FFTW is GPL-2+: set TRAJEX_FFTW=OFF
 # for a build without it.

@@ -1,0 +1,95 @@
+#pragma once
+
+// Inverse kinematics that puts a filtered take back on its rigid skeleton.
+//
+// Per frame, the root translation and the joint rotations are found whose forward kinematics
+// match target positions in weighted least squares; bone lengths are then exact by construction.
+// The solver is Levenberg–Marquardt with the analytic Jacobian (∂p_k/∂ω_j = −[p_k − p_j]× for a
+// rotation ω_j in world axes at joint j, identity for the root translation), with a small pull
+// towards the original pose that fixes otherwise free twists and keeps solutions from flipping.
+// Each frame starts from the original pose with the previous frame's correction carried over,
+// so consecutive frames stay continuous (no pops). Long takes are solved in chunks of frames in
+// parallel (TBB); every chunk warm-starts from the original pose at its first frame.
+
+#include <vector>
+
+#include "trajex/core/motion.h"
+#include "trajex/core/skeleton.h"
+#include "trajex/core/trajectories.h"
+
+namespace trajex::core {
+
+struct FootContacts {
+  // Per foot (left, right): the joints that make it (ankle/foot and toe), found by name.
+  std::vector<std::vector<int>> feet;
+  // contact[foot][frame]: the foot is planted in the original take.
+  std::vector<std::vector<char>> contact;
+};
+
+// A foot is planted where its lowest joint is within `heightMetres` of the lowest foot height
+// of the take and its horizontal speed is below `speedMetresPerSecond`. Feet are found by joint
+// name (foot/ankle/toe with a left/right marker); a skeleton without them has no contacts.
+FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& positions, double fps,
+                                double heightMetres = 0.05, double speedMetresPerSecond = 0.3);
+
+// Mean horizontal speed (file units per second) of the feet while in contact.
+double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps);
+
+struct IkOptions {
+  int maxIterations = 8;
+  double tolerance = 1e-10;  // stop when the step is this small (relative to the skeleton size)
+  std::vector<double> jointWeights;  // per joint; empty = 1 for every joint
+  double poseWeight = 1e-6;  // pull towards the original rotations, relative to the bone scale
+  bool jointLimits = false;  // clamp to the skeleton's channel limits (ASF `limits`)
+  bool keepFeet = false;     // hold planted feet where they land, with contactWeight
+  double contactWeight = 20;
+  FootContacts contacts;  // used with keepFeet; detected from the original when empty
+  int threads = 0;        // 0 = TBB's default
+};
+
+struct IkReport {
+  double boneLengthError = 0;       // max relative bone-length change after IK
+  std::vector<double> trackingRms;  // per joint, file units
+  std::vector<double> trackingMax;  // per joint
+  double footSkateTargets = 0;      // of the targets (before IK), file units per second
+  double footSkateResult = 0;       // of the result
+  double meanIterations = 0;
+  int maxIterationsUsed = 0;
+};
+
+struct IkResult {
+  Skeleton skeleton;  // BVH-compatible: the input's own for BVH takes, the CMU layout for ASF
+  Motion motion;
+  Trajectories positions;  // forward kinematics of the result
+  IkReport report;
+};
+
+IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,
+                 const IkOptions& options = {});
+
+// The solver's linearisation, exposed so tests can check it against finite differences.
+namespace ik_detail {
+
+// Unknowns: a rotation vector in world axes at every joint that has three rotation channels and
+// a descendant, in joint order, then the translation of every root with translation channels.
+int unknownCount(const Skeleton& bvhSkeleton);
+// Jacobian of every joint position (3·joints rows) with respect to the unknowns at this pose.
+Eigen::MatrixXd positionJacobian(const Skeleton& bvhSkeleton,
+                                 const std::vector<Eigen::Quaterniond>& local,
+                                 const std::vector<Eigen::Vector3d>& translation);
+// The solver's update: rotation vectors applied by the exponential map, translations added.
+void applyUpdate(const Skeleton& bvhSkeleton, std::vector<Eigen::Quaterniond>& local,
+                 std::vector<Eigen::Vector3d>& translation, const Eigen::VectorXd& step);
+// Forward kinematics of one pose.
+std::vector<Eigen::Vector3d> positions(const Skeleton& bvhSkeleton,
+                                       const std::vector<Eigen::Quaterniond>& local,
+                                       const std::vector<Eigen::Vector3d>& translation);
+// Normal equations H·Δ = −g of Σ_k w_k |p_k − target_k|² as the solver assembles them.
+void normalEquations(const Skeleton& bvhSkeleton, const std::vector<Eigen::Quaterniond>& local,
+                     const std::vector<Eigen::Vector3d>& translation,
+                     const std::vector<Eigen::Vector3d>& targets,
+                     const std::vector<double>& weights, Eigen::MatrixXd& h, Eigen::VectorXd& g);
+
+}  // namespace ik_detail
+
+}  // namespace trajex::core

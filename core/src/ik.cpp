@@ -1,0 +1,623 @@
+#include "trajex/core/ik.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "trajex/core/io/bvh.h"
+#include "trajex/core/kinematics.h"
+
+namespace trajex::core {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// -1 left, +1 right, 0 unknown, from common naming schemes (CMU ASF lfoot, cgspeed LeftFoot,
+// Bandai Namco Foot_L).
+int sideOf(const std::string& name) {
+  const std::string n = lower(name);
+  if (n.find("left") != std::string::npos || n.rfind("l", 0) == 0 || n.ends_with("_l") ||
+      n.ends_with(".l"))
+    return -1;
+  if (n.find("right") != std::string::npos || n.rfind("r", 0) == 0 || n.ends_with("_r") ||
+      n.ends_with(".r"))
+    return 1;
+  return 0;
+}
+
+bool isFootJoint(const std::string& name) {
+  const std::string n = lower(name);
+  return n.find("foot") != std::string::npos || n.find("ankle") != std::string::npos ||
+         n.find("toe") != std::string::npos;
+}
+
+Eigen::Matrix3d cross(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Eigen::Quaterniond expMap(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-12)
+    return Eigen::Quaterniond(1, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle));
+}
+
+// Inverse of the left Jacobian of SO(3): log(exp(δ)·exp(φ)) ≈ φ + J_l⁻¹(φ)·δ for small δ.
+Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& phi) {
+  const double theta = phi.norm();
+  const Eigen::Matrix3d k = cross(phi);
+  const double c =
+      theta < 1e-4 ? 1.0 / 12.0 + theta * theta / 720.0
+                   : 1.0 / (theta * theta) - (1 + std::cos(theta)) / (2 * theta * std::sin(theta));
+  return Eigen::Matrix3d::Identity() - 0.5 * k + c * k * k;
+}
+
+Eigen::Vector3d logMap(const Eigen::Quaterniond& q0) {
+  Eigen::Quaterniond q = q0.w() < 0 ? Eigen::Quaterniond(-q0.coeffs()) : q0;
+  const Eigen::AngleAxisd aa(q);
+  return aa.angle() * aa.axis();
+}
+
+// Everything about the skeleton the solver reuses on every frame.
+struct Model {
+  const Skeleton* skeleton = nullptr;
+  int joints = 0;
+  std::vector<int> parent;
+  std::vector<int> active;        // per joint: index of its rotation unknown, or -1
+  std::vector<int> activeJoints;  // joint of each rotation unknown
+  std::vector<int> roots;         // joints whose translation is solved
+  std::vector<int> rootOf;        // per joint: its root
+  std::vector<int> rootSlot;      // per joint: first unknown of its root's translation, or -1
+  std::vector<std::vector<int>> movers;  // per joint: active strict ancestors
+  int unknowns = 0;
+  double scale = 1;  // mean bone length
+};
+
+Model buildModel(const Skeleton& s) {
+  Model m;
+  m.skeleton = &s;
+  m.joints = s.jointCount();
+  m.parent.assign(s.parents().begin(), s.parents().end());
+  std::vector<char> hasDescendant(m.joints, 0);
+  for (int j = m.joints - 1; j >= 0; --j)
+    if (m.parent[j] >= 0) hasDescendant[m.parent[j]] = 1;
+  m.active.assign(m.joints, -1);
+  m.rootOf.assign(m.joints, 0);
+  int next = 0;
+  for (int j = 0; j < m.joints; ++j) {
+    if (m.parent[j] < 0) {
+      m.rootOf[j] = j;
+      m.roots.push_back(j);
+    } else {
+      m.rootOf[j] = m.rootOf[m.parent[j]];
+    }
+    // A leaf's rotation moves no joint; a joint without rotation channels cannot turn.
+    if (hasDescendant[j] && s.rotationChannelCount(j) == 3) {
+      m.active[j] = next++;
+      m.activeJoints.push_back(j);
+    }
+  }
+  m.unknowns = 3 * static_cast<int>(m.roots.size()) + 3 * next;
+  m.rootSlot.assign(m.joints, -1);
+  for (int j = 0; j < m.joints; ++j) {
+    const int root = m.rootOf[j];
+    if (!s.hasAnimatedTranslation(root)) continue;
+    const auto it = std::find(m.roots.begin(), m.roots.end(), root);
+    m.rootSlot[j] = 3 * next + 3 * static_cast<int>(it - m.roots.begin());
+  }
+  m.movers.resize(m.joints);
+  double total = 0;
+  int bones = 0;
+  for (int j = 0; j < m.joints; ++j) {
+    for (int a = m.parent[j]; a >= 0; a = m.parent[a])
+      if (m.active[a] >= 0) m.movers[j].push_back(a);
+    if (m.parent[j] >= 0) {
+      total += s.joint(j).offset.norm();
+      ++bones;
+    }
+  }
+  m.scale = bones && total > 0 ? total / bones : 1.0;
+  return m;
+}
+
+// One frame's pose and its world transforms.
+struct Pose {
+  std::vector<Eigen::Quaterniond> local;
+  std::vector<Eigen::Vector3d> translation;
+  std::vector<Eigen::Quaterniond> world;
+  std::vector<Eigen::Vector3d> position;
+
+  void forward(const Model& m) {
+    for (int j = 0; j < m.joints; ++j) {
+      const int p = m.parent[j];
+      if (p < 0) {
+        world[j] = local[j];
+        position[j] = translation[j];
+      } else {
+        world[j] = world[p] * local[j];
+        position[j] = position[p] + world[p] * translation[j];
+      }
+    }
+  }
+};
+
+// Projects joint j's rotation onto what the original skeleton's channels and limits allow.
+struct LimitProjector {
+  const Skeleton* original = nullptr;
+  bool enabled = false;
+
+  void apply(int j, Eigen::Quaterniond& q) const {
+    if (!enabled) return;
+    const Joint& joint = original->joint(j);
+    const auto& slots = original->rotationChannels(j);
+    const EulerOrder& order = original->rotationOrder(j);
+    const Eigen::Quaterniond inFrame = joint.axis.conjugate() * q * joint.axis;
+    Eigen::Vector3d e = quaternionToEuler(inFrame, order);
+    bool changed = false;
+    for (int m = 0; m < 3; ++m) {
+      if (slots[m] < 0) {
+        changed |= e[m] != 0;
+        e[m] = 0;  // no dof about this axis
+        continue;
+      }
+      if (joint.limits.empty()) continue;
+      const ChannelLimit& lim = joint.limits[slots[m]];
+      const double raw = original->angleUnit() == AngleUnit::Degrees ? radToDeg(e[m]) : e[m];
+      const double clamped = std::clamp(raw, lim.lo, lim.hi);
+      if (clamped != raw) {
+        e[m] = original->angleUnit() == AngleUnit::Degrees ? degToRad(clamped) : clamped;
+        changed = true;
+      }
+    }
+    if (changed) q = joint.axis * eulerToQuaternion(e, order) * joint.axis.conjugate();
+  }
+};
+
+struct FrameTargets {
+  const Eigen::Vector3d* point;  // per joint
+  const double* weight;          // per joint
+};
+
+class FrameSolver {
+ public:
+  FrameSolver(const Model& m, const IkOptions& options, const LimitProjector& limits)
+      : m_(m), options_(options), limits_(limits), h_(m.unknowns, m.unknowns), g_(m.unknowns) {
+    pose_.local.resize(m.joints);
+    pose_.translation.resize(m.joints);
+    pose_.world.resize(m.joints);
+    pose_.position.resize(m.joints);
+    trial_ = pose_;
+  }
+
+  Pose& pose() { return pose_; }
+
+  // The Gauss-Newton system at pose(), for tests (see ik_detail::normalEquations).
+  void linearise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
+                 double poseWeight, Eigen::MatrixXd& h, Eigen::VectorXd& g) {
+    pose_.forward(m_);
+    assemble(targets, reference, poseWeight);
+    h = h_;
+    g = g_;
+  }
+
+  void step(const Eigen::VectorXd& delta) {
+    pose_.forward(m_);
+    Pose next = pose_;
+    applyStep(next, delta);
+    pose_ = std::move(next);
+  }
+
+  // Solves in place from pose() as the start; returns the iterations used. The pull towards
+  // the reference first settles the directions positions leave free (twists, near-straight
+  // limbs), then a few iterations with it a million times weaker let reachable targets be met
+  // to rounding without undoing those choices.
+  int solve(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference) {
+    const double poseWeight = options_.poseWeight * m_.scale * m_.scale;
+    const int first = std::max(1, options_.maxIterations / 2);
+    int used = minimise(targets, reference, poseWeight, first);
+    used +=
+        minimise(targets, reference, poseWeight * 1e-6, std::max(1, options_.maxIterations - used));
+    return used;
+  }
+
+ private:
+  int minimise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
+               double poseWeight, int maxIterations) {
+    const double tolerance = options_.tolerance * m_.scale;
+    pose_.forward(m_);
+    double cost = costOf(pose_, targets, reference, poseWeight);
+    double lambda = 1e-3;
+    int iterations = 0;
+    while (iterations < maxIterations) {
+      ++iterations;
+      assemble(targets, reference, poseWeight);
+      Eigen::VectorXd step;
+      bool improved = false;
+      for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
+        Eigen::MatrixXd damped = h_;
+        // Unknowns nothing constrains get a unit diagonal so they stay put.
+        for (int i = 0; i < m_.unknowns; ++i)
+          if (damped(i, i) == 0) damped(i, i) = 1;
+        damped.diagonal().array() += lambda * (h_.diagonal().array() + poseWeight + 1e-12);
+        step = damped.llt().solve(-g_);
+        trial_ = pose_;
+        applyStep(trial_, step);
+        trial_.forward(m_);
+        const double trialCost = costOf(trial_, targets, reference, poseWeight);
+        if (trialCost <= cost) {
+          std::swap(pose_, trial_);
+          cost = trialCost;
+          lambda = std::max(lambda * 0.3, 1e-9);
+          improved = true;
+        } else {
+          lambda *= 10;
+        }
+      }
+      if (!improved || step.norm() < tolerance) break;
+    }
+    return iterations;
+  }
+
+  double costOf(const Pose& p, const FrameTargets& t,
+                const std::vector<Eigen::Quaterniond>& reference, double poseWeight) const {
+    double c = 0;
+    for (int k = 0; k < m_.joints; ++k)
+      if (t.weight[k] > 0) c += t.weight[k] * (p.position[k] - t.point[k]).squaredNorm();
+    for (int j : m_.activeJoints)
+      c += poseWeight * logMap(p.local[j] * reference[j].conjugate()).squaredNorm();
+    return c;
+  }
+
+  // Normal equations H·Δ = −g of the linearised cost, built block by block: a target k only
+  // couples the unknowns of its own ancestors, so this costs a few 3×3 products per target.
+  void assemble(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
+                double poseWeight) {
+    h_.setZero();
+    g_.setZero();
+    for (int k = 0; k < m_.joints; ++k) {
+      const double w = t.weight[k];
+      if (w <= 0) continue;
+      const Eigen::Vector3d r = pose_.position[k] - t.point[k];
+      const auto& movers = m_.movers[k];
+      const int ri = m_.rootSlot[k];
+      const bool translated = ri >= 0;
+      if (translated) {
+        h_.block<3, 3>(ri, ri).diagonal().array() += w;
+        g_.segment<3>(ri) += w * r;
+      }
+      for (std::size_t a = 0; a < movers.size(); ++a) {
+        const int ia = 3 * m_.active[movers[a]];
+        const Eigen::Vector3d va = pose_.position[k] - pose_.position[movers[a]];
+        // J_ka = −[va]×:  J_kaᵀ r = va × r.
+        g_.segment<3>(ia) += w * va.cross(r);
+        if (translated) {
+          const Eigen::Matrix3d c = -w * cross(va);  // J_ktᵀ J_ka = J_ka
+          h_.block<3, 3>(ri, ia) += c;
+          h_.block<3, 3>(ia, ri) += c.transpose();
+        }
+        for (std::size_t b = 0; b <= a; ++b) {
+          const int ib = 3 * m_.active[movers[b]];
+          const Eigen::Vector3d vb = pose_.position[k] - pose_.position[movers[b]];
+          // J_kaᵀ J_kb = [va]×ᵀ [vb]× = (va·vb) I − vb vaᵀ
+          Eigen::Matrix3d block = -w * vb * va.transpose();
+          block.diagonal().array() += w * va.dot(vb);
+          h_.block<3, 3>(ia, ib) += block;
+          if (a != b) h_.block<3, 3>(ib, ia) += block.transpose();
+        }
+      }
+    }
+    // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹); the update
+    // Q_j ← exp(W_pᵀω)·Q_j moves it by A·ω with A = J_l⁻¹(φ_j)·W_pᵀ.
+    for (int j : m_.activeJoints) {
+      const int ia = 3 * m_.active[j];
+      const int p = m_.parent[j];
+      const Eigen::Matrix3d wpT =
+          p >= 0 ? Eigen::Matrix3d(pose_.world[p].conjugate().toRotationMatrix())
+                 : Eigen::Matrix3d::Identity();
+      const Eigen::Vector3d phi = logMap(pose_.local[j] * reference[j].conjugate());
+      const Eigen::Matrix3d a = leftJacobianInverse(phi) * wpT;
+      h_.block<3, 3>(ia, ia) += poseWeight * a.transpose() * a;
+      g_.segment<3>(ia) += poseWeight * a.transpose() * phi;
+    }
+  }
+
+  void applyStep(Pose& p, const Eigen::VectorXd& step) const {
+    const int rootBase = 3 * static_cast<int>(m_.activeJoints.size());
+    for (std::size_t r = 0; r < m_.roots.size(); ++r)
+      if (m_.skeleton->hasAnimatedTranslation(m_.roots[r]))
+        p.translation[m_.roots[r]] += step.segment<3>(rootBase + 3 * static_cast<int>(r));
+    // ω is in world axes at the joint; in the parent's frame it is W_pᵀ ω.
+    for (int j : m_.activeJoints) {
+      const int par = m_.parent[j];
+      const Eigen::Quaterniond wp = par >= 0 ? pose_.world[par] : Eigen::Quaterniond::Identity();
+      const Eigen::Vector3d omega =
+          wp.conjugate() * Eigen::Vector3d(step.segment<3>(3 * m_.active[j]));
+      p.local[j] = (expMap(omega) * p.local[j]).normalized();
+      limits_.apply(j, p.local[j]);
+    }
+  }
+
+  const Model& m_;
+  const IkOptions& options_;
+  const LimitProjector& limits_;
+  Pose pose_, trial_;
+  Eigen::MatrixXd h_;
+  Eigen::VectorXd g_;
+};
+
+std::vector<int> contiguousRuns(const std::vector<char>& flags, std::vector<int>& ends) {
+  std::vector<int> starts;
+  ends.clear();
+  for (int f = 0; f < static_cast<int>(flags.size()); ++f) {
+    if (flags[f] && (f == 0 || !flags[f - 1])) starts.push_back(f);
+    if (flags[f] && (f + 1 == static_cast<int>(flags.size()) || !flags[f + 1])) ends.push_back(f);
+  }
+  return starts;
+}
+
+}  // namespace
+
+FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& positions, double fps,
+                                double heightMetres, double speedMetresPerSecond) {
+  FootContacts out;
+  std::vector<int> left, right;
+  for (int j = 0; j < skeleton.jointCount(); ++j) {
+    if (!isFootJoint(skeleton.name(j))) continue;
+    const int side = sideOf(skeleton.name(j));
+    if (side < 0) left.push_back(j);
+    if (side > 0) right.push_back(j);
+  }
+  for (auto* foot : {&left, &right})
+    if (!foot->empty()) out.feet.push_back(*foot);
+  const int frames = positions.frameCount();
+  const double unit = skeleton.lengthUnit().metresPerUnit;
+  const double height = heightMetres / unit;
+  const double speed = speedMetresPerSecond / unit;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& foot : out.feet)
+    for (int j : foot) lowest = std::min(lowest, positions.channel(j, 1).minCoeff());
+  for (const auto& foot : out.feet) {
+    std::vector<char> contact(frames, 0);
+    for (int f = 0; f < frames; ++f) {
+      double low = std::numeric_limits<double>::infinity();
+      double fastest = 0;
+      for (int j : foot) {
+        low = std::min(low, positions.position(j, f).y());
+        const int g = f + 1 < frames ? f + 1 : f - 1;
+        if (g < 0) continue;
+        const Eigen::Vector3d d = positions.position(j, g) - positions.position(j, f);
+        fastest = std::max(fastest, std::hypot(d.x(), d.z()) * fps);
+      }
+      contact[f] = low - lowest < height && fastest < speed;
+    }
+    out.contact.push_back(std::move(contact));
+  }
+  return out;
+}
+
+double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps) {
+  double total = 0;
+  long count = 0;
+  for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
+    const auto& c = contacts.contact[i];
+    for (int f = 0; f + 1 < static_cast<int>(c.size()); ++f) {
+      if (!c[f] || !c[f + 1]) continue;
+      for (int j : contacts.feet[i]) {
+        const Eigen::Vector3d d = positions.position(j, f + 1) - positions.position(j, f);
+        total += std::hypot(d.x(), d.z()) * fps;
+        ++count;
+      }
+    }
+  }
+  return count ? total / static_cast<double>(count) : 0.0;
+}
+
+IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,
+                 const IkOptions& options) {
+  if (targets.jointCount() != skeleton.jointCount() ||
+      targets.frameCount() != original.frameCount())
+    throw std::invalid_argument(
+        "IK targets must have one trajectory per joint and one row per frame");
+  if (!targets.data().allFinite())
+    throw std::invalid_argument("IK targets contain non-finite values");
+  if (!options.jointWeights.empty() &&
+      static_cast<int>(options.jointWeights.size()) != skeleton.jointCount())
+    throw std::invalid_argument("IK joint weights: one per joint");
+
+  // Work on the BVH layout of the take (identical world motion); limits come from the original.
+  const io::Take bvh = io::toBvh(io::Take{skeleton, original, io::Format::Bvh, "", ""});
+  const Skeleton& s = bvh.skeleton;
+  const Motion& m0 = bvh.motion;
+  const Model model = buildModel(s);
+  LimitProjector limits{&skeleton, options.jointLimits};
+  const int frames = original.frameCount();
+  const int n = s.jointCount();
+
+  // Targets and weights per frame, with planted feet held where they land.
+  std::vector<double> baseWeight(n, 1.0);
+  if (!options.jointWeights.empty()) baseWeight = options.jointWeights;
+  Trajectories goal = targets;
+  std::vector<double> weight(static_cast<std::size_t>(n) * frames);
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < n; ++j) weight[static_cast<std::size_t>(f) * n + j] = baseWeight[j];
+  const Trajectories originalPositions = jointPositions(s, m0);
+  const FootContacts contacts =
+      options.contacts.feet.empty()
+          ? detectFootContacts(skeleton, originalPositions, original.fps())
+          : options.contacts;
+  if (options.keepFeet) {
+    for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
+      std::vector<int> ends;
+      const std::vector<int> starts = contiguousRuns(contacts.contact[i], ends);
+      for (std::size_t r = 0; r < starts.size(); ++r)
+        for (int j : contacts.feet[i]) {
+          // The foot stays where the target puts it on the first frame of the contact.
+          const Eigen::Vector3d planted = targets.position(j, starts[r]);
+          for (int f = starts[r]; f <= ends[r]; ++f) {
+            goal.setPosition(j, f, planted);
+            weight[static_cast<std::size_t>(f) * n + j] = options.contactWeight * baseWeight[j];
+          }
+        }
+    }
+  }
+
+  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
+  std::vector<Eigen::Vector3d> translations(rotations.size());
+  std::vector<int> iterations(frames, 0);
+  constexpr int kChunk = 240;  // frames solved in sequence; chunks are independent
+  const int chunks = (frames + kChunk - 1) / kChunk;
+
+  std::optional<tbb::global_control> limit;
+  if (options.threads > 0)
+    limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+  tbb::parallel_for(tbb::blocked_range<int>(0, chunks), [&](const tbb::blocked_range<int>& range) {
+    FrameSolver solver(model, options, limits);
+    std::vector<Eigen::Quaterniond> reference(n);
+    std::vector<Eigen::Vector3d> point(n);
+    std::vector<double> w(n);
+    for (int c = range.begin(); c != range.end(); ++c) {
+      const int first = c * kChunk;
+      const int last = std::min(frames, first + kChunk);
+      Pose& pose = solver.pose();
+      for (int f = first; f < last; ++f) {
+        for (int j = 0; j < n; ++j) {
+          reference[j] = m0.localRotation(j, f);
+          point[j] = goal.position(j, f);
+          w[j] = weight[static_cast<std::size_t>(f) * n + j];
+        }
+        // Start: the original pose with the previous frame's correction carried over.
+        for (int j = 0; j < n; ++j) {
+          pose.translation[j] = m0.localTranslation(j, f);
+          if (f == first) {
+            pose.local[j] = reference[j];
+          } else {
+            const Eigen::Quaterniond correction =
+                m0.localRotation(j, f - 1).conjugate() *
+                rotations[static_cast<std::size_t>(j) * frames + f - 1];
+            pose.local[j] = (reference[j] * correction).normalized();
+          }
+        }
+        for (int r : model.roots)
+          if (s.hasAnimatedTranslation(r) && f > first)
+            pose.translation[r] = translations[static_cast<std::size_t>(r) * frames + f - 1] +
+                                  (m0.localTranslation(r, f) - m0.localTranslation(r, f - 1));
+        iterations[f] = solver.solve({point.data(), w.data()}, reference);
+        for (int j = 0; j < n; ++j) {
+          Eigen::Quaterniond q = pose.local[j];
+          // Keep the sign continuous over time: q and −q are the same rotation.
+          if (f > first && q.dot(rotations[static_cast<std::size_t>(j) * frames + f - 1]) < 0)
+            q.coeffs() *= -1;
+          rotations[static_cast<std::size_t>(j) * frames + f] = q;
+          translations[static_cast<std::size_t>(j) * frames + f] = pose.translation[j];
+        }
+      }
+    }
+  });
+
+  IkResult result;
+  result.skeleton = s;
+  result.motion = Motion::fromPose(s, original.frameTime(), rotations, translations);
+  result.positions = jointPositions(s, result.motion);
+  IkReport& report = result.report;
+  report.trackingRms.assign(n, 0);
+  report.trackingMax.assign(n, 0);
+  for (int j = 0; j < n; ++j) {
+    const Eigen::VectorXd err = (result.positions.joint(j) - targets.joint(j)).rowwise().norm();
+    report.trackingRms[j] = frames ? std::sqrt(err.squaredNorm() / frames) : 0;
+    report.trackingMax[j] = frames ? err.maxCoeff() : 0;
+    const int p = s.parent(j);
+    if (p < 0) continue;
+    const Eigen::VectorXd after =
+        (result.positions.joint(j) - result.positions.joint(p)).rowwise().norm();
+    const Eigen::VectorXd before =
+        (originalPositions.joint(j) - originalPositions.joint(p)).rowwise().norm();
+    for (int f = 0; f < frames; ++f)
+      if (before[f] > 1e-9 * model.scale)
+        report.boneLengthError =
+            std::max(report.boneLengthError, std::abs(after[f] / before[f] - 1));
+  }
+  report.footSkateTargets = footSkate(contacts, targets, original.fps());
+  report.footSkateResult = footSkate(contacts, result.positions, original.fps());
+  double sum = 0;
+  for (int it : iterations) {
+    sum += it;
+    report.maxIterationsUsed = std::max(report.maxIterationsUsed, it);
+  }
+  report.meanIterations = frames ? sum / frames : 0;
+  return result;
+}
+
+namespace ik_detail {
+
+namespace {
+FrameSolver makeSolver(const Model& model, const std::vector<Eigen::Quaterniond>& local,
+                       const std::vector<Eigen::Vector3d>& translation) {
+  static const IkOptions options;
+  static const LimitProjector noLimits;
+  FrameSolver solver(model, options, noLimits);
+  solver.pose().local = local;
+  solver.pose().translation = translation;
+  return solver;
+}
+}  // namespace
+
+int unknownCount(const Skeleton& s) {
+  return buildModel(s).unknowns;
+}
+
+std::vector<Eigen::Vector3d> positions(const Skeleton& s,
+                                       const std::vector<Eigen::Quaterniond>& local,
+                                       const std::vector<Eigen::Vector3d>& translation) {
+  const Model model = buildModel(s);
+  FrameSolver solver = makeSolver(model, local, translation);
+  solver.pose().forward(model);
+  return solver.pose().position;
+}
+
+Eigen::MatrixXd positionJacobian(const Skeleton& s, const std::vector<Eigen::Quaterniond>& local,
+                                 const std::vector<Eigen::Vector3d>& translation) {
+  const Model model = buildModel(s);
+  const std::vector<Eigen::Vector3d> p = positions(s, local, translation);
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(3 * model.joints, model.unknowns);
+  for (int k = 0; k < model.joints; ++k) {
+    if (model.rootSlot[k] >= 0) j.block<3, 3>(3 * k, model.rootSlot[k]).setIdentity();
+    for (int a : model.movers[k]) j.block<3, 3>(3 * k, 3 * model.active[a]) = -cross(p[k] - p[a]);
+  }
+  return j;
+}
+
+void applyUpdate(const Skeleton& s, std::vector<Eigen::Quaterniond>& local,
+                 std::vector<Eigen::Vector3d>& translation, const Eigen::VectorXd& step) {
+  const Model model = buildModel(s);
+  FrameSolver solver = makeSolver(model, local, translation);
+  solver.step(step);
+  local = solver.pose().local;
+  translation = solver.pose().translation;
+}
+
+void normalEquations(const Skeleton& s, const std::vector<Eigen::Quaterniond>& local,
+                     const std::vector<Eigen::Vector3d>& translation,
+                     const std::vector<Eigen::Vector3d>& targets,
+                     const std::vector<double>& weights, Eigen::MatrixXd& h, Eigen::VectorXd& g) {
+  const Model model = buildModel(s);
+  FrameSolver solver = makeSolver(model, local, translation);
+  solver.linearise({targets.data(), weights.data()}, local, 0.0, h, g);
+}
+
+}  // namespace ik_detail
+
+}  // namespace trajex::core

@@ -1,0 +1,189 @@
+#include "trajex/core/ik.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "trajex/core/kinematics.h"
+
+namespace trajex::core {
+namespace {
+
+// A small branching BVH-style skeleton: root (translated) with a 3-bone chain and a 2-bone
+// branch, every joint with three rotation channels.
+Skeleton branching() {
+  std::vector<Joint> joints;
+  auto add = [&](const char* name, int parent, Eigen::Vector3d offset, bool root = false) {
+    Joint j;
+    j.name = name;
+    j.parent = parent;
+    j.offset = offset;
+    if (root) j.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+    j.channels.insert(j.channels.end(),
+                      {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation});
+    joints.push_back(j);
+  };
+  add("root", -1, {0, 0, 0}, true);
+  add("spine", 0, {0, 2, 0});
+  add("neck", 1, {0, 2, 0.2});
+  add("head", 2, {0.1, 1, 0});
+  add("hip", 0, {1, -0.5, 0});
+  add("knee", 4, {0, -3, 0.3});
+  add("ankle", 5, {0, -3, -0.2});
+  joints.back().endSite = Eigen::Vector3d(0, 0, 1);
+  joints[3].endSite = Eigen::Vector3d(0, 1, 0);
+  return Skeleton(joints, {}, AngleUnit::Degrees);
+}
+
+std::vector<Eigen::Quaterniond> randomRotations(int n, std::mt19937& rng, double spread) {
+  std::normal_distribution<double> d(0, spread);
+  std::vector<Eigen::Quaterniond> q(n);
+  for (auto& r : q)
+    r = Eigen::Quaterniond(Eigen::AngleAxisd(std::abs(d(rng)) + 1e-3,
+                                             Eigen::Vector3d(d(rng), d(rng), d(rng)).normalized()));
+  return q;
+}
+
+std::vector<Eigen::Vector3d> restTranslations(const Skeleton& s) {
+  std::vector<Eigen::Vector3d> t(s.jointCount());
+  for (int j = 0; j < s.jointCount(); ++j) t[j] = s.joint(j).offset;
+  t[0] = Eigen::Vector3d(0.5, 4, -1);
+  return t;
+}
+
+TEST(Ik, AnalyticJacobianMatchesFiniteDifferences) {
+  const Skeleton s = branching();
+  std::mt19937 rng(11);
+  const auto local = randomRotations(s.jointCount(), rng, 0.6);
+  const auto translation = restTranslations(s);
+  const Eigen::MatrixXd j = ik_detail::positionJacobian(s, local, translation);
+  const int unknowns = ik_detail::unknownCount(s);
+  ASSERT_EQ(unknowns, 3 * 5 + 3);  // head and ankle are leaves: their rotation moves no joint
+  ASSERT_EQ(j.cols(), unknowns);
+  const auto base = ik_detail::positions(s, local, translation);
+  const double h = 1e-6;
+  for (int u = 0; u < unknowns; ++u) {
+    for (double sign : {1.0, -1.0}) {
+      Eigen::VectorXd step = Eigen::VectorXd::Zero(unknowns);
+      step[u] = sign * h;
+      auto l = local;
+      auto t = translation;
+      ik_detail::applyUpdate(s, l, t, step);
+      const auto moved = ik_detail::positions(s, l, t);
+      for (int k = 0; k < s.jointCount(); ++k) {
+        const Eigen::Vector3d fd = (moved[k] - base[k]) / (sign * h);
+        EXPECT_LT((fd - j.block<3, 1>(3 * k, u)).norm(), 1e-5) << "joint " << k << " unknown " << u;
+      }
+    }
+  }
+}
+
+TEST(Ik, NormalEquationsAreJacobianProducts) {
+  const Skeleton s = branching();
+  std::mt19937 rng(5);
+  const auto local = randomRotations(s.jointCount(), rng, 0.5);
+  const auto translation = restTranslations(s);
+  const auto p = ik_detail::positions(s, local, translation);
+  std::vector<Eigen::Vector3d> targets = p;
+  std::vector<double> weights(s.jointCount());
+  std::normal_distribution<double> d(0, 0.3);
+  Eigen::VectorXd r(3 * s.jointCount());
+  Eigen::VectorXd w(3 * s.jointCount());
+  for (int k = 0; k < s.jointCount(); ++k) {
+    targets[k] += Eigen::Vector3d(d(rng), d(rng), d(rng));
+    weights[k] = 0.5 + k;
+    r.segment<3>(3 * k) = p[k] - targets[k];
+    w.segment<3>(3 * k).setConstant(weights[k]);
+  }
+  Eigen::MatrixXd h;
+  Eigen::VectorXd g;
+  ik_detail::normalEquations(s, local, translation, targets, weights, h, g);
+  const Eigen::MatrixXd j = ik_detail::positionJacobian(s, local, translation);
+  EXPECT_LT((h - j.transpose() * w.asDiagonal() * j).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((g - j.transpose() * w.asDiagonal() * r).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+// A take of `frames` frames whose pose wanders smoothly from a random start.
+Motion wanderingTake(const Skeleton& s, int frames, unsigned seed) {
+  std::mt19937 rng(seed);
+  const int n = s.jointCount();
+  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
+  std::vector<Eigen::Vector3d> translations(rotations.size());
+  const auto a = randomRotations(n, rng, 0.4);
+  const auto b = randomRotations(n, rng, 0.4);
+  for (int j = 0; j < n; ++j)
+    for (int f = 0; f < frames; ++f) {
+      const double t = static_cast<double>(f) / std::max(1, frames - 1);
+      rotations[static_cast<std::size_t>(j) * frames + f] = a[j].slerp(t, b[j]);
+      translations[static_cast<std::size_t>(j) * frames + f] =
+          j == 0 ? Eigen::Vector3d(t * 3, 4 + std::sin(6 * t), 0) : s.joint(j).offset;
+    }
+  return Motion::fromPose(s, 1.0 / 60, rotations, translations);
+}
+
+TEST(Ik, IdentityTargetsReturnTheTake) {
+  const Skeleton s = branching();
+  const Motion m = wanderingTake(s, 50, 3);
+  const Trajectories p = jointPositions(s, m);
+  const IkResult r = solveIk(s, m, p);
+  EXPECT_LT((r.positions.data() - p.data()).cwiseAbs().maxCoeff(), 1e-9);
+  for (int j = 0; j < s.jointCount(); ++j)
+    for (int f = 0; f < 50; ++f)
+      EXPECT_LT(r.motion.localRotation(j, f).angularDistance(m.localRotation(j, f)), 1e-6);
+  EXPECT_LE(r.report.boneLengthError, 1e-12);
+}
+
+TEST(Ik, ReachesReachableTargets) {
+  const Skeleton s = branching();
+  const Motion start = wanderingTake(s, 40, 8);
+  const Motion goal = wanderingTake(s, 40, 9);  // another pose sequence on the same skeleton
+  const Trajectories targets = jointPositions(s, goal);
+  IkOptions options;
+  options.maxIterations = 50;
+  const IkResult r = solveIk(s, start, targets, options);
+  for (int j = 0; j < s.jointCount(); ++j) EXPECT_LT(r.report.trackingMax[j], 1e-6) << s.name(j);
+  EXPECT_LE(r.report.boneLengthError, 1e-12);
+}
+
+TEST(Ik, BonesStayRigidWhenTargetsStretchThem) {
+  const Skeleton s = branching();
+  const Motion m = wanderingTake(s, 60, 4);
+  Trajectories targets = jointPositions(s, m);
+  targets.data() *= 1.3;  // every bone 30 % too long
+  const IkResult r = solveIk(s, m, targets);
+  EXPECT_LE(r.report.boneLengthError, 1e-9);
+  for (int f = 1; f < 60; ++f)
+    for (int j = 0; j < s.jointCount(); ++j) {
+      // Continuous: no frame-to-frame pop larger than the motion itself makes.
+      const double step =
+          r.motion.localRotation(j, f).angularDistance(r.motion.localRotation(j, f - 1));
+      const double original = m.localRotation(j, f).angularDistance(m.localRotation(j, f - 1));
+      EXPECT_LT(step, original + 0.05) << s.name(j) << " frame " << f;
+    }
+}
+
+TEST(Ik, ThreadCountDoesNotChangeTheResult) {
+  const Skeleton s = branching();
+  const Motion m = wanderingTake(s, 1000, 6);
+  Trajectories targets = jointPositions(s, m);
+  targets.data() *= 1.1;
+  IkOptions one;
+  one.threads = 1;
+  IkOptions two;
+  two.threads = 2;
+  const IkResult a = solveIk(s, m, targets, one);
+  const IkResult b = solveIk(s, m, targets, two);
+  EXPECT_EQ(a.motion.channels(), b.motion.channels());
+}
+
+TEST(Ik, RejectsMismatchedTargets) {
+  const Skeleton s = branching();
+  const Motion m = wanderingTake(s, 10, 1);
+  EXPECT_THROW(solveIk(s, m, Trajectories(s.jointCount(), 9)), std::invalid_argument);
+  Trajectories bad = jointPositions(s, m);
+  bad.data()(3, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(solveIk(s, m, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace trajex::core
