@@ -13,5 +13,6 @@ Action addPositionsCommand(CLI::App& app);
 Action addConvertCommand(CLI::App& app);
 Action addFilterCommand(CLI::App& app);
 Action addStretchCommand(CLI::App& app);
+Action addExaggerateCommand(CLI::App& app);
 
 }  // namespace trajex::cli

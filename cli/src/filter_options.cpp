@@ -109,6 +109,95 @@ std::vector<int> parseJointList(const core::Skeleton& skeleton, const std::strin
   return out;
 }
 
+void addFitOptions(CLI::App& cmd, FitArgs& a, const std::string& boundaryDefault) {
+  a.boundary = boundaryDefault;
+  auto* target = cmd.add_option("--target", a.targets,
+                                "End point of a joint, JOINT=x,y,z in file units (repeat)");
+  auto* factor = cmd.add_option("--stretch", a.factor,
+                                "End points at start + K × (end − start) for the joints");
+  target->excludes(factor);
+  cmd.add_option("--joints", a.joints, "Joints for --stretch, comma separated (default: all)")
+      ->needs(factor);
+  cmd.add_option("--frames", a.frames,
+                 "Frame ranges a:b (0-based, inclusive), comma separated (default: all)");
+  cmd.add_option("--sigma-range", a.sigmaRange,
+                 "The two filter widths, e.g. 0.4f,1.0f (the paper's, in frames)")
+      ->capture_default_str();
+  cmd.add_option("--boundary", a.boundary,
+                 "Samples beyond the range ends: hold, reflect, mirror, linear")
+      ->capture_default_str();
+  cmd.add_option("--extrapolation", a.extrapolation,
+                 "How far the σ weight may go beyond [0, 1] before the fallback")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
+core::FitResult runFit(const core::io::Take& take, const core::Trajectories& positions,
+                       const FitArgs& a, core::FitOptions& options) {
+  const auto comma = a.sigmaRange.find(',');
+  if (comma == std::string::npos) bad("--sigma-range", "expected two widths such as 0.4f,1.0f");
+  options.sigma1 = parseSigmaOption("--sigma-range", a.sigmaRange.substr(0, comma));
+  options.sigma2 = parseSigmaOption("--sigma-range", a.sigmaRange.substr(comma + 1));
+  options.boundary = parseBoundaryOption(a.boundary);
+  options.extrapolation = a.extrapolation;
+  const int frames = take.motion.frameCount();
+  if (frames < 2) bad(take.motionPath, "the take has a single frame; nothing to stretch");
+  const std::vector<core::FrameRange> ranges = a.frames.empty()
+                                                   ? std::vector<core::FrameRange>{{0, frames - 1}}
+                                                   : parseFrameRanges(a.frames, frames);
+  const double fps = take.motion.fps();
+  try {
+    if (!a.targets.empty()) {
+      if (ranges.size() != 1)
+        bad("--target", "end-point targets apply to one frame range; use --stretch for several");
+      std::vector<core::EndPointTarget> targets;
+      std::set<int> seen;
+      for (const std::string& t : a.targets) {
+        targets.push_back(parseTarget(take.skeleton, t));
+        if (!seen.insert(targets.back().joint).second)
+          bad("--target",
+              "joint '" + take.skeleton.name(targets.back().joint) + "' has two targets");
+      }
+      return core::fitEndPoints(positions, fps, ranges.front(), targets, options);
+    }
+    const std::vector<int> joints =
+        a.joints.empty() ? std::vector<int>{} : parseJointList(take.skeleton, a.joints);
+    return core::stretch(positions, fps, ranges, joints, a.factor, options);
+  } catch (const std::invalid_argument& e) {
+    bad(take.motionPath, e.what());
+  }
+}
+
+nlohmann::json fitReport(const core::io::Take& take, const core::Trajectories& positions,
+                         const core::FitResult& result, const core::FitOptions& options) {
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  nlohmann::json segments = nlohmann::json::array();
+  const double fps = take.motion.fps();
+  for (const core::SegmentFit& s : result.segments) {
+    nlohmann::json seg = {{"first_frame", s.range.first},
+                          {"last_frame", s.range.last},
+                          {"body_sigma_weight", s.bodyWeight},
+                          {"joints", nlohmann::json::array()}};
+    for (const core::JointFit& j : s.joints) {
+      const core::EndPointLine line = core::measureEndPointLine(
+          positions, fps, j.joint, s.range, options.sigma1, options.sigma2, 7, options.boundary);
+      seg["joints"].push_back(
+          {{"joint", take.skeleton.name(j.joint)},
+           {"target", vec(j.target)},
+           {"method", core::fitMethodName(j.method)},
+           {"sigma_weight", j.weight},
+           {"rotation_deg", j.rotationDeg},
+           {"rotation_axis", vec(j.rotationAxis)},
+           {"scale", j.scale},
+           {"end_point_error", j.endError},
+           {"gains_along_chord", {j.gain1, j.gain2}},
+           {"end_point_line_max_distance_over_chord", line.maxDistanceOverChord}});
+    }
+    segments.push_back(seg);
+  }
+  return segments;
+}
+
 std::vector<std::string> jointNames(const core::Skeleton& skeleton) {
   std::vector<std::string> names;
   for (int j = 0; j < skeleton.jointCount(); ++j) names.push_back(skeleton.name(j));

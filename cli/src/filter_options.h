@@ -4,6 +4,9 @@
 // types, with errors that name the option.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,27 @@ core::EndPointTarget parseTarget(const core::Skeleton& skeleton, const std::stri
 std::vector<int> parseJointList(const core::Skeleton& skeleton, const std::string& text);
 
 std::vector<std::string> jointNames(const core::Skeleton& skeleton);
+
+// The end-point options shared by `stretch` and `exaggerate`.
+struct FitArgs {
+  std::vector<std::string> targets;
+  double factor = std::numeric_limits<double>::quiet_NaN();
+  std::string joints;
+  std::string frames;
+  std::string sigmaRange = "0.4f,1.0f";
+  std::string boundary = "hold";
+  double extrapolation = 1.0;
+
+  bool given() const { return !targets.empty() || !std::isnan(factor); }
+};
+// Adds --target, --stretch, --joints, --frames, --sigma-range, --boundary, --extrapolation.
+void addFitOptions(CLI::App& command, FitArgs& args, const std::string& boundaryDefault = "hold");
+// Runs the end-point fit the options ask for on the take's positions.
+core::FitResult runFit(const core::io::Take& take, const core::Trajectories& positions,
+                       const FitArgs& args, core::FitOptions& options);
+// The per-segment, per-joint part of a fit report.
+nlohmann::json fitReport(const core::io::Take& take, const core::Trajectories& positions,
+                         const core::FitResult& result, const core::FitOptions& options);
 
 // CSV writers for the filter signals (frames 0-based, time in seconds).
 void writeResponseCsv(const std::string& path, const core::io::Take& take,

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(addConvertCommand);
   add(addFilterCommand);
   add(addStretchCommand);
+  add(addExaggerateCommand);
 
   try {
     app.parse(argc, argv);

@@ -53,7 +53,8 @@ Eigen::Quaterniond expMap(const Eigen::Vector3d& w) {
   const double angle = w.norm();
   if (angle < 1e-12)
     return Eigen::Quaterniond(1, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle));
+  const double k = std::sin(0.5 * angle) / angle;
+  return Eigen::Quaterniond(std::cos(0.5 * angle), k * w.x(), k * w.y(), k * w.z());
 }
 
 // Inverse of the left Jacobian of SO(3): log(exp(δ)·exp(φ)) ≈ φ + J_l⁻¹(φ)·δ for small δ.
@@ -67,9 +68,11 @@ Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& phi) {
 }
 
 Eigen::Vector3d logMap(const Eigen::Quaterniond& q0) {
-  Eigen::Quaterniond q = q0.w() < 0 ? Eigen::Quaterniond(-q0.coeffs()) : q0;
-  const Eigen::AngleAxisd aa(q);
-  return aa.angle() * aa.axis();
+  const double sign = q0.w() < 0 ? -1.0 : 1.0;
+  const Eigen::Vector3d v = sign * q0.vec();
+  const double s = v.norm();
+  if (s < 1e-12) return 2.0 * v;
+  return v * (2.0 * std::atan2(s, sign * q0.w()) / s);
 }
 
 // Everything about the skeleton the solver reuses on every frame.
@@ -195,7 +198,14 @@ struct FrameTargets {
 class FrameSolver {
  public:
   FrameSolver(const Model& m, const IkOptions& options, const LimitProjector& limits)
-      : m_(m), options_(options), limits_(limits), h_(m.unknowns, m.unknowns), g_(m.unknowns) {
+      : m_(m),
+        options_(options),
+        limits_(limits),
+        h_(m.unknowns, m.unknowns),
+        damped_(m.unknowns, m.unknowns),
+        g_(m.unknowns),
+        step_(m.unknowns),
+        llt_(m.unknowns) {
     pose_.local.resize(m.joints);
     pose_.translation.resize(m.joints);
     pose_.world.resize(m.joints);
@@ -223,21 +233,25 @@ class FrameSolver {
 
   // Solves in place from pose() as the start; returns the iterations used. The pull towards
   // the reference first settles the directions positions leave free (twists, near-straight
-  // limbs), then a few iterations with it a million times weaker let reachable targets be met
-  // to rounding without undoing those choices.
-  int solve(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference) {
+  // limbs).
+  int solve(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
+            bool coldStart) {
     const double poseWeight = options_.poseWeight * m_.scale * m_.scale;
-    const int first = std::max(1, options_.maxIterations / 2);
-    int used = minimise(targets, reference, poseWeight, first);
-    used +=
-        minimise(targets, reference, poseWeight * 1e-6, std::max(1, options_.maxIterations - used));
+    // A cold start (the first frame of a chunk) is far from the solution; later frames start
+    // next to it. Converging the first frame fully keeps the next ones from jumping.
+    const int budget = coldStart ? 6 * options_.maxIterations : options_.maxIterations;
+    int used = minimise(targets, reference, poseWeight, budget, 0.0);
+    // Polish: Gauss-Newton on the positions alone, with a tiny Tikhonov term on the step so that
+    // directions the positions do not see stay where the pull put them. Reachable targets are
+    // then met to rounding; unreachable ones move only a little.
+    used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale);
     return used;
   }
 
  private:
   int minimise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
-               double poseWeight, int maxIterations) {
-    const double tolerance = options_.tolerance * m_.scale;
+               double poseWeight, int maxIterations, double stepRegularisation) {
+    const double tolerance = options_.tolerance * std::max(1.0, m_.scale);
     pose_.forward(m_);
     double cost = costOf(pose_, targets, reference, poseWeight);
     double lambda = 1e-3;
@@ -245,17 +259,18 @@ class FrameSolver {
     while (iterations < maxIterations) {
       ++iterations;
       assemble(targets, reference, poseWeight);
-      Eigen::VectorXd step;
       bool improved = false;
       for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
-        Eigen::MatrixXd damped = h_;
+        damped_ = h_;
         // Unknowns nothing constrains get a unit diagonal so they stay put.
-        for (int i = 0; i < m_.unknowns; ++i)
-          if (damped(i, i) == 0) damped(i, i) = 1;
-        damped.diagonal().array() += lambda * (h_.diagonal().array() + poseWeight + 1e-12);
-        step = damped.llt().solve(-g_);
+        for (int i = 0; i < m_.unknowns; ++i) {
+          if (damped_(i, i) == 0) damped_(i, i) = 1;
+          damped_(i, i) += lambda * (h_(i, i) + poseWeight + 1e-12) + stepRegularisation;
+        }
+        llt_.compute(damped_);
+        step_ = llt_.solve(-g_);
         trial_ = pose_;
-        applyStep(trial_, step);
+        applyStep(trial_, step_);
         trial_.forward(m_);
         const double trialCost = costOf(trial_, targets, reference, poseWeight);
         if (trialCost <= cost) {
@@ -267,7 +282,8 @@ class FrameSolver {
           lambda *= 10;
         }
       }
-      if (!improved || step.norm() < tolerance) break;
+      // Converged: no step helps, or the step is tiny.
+      if (!improved || step_.norm() < tolerance) break;
     }
     return iterations;
   }
@@ -355,8 +371,9 @@ class FrameSolver {
   const IkOptions& options_;
   const LimitProjector& limits_;
   Pose pose_, trial_;
-  Eigen::MatrixXd h_;
-  Eigen::VectorXd g_;
+  Eigen::MatrixXd h_, damped_;
+  Eigen::VectorXd g_, step_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
 std::vector<int> contiguousRuns(const std::vector<char>& flags, std::vector<int>& ends) {
@@ -515,7 +532,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
           if (s.hasAnimatedTranslation(r) && f > first)
             pose.translation[r] = translations[static_cast<std::size_t>(r) * frames + f - 1] +
                                   (m0.localTranslation(r, f) - m0.localTranslation(r, f - 1));
-        iterations[f] = solver.solve({point.data(), w.data()}, reference);
+        iterations[f] = solver.solve({point.data(), w.data()}, reference, f == first);
         for (int j = 0; j < n; ++j) {
           Eigen::Quaterniond q = pose.local[j];
           // Keep the sign continuous over time: q and −q are the same rotation.

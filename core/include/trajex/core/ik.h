@@ -36,8 +36,8 @@ FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& po
 double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps);
 
 struct IkOptions {
-  int maxIterations = 8;
-  double tolerance = 1e-10;  // stop when the step is this small (relative to the skeleton size)
+  int maxIterations = 4;
+  double tolerance = 1e-9;  // stop when the step is this small (relative to the skeleton size)
   std::vector<double> jointWeights;  // per joint; empty = 1 for every joint
   double poseWeight = 1e-6;  // pull towards the original rotations, relative to the bone scale
   bool jointLimits = false;  // clamp to the skeleton's channel limits (ASF `limits`)
