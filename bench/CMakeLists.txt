@@ -9,3 +9,8 @@ trajex_set_warnings(trajex_core_bench)
 add_executable(trajex_filter_bench filter_bench.cpp)
 target_link_libraries(trajex_filter_bench PRIVATE trajex::core benchmark::benchmark)
 trajex_set_warnings(trajex_filter_bench)
+
+add_executable(trajex_ik_bench ik_bench.cpp)
+target_link_libraries(trajex_ik_bench PRIVATE trajex::core benchmark::benchmark)
+target_compile_definitions(trajex_ik_bench PRIVATE TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh")
+trajex_set_warnings(trajex_ik_bench)

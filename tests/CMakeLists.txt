@@ -27,7 +27,7 @@ trajex_add_test(core_io_tests LABEL io
   SOURCES core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp
   LIBS trajex::core)
 trajex_add_test(core_realdata_tests LABEL realdata
-  SOURCES core/realdata_test.cpp core/filter_realdata_test.cpp
+  SOURCES core/realdata_test.cpp core/filter_realdata_test.cpp core/ik_realdata_test.cpp
   LIBS trajex::core)
 
 if(TRAJEX_BUILD_CLI)

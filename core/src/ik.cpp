@@ -204,8 +204,7 @@ class FrameSolver {
         h_(m.unknowns, m.unknowns),
         damped_(m.unknowns, m.unknowns),
         g_(m.unknowns),
-        step_(m.unknowns),
-        llt_(m.unknowns) {
+        step_(m.unknowns) {
     pose_.local.resize(m.joints);
     pose_.translation.resize(m.joints);
     pose_.world.resize(m.joints);
@@ -220,7 +219,7 @@ class FrameSolver {
                  double poseWeight, Eigen::MatrixXd& h, Eigen::VectorXd& g) {
     pose_.forward(m_);
     assemble(targets, reference, poseWeight);
-    h = h_;
+    h = h_.selfadjointView<Eigen::Lower>();
     g = g_;
   }
 
@@ -267,8 +266,15 @@ class FrameSolver {
           if (damped_(i, i) == 0) damped_(i, i) = 1;
           damped_(i, i) += lambda * (h_(i, i) + poseWeight + 1e-12) + stepRegularisation;
         }
-        llt_.compute(damped_);
-        step_ = llt_.solve(-g_);
+        // The unblocked Cholesky is faster than Eigen's blocked one at these sizes (about 75
+        // unknowns for a CMU skeleton), which spends its time in tiny matrix products.
+        if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(damped_) >= 0) {
+          lambda *= 10;
+          continue;
+        }
+        step_ = -g_;
+        damped_.triangularView<Eigen::Lower>().solveInPlace(step_);
+        damped_.triangularView<Eigen::Lower>().adjoint().solveInPlace(step_);
         trial_ = pose_;
         applyStep(trial_, step_);
         trial_.forward(m_);
@@ -300,6 +306,7 @@ class FrameSolver {
 
   // Normal equations H·Δ = −g of the linearised cost, built block by block: a target k only
   // couples the unknowns of its own ancestors, so this costs a few 3×3 products per target.
+  // Only the lower triangle of H is filled.
   void assemble(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
                 double poseWeight) {
     h_.setZero();
@@ -323,16 +330,15 @@ class FrameSolver {
         if (translated) {
           const Eigen::Matrix3d c = -w * cross(va);  // J_ktᵀ J_ka = J_ka
           h_.block<3, 3>(ri, ia) += c;
-          h_.block<3, 3>(ia, ri) += c.transpose();
         }
         for (std::size_t b = 0; b <= a; ++b) {
           const int ib = 3 * m_.active[movers[b]];
           const Eigen::Vector3d vb = pose_.position[k] - pose_.position[movers[b]];
-          // J_kaᵀ J_kb = [va]×ᵀ [vb]× = (va·vb) I − vb vaᵀ
-          Eigen::Matrix3d block = -w * vb * va.transpose();
+          // Lower triangle only (ib >= ia: movers[b] descends from movers[a]; the Cholesky reads
+          // no more): J_kbᵀ J_ka = [vb]×ᵀ [va]× = (va·vb) I − va vbᵀ.
+          Eigen::Matrix3d block = -w * va * vb.transpose();
           block.diagonal().array() += w * va.dot(vb);
-          h_.block<3, 3>(ia, ib) += block;
-          if (a != b) h_.block<3, 3>(ib, ia) += block.transpose();
+          h_.block<3, 3>(ib, ia) += block;
         }
       }
     }
@@ -373,7 +379,6 @@ class FrameSolver {
   Pose pose_, trial_;
   Eigen::MatrixXd h_, damped_;
   Eigen::VectorXd g_, step_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
 std::vector<int> contiguousRuns(const std::vector<char>& flags, std::vector<int>& ends) {

@@ -299,4 +299,48 @@ TEST_F(Cli, StretchRejectsBadTargetsAndRanges) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST_F(Cli, ExaggerateWritesARigidBvhThatReadsBack) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_01.amc";
+  const fs::path out = dir / "ex.bvh", report = dir / "ex.json", csv = dir / "ex.csv";
+  Result r = run("exaggerate " + amc + " --amount 0.01 --sigma 0.1s --keep-feet -o " +
+                 out.string() + " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(report));
+  const auto& ik = j["ik"];
+  EXPECT_GT(ik["bone_length_change_before_ik_max_relative"].get<double>(), 0.05);
+  EXPECT_LE(ik["bone_length_error_after_ik_max_relative"].get<double>(), 1e-9);
+  EXPECT_LT(ik["foot_skate_after"].get<double>(), ik["foot_skate_before"].get<double>());
+  EXPECT_TRUE(ik.contains("tracking_rms"));
+  // The BVH reads back with the same skeleton size and frame count.
+  r = run("info --json " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto info = nlohmann::json::parse(r.out);
+  EXPECT_EQ(info["joints"], 31);
+  EXPECT_EQ(info["frames"], 343);
+  EXPECT_EQ(info["channels"], 96);
+  // End-point targets reach the report too.
+  r = run("exaggerate " + amc + " --stretch 2 --joints lwrist --frames 100:200 -o " + out.string() +
+          " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto k = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(k["ik"]["target_end_points"].size(), 1u);
+  EXPECT_EQ(k["segments"][0]["joints"][0]["joint"], "lwrist");
+}
+
+TEST_F(Cli, ExaggerateNeedsExactlyOneKindOfChange) {
+  const fs::path bvh = write("small.bvh", smallBvh());
+  const fs::path out = dir / "ex.bvh";
+  EXPECT_EQ(run("exaggerate " + bvh.string() + " -o " + out.string()).code, 2);
+  EXPECT_EQ(
+      run("exaggerate " + bvh.string() + " --amount 0.01 --stretch 2 -o " + out.string()).code, 2);
+  EXPECT_EQ(
+      run("exaggerate " + bvh.string() + " --mode seed --amount 0.01 -o " + out.string()).code, 2);
+  EXPECT_EQ(run("exaggerate " + bvh.string() + " --amount 0.01 --sigma 3 -o " + out.string()).code,
+            2);
+  EXPECT_FALSE(fs::exists(out));
+  Result r = run("exaggerate " + bvh.string() + " --amount 0.001 --sigma 1f -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 }  // namespace

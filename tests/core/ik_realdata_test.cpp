@@ -1,0 +1,96 @@
+// IK on real takes from ../shared/data/mocap.
+
+#include <gtest/gtest.h>
+
+#include "test_data.h"
+#include "trajex/core/ik.h"
+#include "trajex/core/io/reader.h"
+#include "trajex/core/kinematics.h"
+#include "trajex/core/trajectory_filter.h"
+
+namespace trajex::core {
+namespace {
+
+TEST(IkRealData, IdentityTargetsReturnTheTake) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const char* path :
+       {"asf-amc/02/02_01.amc", "bvh/bandai-namco/dataset-1_walk_normal_001.bvh"}) {
+    SCOPED_TRACE(path);
+    const io::Take take = io::readTake(dir + "/" + path);
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    const IkResult r = solveIk(take.skeleton, take.motion, p);
+    EXPECT_LT((r.positions.data() - p.data()).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_LE(r.report.boneLengthError, 1e-9);
+  }
+}
+
+TEST(IkRealData, BonesAreExactAfterExaggeration) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const char* path :
+       {"asf-amc/02/02_01.amc", "asf-amc/02/02_05.amc", "bvh/cmu-cgspeed/131_03.bvh",
+        "bvh/bandai-namco/dataset-1_punch_normal_001.bvh"}) {
+    SCOPED_TRACE(path);
+    const io::Take take = io::readTake(dir + "/" + path);
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    const Sigma sigma{0.1, SigmaUnit::Seconds};
+    const Trajectories targets = cartoonFilter(p, sigma, 0.01, take.motion.fps());
+    ASSERT_GT(boneLengths(take.skeleton, p, targets).maxRelative(),
+              0.05);  // the filter stretched bones
+    const IkResult r = solveIk(take.skeleton, take.motion, targets);
+    EXPECT_LE(r.report.boneLengthError, 1e-9);
+    EXPECT_TRUE(r.positions.data().allFinite());
+    // The result follows the targets: on average much closer than the original was.
+    double before = 0, after = 0;
+    for (int j = 0; j < p.jointCount(); ++j) {
+      before += (p.joint(j) - targets.joint(j)).rowwise().norm().mean();
+      after += (r.positions.joint(j) - targets.joint(j)).rowwise().norm().mean();
+    }
+    EXPECT_LT(after, 0.6 * before);
+  }
+}
+
+TEST(IkRealData, KeepingFeetPlantedReducesFootSkate) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const io::Take take = io::readTake(dir + "/asf-amc/02/02_01.amc");
+  const Trajectories p = jointPositions(take.skeleton, take.motion);
+  const FootContacts contacts = detectFootContacts(take.skeleton, p, take.motion.fps());
+  ASSERT_EQ(contacts.feet.size(), 2u);
+  int planted = 0;
+  for (const auto& c : contacts.contact)
+    planted += static_cast<int>(std::count(c.begin(), c.end(), 1));
+  EXPECT_GT(planted, 100);  // both feet spend a good part of a walk on the ground
+  const Trajectories targets = cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+  IkOptions free;
+  IkOptions feet;
+  feet.keepFeet = true;
+  const IkResult loose = solveIk(take.skeleton, take.motion, targets, free);
+  const IkResult held = solveIk(take.skeleton, take.motion, targets, feet);
+  EXPECT_LT(held.report.footSkateResult, 0.1 * loose.report.footSkateResult);
+  EXPECT_LE(held.report.boneLengthError, 1e-9);
+}
+
+TEST(IkRealData, JointLimitsKeepAsfDofs) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const io::Take take = io::readTake(dir + "/asf-amc/02/02_01.amc");
+  const Trajectories p = jointPositions(take.skeleton, take.motion);
+  const Trajectories targets = cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+  IkOptions options;
+  options.jointLimits = true;
+  const IkResult r = solveIk(take.skeleton, take.motion, targets, options);
+  EXPECT_LE(r.report.boneLengthError, 1e-9);
+  // The knee (ltibia) has one dof, rx, within (-10, 170) degrees: no other rotation remains.
+  const int knee = *take.skeleton.find("ltibia");
+  const Joint& j = take.skeleton.joint(knee);
+  for (int f = 0; f < r.motion.frameCount(); f += 7) {
+    const Eigen::Quaterniond inFrame =
+        j.axis.conjugate() * r.motion.localRotation(knee, f) * j.axis;
+    const Eigen::AngleAxisd aa(inFrame);
+    if (aa.angle() > 1e-6) {
+      EXPECT_GT(std::abs(aa.axis().x()), 1 - 1e-6) << "frame " << f;
+    }
+    EXPECT_LE(radToDeg(aa.angle()), 170 + 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace trajex::core
