@@ -238,22 +238,23 @@ class FrameSolver {
     const double poseWeight = options_.poseWeight * m_.scale * m_.scale;
     // A cold start (the first frame of a chunk) is far from the solution; later frames start
     // next to it. Converging the first frame fully keeps the next ones from jumping.
-    const int budget = coldStart ? 6 * options_.maxIterations : options_.maxIterations;
-    int used = minimise(targets, reference, poseWeight, budget, 0.0);
+    const int budget = coldStart ? 25 * options_.maxIterations : options_.maxIterations;
+    int used = minimise(targets, reference, poseWeight, budget, 0.0, 1e-3);
     // Polish: Gauss-Newton on the positions alone, with a tiny Tikhonov term on the step so that
     // directions the positions do not see stay where the pull put them. Reachable targets are
     // then met to rounding; unreachable ones move only a little.
-    used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale);
+    used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8);
     return used;
   }
 
  private:
   int minimise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
-               double poseWeight, int maxIterations, double stepRegularisation) {
+               double poseWeight, int maxIterations, double stepRegularisation,
+               double initialDamping) {
     const double tolerance = options_.tolerance * std::max(1.0, m_.scale);
     pose_.forward(m_);
     double cost = costOf(pose_, targets, reference, poseWeight);
-    double lambda = 1e-3;
+    double lambda = initialDamping;
     int iterations = 0;
     while (iterations < maxIterations) {
       ++iterations;
@@ -282,7 +283,7 @@ class FrameSolver {
         if (trialCost <= cost) {
           std::swap(pose_, trial_);
           cost = trialCost;
-          lambda = std::max(lambda * 0.3, 1e-9);
+          lambda = std::max(lambda * 0.3, 1e-10);
           improved = true;
         } else {
           lambda *= 10;
@@ -501,6 +502,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   std::vector<Eigen::Vector3d> translations(rotations.size());
   std::vector<int> iterations(frames, 0);
   constexpr int kChunk = 240;  // frames solved in sequence; chunks are independent
+  constexpr int kRunIn = 24;   // frames a chunk solves before its first one
   const int chunks = (frames + kChunk - 1) / kChunk;
 
   std::optional<tbb::global_control> limit;
@@ -511,11 +513,16 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     std::vector<Eigen::Quaterniond> reference(n);
     std::vector<Eigen::Vector3d> point(n);
     std::vector<double> w(n);
+    std::vector<Eigen::Quaterniond> previous(n);
+    std::vector<Eigen::Vector3d> previousTranslation(n);
     for (int c = range.begin(); c != range.end(); ++c) {
       const int first = c * kChunk;
       const int last = std::min(frames, first + kChunk);
+      // A chunk starts a few frames early and discards them, so it joins the previous chunk on
+      // the same branch of the solution (no seam), whatever thread solves it.
+      const int start = std::max(0, first - kRunIn);
       Pose& pose = solver.pose();
-      for (int f = first; f < last; ++f) {
+      for (int f = start; f < last; ++f) {
         for (int j = 0; j < n; ++j) {
           reference[j] = m0.localRotation(j, f);
           point[j] = goal.position(j, f);
@@ -524,28 +531,30 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
         // Start: the original pose with the previous frame's correction carried over.
         for (int j = 0; j < n; ++j) {
           pose.translation[j] = m0.localTranslation(j, f);
-          if (f == first) {
+          if (f == start) {
             pose.local[j] = reference[j];
           } else {
             const Eigen::Quaterniond correction =
-                m0.localRotation(j, f - 1).conjugate() *
-                rotations[static_cast<std::size_t>(j) * frames + f - 1];
+                m0.localRotation(j, f - 1).conjugate() * previous[j];
             pose.local[j] = (reference[j] * correction).normalized();
           }
         }
         for (int r : model.roots)
-          if (s.hasAnimatedTranslation(r) && f > first)
-            pose.translation[r] = translations[static_cast<std::size_t>(r) * frames + f - 1] +
+          if (s.hasAnimatedTranslation(r) && f > start)
+            pose.translation[r] = previousTranslation[r] +
                                   (m0.localTranslation(r, f) - m0.localTranslation(r, f - 1));
-        iterations[f] = solver.solve({point.data(), w.data()}, reference, f == first);
+        const int used = solver.solve({point.data(), w.data()}, reference, f == start);
         for (int j = 0; j < n; ++j) {
           Eigen::Quaterniond q = pose.local[j];
           // Keep the sign continuous over time: q and −q are the same rotation.
-          if (f > first && q.dot(rotations[static_cast<std::size_t>(j) * frames + f - 1]) < 0)
-            q.coeffs() *= -1;
+          if (f > start && q.dot(previous[j]) < 0) q.coeffs() *= -1;
+          previous[j] = q;
+          previousTranslation[j] = pose.translation[j];
+          if (f < first) continue;
           rotations[static_cast<std::size_t>(j) * frames + f] = q;
           translations[static_cast<std::size_t>(j) * frames + f] = pose.translation[j];
         }
+        if (f >= first) iterations[f] = used;
       }
     }
   });

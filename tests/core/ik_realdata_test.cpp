@@ -49,6 +49,29 @@ TEST(IkRealData, BonesAreExactAfterExaggeration) {
   }
 }
 
+TEST(IkRealData, NoPopsBetweenFrames) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const char* path : {"asf-amc/02/02_01.amc", "asf-amc/02/02_05.amc"}) {
+    SCOPED_TRACE(path);
+    const io::Take take = io::readTake(dir + "/" + path);
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    const Trajectories targets =
+        cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+    const IkResult r = solveIk(take.skeleton, take.motion, targets);
+    const io::Take original = io::toBvh(take);
+    // Frame to frame, no joint turns more than 0.05 rad beyond what it turns in the take itself
+    // (02_05 crosses a chunk seam at frame 240 and several more).
+    for (int j = 0; j < r.skeleton.jointCount(); ++j)
+      for (int f = 1; f < r.motion.frameCount(); ++f) {
+        const double step =
+            r.motion.localRotation(j, f).angularDistance(r.motion.localRotation(j, f - 1));
+        const double before = original.motion.localRotation(j, f).angularDistance(
+            original.motion.localRotation(j, f - 1));
+        ASSERT_LT(step, before + 0.05) << r.skeleton.name(j) << " frame " << f;
+      }
+  }
+}
+
 TEST(IkRealData, KeepingFeetPlantedReducesFootSkate) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   const io::Take take = io::readTake(dir + "/asf-amc/02/02_01.amc");

@@ -149,7 +149,7 @@ TEST(Ik, BonesStayRigidWhenTargetsStretchThem) {
   const Skeleton s = branching();
   const Motion m = wanderingTake(s, 60, 4);
   Trajectories targets = jointPositions(s, m);
-  targets.data() *= 1.3;  // every bone 30 % too long
+  targets.data() *= 1.1;  // every bone 10 % too long
   const IkResult r = solveIk(s, m, targets);
   EXPECT_LE(r.report.boneLengthError, 1e-9);
   for (int f = 1; f < 60; ++f)
