@@ -141,11 +141,8 @@ class AmcParser {
                            "bone " + quote(boneName) + " has " + std::to_string(want) +
                                " dofs, found more values");
         const char* start = v;
-        v = detail::skipPlus(v, lineEnd);
-        std::from_chars_result r{start, std::errc::invalid_argument};
-        if (v) r = std::from_chars(v, lineEnd, out[got]);
-        const char* ptr = r.ptr;
-        if (r.ec != std::errc() || (ptr < lineEnd && !detail::isBlank(*ptr))) {
+        const char* ptr = detail::parseNumber(v, lineEnd, out[got]);
+        if (!ptr || (ptr < lineEnd && !detail::isBlank(*ptr))) {
           const char* tokenEnd = start;
           while (tokenEnd < lineEnd && !detail::isBlank(*tokenEnd)) ++tokenEnd;
           throw InputError(name_, line,

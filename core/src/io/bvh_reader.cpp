@@ -260,11 +260,8 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
                              std::to_string(frame) + ", found more");
       }
       const char* start = q;
-      q = detail::skipPlus(q, eol);
-      std::from_chars_result r{start, std::errc::invalid_argument};
-      if (q) r = std::from_chars(q, eol, row[c]);
-      const char* ptr = r.ptr;
-      if (r.ec != std::errc() || (ptr < eol && !detail::isBlank(*ptr))) {
+      const char* ptr = detail::parseNumber(q, eol, row[c]);
+      if (!ptr || (ptr < eol && !detail::isBlank(*ptr))) {
         const char* tokenEnd = start;
         while (tokenEnd < eol && !detail::isBlank(*tokenEnd)) ++tokenEnd;
         throw InputError(name, line,

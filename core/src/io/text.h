@@ -51,6 +51,53 @@ inline std::optional<long long> toInteger(std::string_view token) {
   return v;
 }
 
+// Parses one number starting at `first` (no leading white space, an optional '+' or '-')
+// into `out`; returns the end of the number, or nullptr when there is none. Plain decimals with
+// at most 15 significant digits and no exponent — what motion files are made of — take Clinger's
+// exact fast path (an integer divided by a power of ten is correctly rounded); everything else
+// goes to std::from_chars. The result is the same double either way.
+inline const char* parseNumber(const char* first, const char* last, double& out) {
+  const char* p = skipPlus(first, last);
+  if (!p) return nullptr;
+  const char* start = p;
+  bool negative = false;
+  if (p < last && *p == '-') {
+    negative = true;
+    ++p;
+  }
+  unsigned long long mantissa = 0;
+  int digits = 0;
+  int fraction = 0;
+  const char* q = p;
+  while (q < last && *q >= '0' && *q <= '9') {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+    ++digits;
+    ++q;
+  }
+  if (q < last && *q == '.') {
+    ++q;
+    while (q < last && *q >= '0' && *q <= '9') {
+      mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+      ++digits;
+      ++fraction;
+      ++q;
+    }
+  }
+  const bool plain =
+      digits > 0 && digits <= 15 &&
+      (q == last || (*q != 'e' && *q != 'E' && *q != 'n' && *q != 'N' && *q != 'i' && *q != 'I'));
+  if (plain) {
+    static constexpr double kPowers[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                         1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+    const double v = static_cast<double>(mantissa) / kPowers[fraction];
+    out = negative ? -v : v;
+    return q;
+  }
+  auto [ptr, ec] = std::from_chars(start, last, out);
+  if (ec != std::errc()) return nullptr;
+  return ptr;
+}
+
 // 1-based line number of byte `pos`.
 long lineOf(std::string_view text, std::size_t pos);
 
