@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <fstream>
 #include <set>
 
 #include "trajex/core/error.h"
@@ -115,7 +116,11 @@ void addFitOptions(CLI::App& cmd, FitArgs& a, const std::string& boundaryDefault
                                 "End point of a joint, JOINT=x,y,z in file units (repeat)");
   auto* factor = cmd.add_option("--stretch", a.factor,
                                 "End points at start + K × (end − start) for the joints");
+  auto* json =
+      cmd.add_option("--targets-json", a.targetsJson,
+                     "End points from a JSON file: {\"targets\": {\"JOINT\": [x, y, z], ...}}");
   target->excludes(factor);
+  json->excludes(factor);
   cmd.add_option("--joints", a.joints, "Joints for --stretch, comma separated (default: all)")
       ->needs(factor);
   cmd.add_option("--frames", a.frames,
@@ -147,17 +152,39 @@ core::FitResult runFit(const core::io::Take& take, const core::Trajectories& pos
                                                    : parseFrameRanges(a.frames, frames);
   const double fps = take.motion.fps();
   try {
-    if (!a.targets.empty()) {
+    if (!a.targets.empty() || !a.targetsJson.empty()) {
       if (ranges.size() != 1)
         bad("--target", "end-point targets apply to one frame range; use --stretch for several");
       std::vector<core::EndPointTarget> targets;
       std::set<int> seen;
-      for (const std::string& t : a.targets) {
-        targets.push_back(parseTarget(take.skeleton, t));
-        if (!seen.insert(targets.back().joint).second)
-          bad("--target",
-              "joint '" + take.skeleton.name(targets.back().joint) + "' has two targets");
+      auto add = [&](const core::EndPointTarget& t, const std::string& where) {
+        if (!seen.insert(t.joint).second)
+          bad(where, "joint '" + take.skeleton.name(t.joint) + "' has two targets");
+        targets.push_back(t);
+      };
+      for (const std::string& t : a.targets) add(parseTarget(take.skeleton, t), "--target");
+      if (!a.targetsJson.empty()) {
+        std::ifstream in(a.targetsJson);
+        if (!in) bad(a.targetsJson, "cannot open the targets file");
+        nlohmann::json j;
+        try {
+          in >> j;
+        } catch (const nlohmann::json::parse_error& e) {
+          bad(a.targetsJson, std::string("not valid JSON: ") + e.what());
+        }
+        if (!j.is_object() || !j.contains("targets") || !j["targets"].is_object())
+          bad(a.targetsJson, "expected {\"targets\": {\"JOINT\": [x, y, z], ...}}");
+        for (const auto& [name, point] : j["targets"].items()) {
+          if (!point.is_array() || point.size() != 3 || !point[0].is_number() ||
+              !point[1].is_number() || !point[2].is_number())
+            bad(a.targetsJson, "/targets/" + name + ": expected three numbers [x, y, z]");
+          core::EndPointTarget t;
+          t.joint = findJoint(take.skeleton, name);
+          for (int i = 0; i < 3; ++i) t.point[i] = point[i].get<double>();
+          add(t, a.targetsJson);
+        }
       }
+      if (targets.empty()) bad(a.targetsJson, "no targets in the file");
       return core::fitEndPoints(positions, fps, ranges.front(), targets, options);
     }
     const std::vector<int> joints =

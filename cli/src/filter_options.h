@@ -31,6 +31,7 @@ std::vector<std::string> jointNames(const core::Skeleton& skeleton);
 // The end-point options shared by `stretch` and `exaggerate`.
 struct FitArgs {
   std::vector<std::string> targets;
+  std::string targetsJson;  // {"targets": {"JOINT": [x, y, z], ...}}
   double factor = std::numeric_limits<double>::quiet_NaN();
   std::string joints;
   std::string frames;
@@ -38,7 +39,7 @@ struct FitArgs {
   std::string boundary = "hold";
   double extrapolation = 1.0;
 
-  bool given() const { return !targets.empty() || !std::isnan(factor); }
+  bool given() const { return !targets.empty() || !targetsJson.empty() || !std::isnan(factor); }
 };
 // Adds --target, --stretch, --joints, --frames, --sigma-range, --boundary, --extrapolation.
 void addFitOptions(CLI::App& command, FitArgs& args, const std::string& boundaryDefault = "hold");

@@ -277,6 +277,27 @@ TEST_F(Cli, StretchReportsTheFitAndReachesTheTarget) {
   EXPECT_TRUE(found);
 }
 
+TEST_F(Cli, StretchReadsTargetsFromJson) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_05.amc";
+  const fs::path json =
+      write("targets.json", R"({"targets": {"rwrist": [10, 15, -20], "lwrist": [5, 15, -20]}})");
+  const fs::path out = dir / "s.csv";
+  Result r = run("stretch " + amc + " --targets-json " + json.string() + " --frames 300:420 -o " +
+                 out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(out);
+  EXPECT_NE(csv.find("420,3.5,rwrist,10,15,-20\n"), std::string::npos);
+  EXPECT_NE(csv.find("420,3.5,lwrist,5,15,-20\n"), std::string::npos);
+  const fs::path bad = write("bad.json", R"({"targets": {"rwrist": [10, 15]}})");
+  r = run("stretch " + amc + " --targets-json " + bad.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/targets/rwrist: expected three numbers"), std::string::npos) << r.err;
+  const fs::path broken = write("broken.json", "{\"targets\": ");
+  EXPECT_EQ(
+      run("stretch " + amc + " --targets-json " + broken.string() + " -o " + out.string()).code, 2);
+}
+
 TEST_F(Cli, StretchRejectsBadTargetsAndRanges) {
   TRAJEX_REQUIRE_REAL_DATA(data);
   const std::string amc = data + "/asf-amc/02/02_05.amc";
