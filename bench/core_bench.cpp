@@ -49,8 +49,15 @@ const std::string& syntheticBvh(int frames) {
   return cache[frames] = std::move(text);
 }
 
+// Memory of a loaded clip relative to its channel values as doubles, and relative to its
+// decoded form (a quaternion per joint-frame plus the animated translations).
 void reportMemory(benchmark::State& state, const Skeleton& s, const Motion& m) {
-  const double decoded = static_cast<double>(m.frameCount()) * s.channelCount() * sizeof(double);
+  const double channels = static_cast<double>(m.frameCount()) * s.channelCount() * sizeof(double);
+  int translated = 0;
+  for (int j = 0; j < s.jointCount(); ++j) translated += m.hasAnimatedTranslation(j);
+  const double decoded = static_cast<double>(m.frameCount()) *
+                         (4.0 * s.jointCount() + 3.0 * translated) * sizeof(double);
+  state.counters["memory_x_channels"] = static_cast<double>(m.memoryBytes()) / channels;
   state.counters["memory_x_decoded"] = static_cast<double>(m.memoryBytes()) / decoded;
 }
 
@@ -65,6 +72,21 @@ void BM_BvhParseSynthetic(benchmark::State& state) {
   reportMemory(state, take.skeleton, take.motion);
 }
 BENCHMARK(BM_BvhParseSynthetic)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The decoding half of reading: raw channels to quaternions (three sine/cosine pairs per
+// joint-frame), per joint-frame of the long synthetic clip.
+void BM_DecodeChannels(benchmark::State& state) {
+  const io::Take take = io::parseBvh(syntheticBvh(100000), "synthetic.bvh");
+  for (auto _ : state) {
+    Motion m = Motion::fromChannels(take.skeleton, take.motion.frameTime(), take.motion.channels());
+    benchmark::DoNotOptimize(m.localRotations(0).data());
+  }
+  state.counters["joint_frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * take.skeleton.jointCount() *
+                             take.motion.frameCount(),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DecodeChannels)->Unit(benchmark::kMillisecond);
 
 void BM_BvhParseRealFiles(benchmark::State& state) {
   std::vector<std::pair<std::string, std::string>> files;

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "trajex/core/convolution.h"
 #include "trajex/core/trajectory_filter.h"
 
 namespace trajex::core {
@@ -86,8 +87,8 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   }
   const int a = range.first;
   const int n = range.count();
-  const Trajectories s1 = seedFilter(positions, options.sigma1, fps, options.boundary, a, n);
-  const Trajectories s2 = seedFilter(positions, options.sigma2, fps, options.boundary, a, n);
+  const Kernel k1 = seedKernel(options.sigma1, fps);
+  const Kernel k2 = seedKernel(options.sigma2, fps);
 
   FitResult result;
   result.positions = positions;
@@ -95,23 +96,32 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   segment.range = range;
   Trajectories& out = result.positions;
 
-  // f = start + scale·R·((1 − w)·(s1 − start) + w·(s2 − start)), written channel by channel.
-  auto write = [&](int joint, double w, const Eigen::Quaterniond& rotation, double scale) {
+  // One joint seed-filtered over the range and translated to start at j(a), into an n × 3 buffer.
+  auto filterJoint = [&](int joint, const Kernel& k, Eigen::MatrixXd& f) {
+    for (int c = 0; c < 3; ++c)
+      convolve(std::span<const double>(positions.channel(joint, c).data() + a,
+                                       static_cast<std::size_t>(n)),
+               k, options.boundary,
+               std::span<double>(f.col(c).data(), static_cast<std::size_t>(n)));
+    const Eigen::RowVector3d shift = positions.joint(joint).row(a) - f.row(0);
+    f.rowwise() += shift;
+  };
+  // f = start + scale·R·(blend − start) over the range; later frames follow the new end point.
+  auto write = [&](int joint, const Eigen::MatrixXd& blend, const Eigen::Quaterniond& rotation,
+                   double scale) {
     const Eigen::RowVector3d start = positions.joint(joint).row(a);
     const Eigen::Matrix3d r = rotation.toRotationMatrix() * scale;
-    Eigen::MatrixXd blend(n, 3);
-    for (int c = 0; c < 3; ++c)
-      blend.col(c) =
-          (1 - w) * s1.channel(joint, c).array() + w * s2.channel(joint, c).array() - start[c];
     auto target = out.joint(joint).middleRows(a, n);
-    target = blend * r.transpose();
-    target.rowwise() += start;
-    // Later frames follow the joint's new end point.
+    for (int c = 0; c < 3; ++c)
+      target.col(c) = start[c] + r(c, 0) * (blend.col(0).array() - start[0]) +
+                      r(c, 1) * (blend.col(1).array() - start[1]) +
+                      r(c, 2) * (blend.col(2).array() - start[2]);
     const Eigen::RowVector3d shift =
         out.joint(joint).row(range.last) - positions.joint(joint).row(range.last);
     const int after = positions.frameCount() - range.last - 1;
     if (after > 0) out.joint(joint).bottomRows(after).rowwise() += shift;
   };
+  Eigen::MatrixXd s1(n, 3), s2(n, 3), blended(n, 3);
 
   const double chordScale = 1e-12 * std::max(1.0, positions.data().cwiseAbs().maxCoeff());
   double sumW = 0;
@@ -120,8 +130,10 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
     fit.joint = t.joint;
     fit.target = t.point;
     const Eigen::Vector3d start = positions.position(t.joint, a);
-    const Eigen::Vector3d d1 = s1.position(t.joint, n - 1) - start;
-    const Eigen::Vector3d d2 = s2.position(t.joint, n - 1) - start;
+    filterJoint(t.joint, k1, s1);
+    filterJoint(t.joint, k2, s2);
+    const Eigen::Vector3d d1 = s1.row(n - 1).transpose() - start;
+    const Eigen::Vector3d d2 = s2.row(n - 1).transpose() - start;
     const Eigen::Vector3d goal = t.point - start;
     const double chord = (positions.position(t.joint, range.last) - start).norm();
     fit.gain1 = chord > chordScale ? d1.norm() / chord : 0;
@@ -142,15 +154,27 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
     const Eigen::AngleAxisd aa(rotation);
     fit.rotationDeg = radToDeg(aa.angle());
     fit.rotationAxis = aa.axis();
-    write(t.joint, blend.w, rotation, fit.scale);
+    blended = (1 - blend.w) * s1 + blend.w * s2;
+    write(t.joint, blended, rotation, fit.scale);
     fit.endError = (out.position(t.joint, range.last) - t.point).norm();
     sumW += blend.w;
     segment.joints.push_back(fit);
   }
   segment.bodyWeight = std::clamp(sumW / static_cast<double>(targets.size()),
                                   -options.extrapolation, 1 + options.extrapolation);
-  for (int j = 0; j < positions.jointCount(); ++j)
-    if (!seen.count(j)) write(j, segment.bodyWeight, Eigen::Quaterniond::Identity(), 1.0);
+  // The rest of the body: one pass with the blended kernel, since the filter is linear.
+  Kernel body;
+  body.radius = std::max(k1.radius, k2.radius);
+  body.taps.assign(2 * body.radius + 1, 0.0);
+  for (int m = -k1.radius; m <= k1.radius; ++m)
+    body.taps[body.radius + m] += (1 - segment.bodyWeight) * k1.at(m);
+  for (int m = -k2.radius; m <= k2.radius; ++m)
+    body.taps[body.radius + m] += segment.bodyWeight * k2.at(m);
+  for (int j = 0; j < positions.jointCount(); ++j) {
+    if (seen.count(j)) continue;
+    filterJoint(j, body, blended);
+    write(j, blended, Eigen::Quaterniond::Identity(), 1.0);
+  }
   result.segments.push_back(std::move(segment));
   return result;
 }
