@@ -9,6 +9,7 @@ add_executable(trajex
   src/filter_command.cpp
   src/stretch_command.cpp
   src/exaggerate_command.cpp
+  src/retarget_command.cpp
 )
 target_link_libraries(trajex PRIVATE trajex::core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 trajex_set_warnings(trajex)

@@ -10,6 +10,7 @@ add_library(trajex_core
   src/trajectory_filter.cpp
   src/endpoint_fit.cpp
   src/ik.cpp
+  src/retarget.cpp
   src/io/text.cpp
   src/io/atomic_file.cpp
   src/io/bvh_reader.cpp

@@ -29,7 +29,7 @@ trajex_add_test(core_io_tests LABEL io
 # The number parser is internal to the readers; its test reads the private header.
 target_include_directories(core_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 trajex_add_test(core_realdata_tests LABEL realdata
-  SOURCES core/realdata_test.cpp core/filter_realdata_test.cpp core/ik_realdata_test.cpp
+  SOURCES core/realdata_test.cpp core/filter_realdata_test.cpp core/ik_realdata_test.cpp core/retarget_test.cpp
   LIBS trajex::core)
 
 if(TRAJEX_BUILD_CLI)

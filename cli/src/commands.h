@@ -14,5 +14,6 @@ Action addConvertCommand(CLI::App& app);
 Action addFilterCommand(CLI::App& app);
 Action addStretchCommand(CLI::App& app);
 Action addExaggerateCommand(CLI::App& app);
+Action addRetargetCommand(CLI::App& app);
 
 }  // namespace trajex::cli

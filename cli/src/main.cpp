@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(addFilterCommand);
   add(addStretchCommand);
   add(addExaggerateCommand);
+  add(addRetargetCommand);
 
   try {
     app.parse(argc, argv);

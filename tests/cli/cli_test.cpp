@@ -364,4 +364,26 @@ TEST_F(Cli, ExaggerateNeedsExactlyOneKindOfChange) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+TEST_F(Cli, RetargetToAChildWritesABvhAndAReport) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_01.amc";
+  const fs::path out = dir / "child.bvh", report = dir / "child.json";
+  Result r = run("retarget " + amc + " --to child --age 6 --method sync -o " + out.string() +
+                 " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(report));
+  EXPECT_DOUBLE_EQ(j["child_stature_m"].get<double>(), 1.157);
+  EXPECT_LT(j["leg_ratio"].get<double>(), 1.0);
+  EXPECT_LT(j["foot_skate"].get<double>(), j["source_foot_skate"].get<double>());
+  r = run("info --json " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 343);
+  EXPECT_EQ(run("retarget " + amc + " --to child --age 1 -o " + out.string()).code, 2);
+  EXPECT_EQ(run("retarget " + amc + " --to child -o " + out.string()).code, 2);
+  EXPECT_EQ(run("retarget " + amc + " --to child --age 6 --height 1.2 -o " + out.string()).code, 2);
+  r = run("retarget " + amc + " --to other.bvh -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("only 'child' is supported"), std::string::npos);
+}
+
 }  // namespace

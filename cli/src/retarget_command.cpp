@@ -1,0 +1,110 @@
+#include <fmt/core.h>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "common.h"
+#include "trajex/core/error.h"
+#include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/bvh.h"
+#include "trajex/core/retarget.h"
+
+namespace trajex::cli {
+
+namespace {
+struct RetargetArgs {
+  TakeOptions take;
+  std::string to;
+  double age = 0;
+  double height = 0;
+  std::string method = "sync";
+  double velocityRatio = 0;
+  double sourceHeight = 0;
+  std::string output;
+  std::string report;
+};
+}  // namespace
+
+Action addRetargetCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "retarget", "Retarget a take to a child's proportions (naive, velocity or sync)");
+  auto a = std::make_shared<RetargetArgs>();
+  addTakeOptions(*cmd, a->take);
+  cmd->add_option("--to", a->to, "Target character: child")->required();
+  auto* age = cmd->add_option("--age", a->age, "The child's age in years (2 to 18)");
+  auto* height =
+      cmd->add_option("--height", a->height, "The child's stature in metres (0.865 to 1.768)");
+  age->excludes(height);
+  cmd->add_option(
+         "--method", a->method,
+         "naive: copy rotations, scale travel by leg length; velocity: scale travel by the "
+         "ratio of usual speeds; sync: exaggerate the child to keep pace (default)")
+      ->check(CLI::IsMember({"naive", "velocity", "sync"}))
+      ->capture_default_str();
+  cmd->add_option("--velocity-ratio", a->velocityRatio,
+                  "v_child / v_adult for --method velocity (default: Froude, the square root of "
+                  "the leg ratio)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--source-height", a->sourceHeight,
+                  "The source actor's stature in metres (default: measured)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("-o,--output", a->output, "BVH to write")->required();
+  cmd->add_option("--report", a->report, "JSON report: proportions, foot skate, root progress gap");
+  return [a] {
+    const core::io::Take take = loadTake(a->take);
+    checkOutputIsNotInput(a->output, take);
+    if (!a->report.empty()) checkOutputIsNotInput(a->report, take);
+    if (a->to != "child")
+      throw core::InputError(
+          "--to", 0,
+          "only 'child' is supported; retargeting onto another skeleton file is not "
+          "available in this version");
+    if (a->age == 0 && a->height == 0)
+      throw core::InputError("--to child", 0, "give the child's --age or --height");
+    core::BodyProportions child;
+    try {
+      child =
+          a->age > 0 ? core::childProportions(a->age) : core::childProportionsForStature(a->height);
+    } catch (const std::invalid_argument& e) {
+      throw core::InputError(a->age > 0 ? "--age" : "--height", 0, e.what());
+    }
+    core::RetargetOptions options;
+    options.method = core::parseRetargetMethod(a->method);
+    options.velocityRatio = a->velocityRatio;
+    options.sourceStatureMetres = a->sourceHeight;
+    core::RetargetResult r;
+    try {
+      r = core::retargetToProportions(take.skeleton, take.motion, child, options);
+    } catch (const std::invalid_argument& e) {
+      throw core::InputError(take.motionPath, 0, e.what());
+    }
+    const core::RetargetReport& p = r.report;
+    const nlohmann::json report = {
+        {"file", take.motionPath},
+        {"method", a->method},
+        {"child_age_years", child.ageYears},
+        {"child_stature_m", p.targetStature},
+        {"source_stature_m", p.sourceStature},
+        {"leg_ratio", p.legRatio},
+        {"velocity_ratio", p.velocityRatio},
+        {"foot_skate", p.footSkate},
+        {"source_foot_skate", p.sourceFootSkate},
+        {"foot_skate_unit", "file units per second while in contact"},
+        {"root_progress_gap_max", p.progressGapMax},
+        {"root_progress_gap_end", p.progressGapEnd},
+        {"bone_length_error_after_ik_max_relative", p.boneLengthError},
+        {"sources",
+         "proportions: Snyder et al. 1977, Fredriks et al. 2005, Drillis & Contini 1966; "
+         "statures: CDC 2000; speed ratio: Froude scaling (Alexander 1984)"}};
+    core::io::writeBvh(a->output, r.skeleton, r.motion);
+    if (!a->report.empty()) core::io::writeFileAtomically(a->report, report.dump(2) + "\n");
+    fmt::print(
+        "wrote {} (child {:.2f} m, leg ratio {:.3f}, {}): foot skate {:.3g} (source {:.3g}), "
+        "root progress gap at the end {:.3g}\n",
+        a->output, p.targetStature, p.legRatio, a->method, p.footSkate, p.sourceFootSkate,
+        p.progressGapEnd);
+    return 0;
+  };
+}
+
+}  // namespace trajex::cli
