@@ -10,6 +10,7 @@ add_executable(trajex
   src/stretch_command.cpp
   src/exaggerate_command.cpp
   src/retarget_command.cpp
+  src/compose_command.cpp
 )
-target_link_libraries(trajex PRIVATE trajex::core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(trajex PRIVATE trajex::core trajex::scene CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 trajex_set_warnings(trajex)

@@ -38,3 +38,7 @@ if(TRAJEX_FFTW)
 endif()
 target_compile_features(trajex_core PUBLIC cxx_std_20)
 trajex_set_warnings(trajex_core)
+
+if(TRAJEX_BUILD_CLI OR TRAJEX_BUILD_VIS)
+  add_subdirectory(scene)
+endif()

@@ -32,6 +32,10 @@ trajex_add_test(core_realdata_tests LABEL realdata
   SOURCES core/realdata_test.cpp core/filter_realdata_test.cpp core/ik_realdata_test.cpp core/retarget_test.cpp
   LIBS trajex::core)
 
+if(TARGET trajex_scene)
+  trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::scene)
+endif()
+
 if(TRAJEX_BUILD_CLI)
   trajex_add_test(cli_tests LABEL cli SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")

@@ -15,5 +15,6 @@ Action addFilterCommand(CLI::App& app);
 Action addStretchCommand(CLI::App& app);
 Action addExaggerateCommand(CLI::App& app);
 Action addRetargetCommand(CLI::App& app);
+Action addComposeCommand(CLI::App& app);
 
 }  // namespace trajex::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add(addStretchCommand);
   add(addExaggerateCommand);
   add(addRetargetCommand);
+  add(addComposeCommand);
 
   try {
     app.parse(argc, argv);

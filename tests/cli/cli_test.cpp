@@ -386,4 +386,25 @@ TEST_F(Cli, RetargetToAChildWritesABvhAndAReport) {
   EXPECT_NE(r.err.find("only 'child' is supported"), std::string::npos);
 }
 
+TEST_F(Cli, ComposeWritesEveryCharacterAndOnePositionsFile) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  const fs::path scene = write(
+      "scene.json", R"({"characters": [{"name": "adult", "file": ")" + walk +
+                        R"("}, {"name": "child", "file": ")" + walk +
+                        R"(", "offset": [18, 0, 0], "retarget": {"to": "child", "age": 6}}]})");
+  const fs::path out = dir / "out";
+  Result r = run("compose " + scene.string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "adult.bvh"));
+  EXPECT_TRUE(fs::exists(out / "child.bvh"));
+  const std::string csv = slurp(out / "positions.csv");
+  EXPECT_EQ(csv.rfind("character,frame,time,joint,x,y,z\n", 0), 0u);
+  EXPECT_NE(csv.find("\nchild,959,"), std::string::npos);
+  const fs::path bad =
+      write("bad.json", R"({"characters": [{"file": "a.bvh", "offset": "left"}]})");
+  r = run("compose " + bad.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/characters/0/offset: expected three numbers"), std::string::npos) << r.err;
+}
+
 }  // namespace

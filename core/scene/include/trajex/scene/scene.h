@@ -1,0 +1,71 @@
+#pragma once
+
+// Scenes with several characters side by side, read from JSON (docs/scene.schema.json):
+//
+//   {"characters": [
+//     {"name": "adult", "file": "02_01.amc", "skeleton": "02.asf",
+//      "offset": [0, 0, 0], "heading_deg": 0, "time_offset_s": 0},
+//     {"name": "child", "file": "02_01.amc", "offset": [20, 0, 0],
+//      "retarget": {"to": "child", "age": 6, "method": "sync"},
+//      "exaggerate": {"amount": 0.01, "sigma": "0.1s", "keep_feet": true}}]}
+//
+// Relative paths are relative to the scene file. `offset` is in the file's length units,
+// `heading_deg` turns the character about the vertical (y) axis, `time_offset_s` delays it.
+// Invalid scenes raise core::InputError naming the scene file and the field's JSON path.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trajex/core/io/take.h"
+#include "trajex/core/retarget.h"
+
+namespace trajex::scene {
+
+struct RetargetSpec {
+  std::string to = "child";
+  double age = 0;     // or
+  double height = 0;  // metres
+  std::string method = "sync";
+  double velocityRatio = 0;
+};
+
+struct ExaggerateSpec {
+  double amount = 0;  // cartoon amplitude A (s²); 0 = σ²
+  std::string sigma = "0.1s";
+  std::string mode = "cartoon";
+  bool keepFeet = true;
+};
+
+struct CharacterSpec {
+  std::string name;
+  std::string file;
+  std::string skeleton;
+  double fps = 120;  // for AMC files
+  std::array<double, 3> offset{0, 0, 0};
+  double headingDeg = 0;
+  double timeOffsetS = 0;
+  std::optional<RetargetSpec> retarget;
+  std::optional<ExaggerateSpec> exaggerate;
+};
+
+struct Scene {
+  std::string path;
+  std::vector<CharacterSpec> characters;
+};
+
+Scene readScene(const std::string& path);
+Scene parseScene(const std::string& json, const std::string& path);
+
+// A character ready to show or write: its motion after retargeting/exaggeration, placed in the
+// scene (heading, offset and time offset baked into the root and the frames).
+struct PlacedCharacter {
+  std::string name;
+  core::io::Take take;  // BVH-compatible skeleton
+  std::string summary;  // what was done to it, one line
+};
+
+std::vector<PlacedCharacter> buildScene(const Scene& scene);
+
+}  // namespace trajex::scene

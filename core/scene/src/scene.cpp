@@ -1,0 +1,256 @@
+#include "trajex/scene/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "trajex/core/error.h"
+#include "trajex/core/ik.h"
+#include "trajex/core/io/bvh.h"
+#include "trajex/core/io/reader.h"
+#include "trajex/core/kinematics.h"
+#include "trajex/core/trajectory_filter.h"
+
+namespace trajex::scene {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw core::InputError(path_, 0, where + ": " + what);
+  }
+
+  void onlyKeys(const json& j, const std::string& where, std::set<std::string> allowed) const {
+    for (const auto& [key, value] : j.items())
+      if (!allowed.count(key)) fail(where + "/" + key, "unknown field");
+  }
+
+  std::string string(const json& j, const std::string& key, const std::string& where,
+                     bool required) const {
+    if (!j.contains(key)) {
+      if (required) fail(where + "/" + key, "missing (expected a string)");
+      return "";
+    }
+    if (!j[key].is_string() || j[key].get<std::string>().empty())
+      fail(where + "/" + key, "expected a non-empty string");
+    return j[key].get<std::string>();
+  }
+
+  double number(const json& j, const std::string& key, const std::string& where, double fallback,
+                double lo, double hi) const {
+    if (!j.contains(key)) return fallback;
+    if (!j[key].is_number()) fail(where + "/" + key, "expected a number");
+    const double v = j[key].get<double>();
+    if (!std::isfinite(v) || v < lo || v > hi)
+      fail(where + "/" + key, "expected a number from " + format(lo) + " to " + format(hi));
+    return v;
+  }
+
+  static std::string format(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  std::string resolve(const std::string& file) const {
+    const fs::path p(file);
+    return p.is_absolute() ? file : (fs::path(path_).parent_path() / p).string();
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& path) {
+  Reader r(path);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) r.fail("", "expected an object with \"characters\"");
+  r.onlyKeys(j, "", {"characters", "$schema", "description"});
+  if (!j.contains("characters") || !j["characters"].is_array() || j["characters"].empty())
+    r.fail("/characters", "expected a non-empty array of characters");
+  Scene scene;
+  scene.path = path;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < j["characters"].size(); ++i) {
+    const json& c = j["characters"][i];
+    const std::string where = "/characters/" + std::to_string(i);
+    if (!c.is_object()) r.fail(where, "expected an object");
+    r.onlyKeys(c, where,
+               {"name", "file", "skeleton", "fps", "offset", "heading_deg", "time_offset_s",
+                "retarget", "exaggerate"});
+    CharacterSpec spec;
+    spec.file = r.resolve(r.string(c, "file", where, true));
+    const std::string skeleton = r.string(c, "skeleton", where, false);
+    if (!skeleton.empty()) spec.skeleton = r.resolve(skeleton);
+    spec.name =
+        c.contains("name") ? r.string(c, "name", where, true) : "character" + std::to_string(i + 1);
+    if (!names.insert(spec.name).second)
+      r.fail(where + "/name", "name '" + spec.name + "' is used twice");
+    spec.fps = r.number(c, "fps", where, 120, 1e-3, 1e5);
+    if (c.contains("offset")) {
+      const json& o = c["offset"];
+      if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() ||
+          !o[2].is_number())
+        r.fail(where + "/offset", "expected three numbers [x, y, z]");
+      for (int k = 0; k < 3; ++k) spec.offset[k] = o[k].get<double>();
+    }
+    spec.headingDeg = r.number(c, "heading_deg", where, 0, -3600, 3600);
+    spec.timeOffsetS = r.number(c, "time_offset_s", where, 0, -3600, 3600);
+    if (c.contains("retarget")) {
+      const json& t = c["retarget"];
+      const std::string w = where + "/retarget";
+      if (!t.is_object()) r.fail(w, "expected an object");
+      r.onlyKeys(t, w, {"to", "age", "height", "method", "velocity_ratio"});
+      RetargetSpec rs;
+      rs.to = r.string(t, "to", w, true);
+      if (rs.to != "child") r.fail(w + "/to", "only \"child\" is supported");
+      rs.age = r.number(t, "age", w, 0, 2, 99);
+      rs.height = r.number(t, "height", w, 0, 0.865, 1.768);
+      if ((rs.age > 0) == (rs.height > 0)) r.fail(w, "give exactly one of \"age\" and \"height\"");
+      if (t.contains("method")) {
+        rs.method = r.string(t, "method", w, true);
+        if (rs.method != "naive" && rs.method != "velocity" && rs.method != "sync")
+          r.fail(w + "/method", "expected naive, velocity or sync");
+      }
+      rs.velocityRatio = r.number(t, "velocity_ratio", w, 0, 1e-3, 10);
+      spec.retarget = rs;
+    }
+    if (c.contains("exaggerate")) {
+      const json& e = c["exaggerate"];
+      const std::string w = where + "/exaggerate";
+      if (!e.is_object()) r.fail(w, "expected an object");
+      r.onlyKeys(e, w, {"amount", "sigma", "mode", "keep_feet"});
+      ExaggerateSpec es;
+      es.amount = r.number(e, "amount", w, 0, 0, 100);
+      if (e.contains("sigma")) es.sigma = r.string(e, "sigma", w, true);
+      try {
+        (void)core::Sigma::parse(es.sigma);
+      } catch (const std::invalid_argument& ex) {
+        r.fail(w + "/sigma", ex.what());
+      }
+      if (e.contains("mode")) {
+        es.mode = r.string(e, "mode", w, true);
+        if (es.mode != "cartoon" && es.mode != "seed")
+          r.fail(w + "/mode", "expected cartoon or seed");
+      }
+      if (e.contains("keep_feet")) {
+        if (!e["keep_feet"].is_boolean()) r.fail(w + "/keep_feet", "expected true or false");
+        es.keepFeet = e["keep_feet"].get<bool>();
+      }
+      spec.exaggerate = es;
+    }
+    scene.characters.push_back(std::move(spec));
+  }
+  return scene;
+}
+
+Scene readScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError(path, 0, "cannot open the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseScene(ss.str(), path);
+}
+
+namespace {
+
+// Heading, offset and time offset baked into the take.
+core::io::Take place(const core::io::Take& take, const CharacterSpec& spec) {
+  const core::Skeleton& s = take.skeleton;
+  const core::Motion& m = take.motion;
+  const int n = s.jointCount();
+  const int shift = static_cast<int>(std::lround(spec.timeOffsetS * m.fps()));
+  const int frames = std::max(1, m.frameCount() + shift);
+  const Eigen::Quaterniond heading(
+      Eigen::AngleAxisd(core::degToRad(spec.headingDeg), Eigen::Vector3d::UnitY()));
+  const Eigen::Vector3d offset(spec.offset[0], spec.offset[1], spec.offset[2]);
+  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
+  std::vector<Eigen::Vector3d> translations(rotations.size());
+  for (int f = 0; f < frames; ++f) {
+    // A delayed character holds its first pose; an early one starts part-way into its take.
+    const int from = std::clamp(f - shift, 0, m.frameCount() - 1);
+    for (int j = 0; j < n; ++j) {
+      const std::size_t i = static_cast<std::size_t>(j) * frames + f;
+      rotations[i] = m.localRotation(j, from);
+      translations[i] = m.localTranslation(j, from);
+      if (s.parent(j) < 0) {
+        rotations[i] = heading * rotations[i];
+        translations[i] = heading * translations[i] + offset;
+      }
+    }
+  }
+  core::io::Take out = take;
+  out.motion = core::Motion::fromPose(s, m.frameTime(), rotations, translations);
+  return out;
+}
+
+}  // namespace
+
+std::vector<PlacedCharacter> buildScene(const Scene& scene) {
+  std::vector<PlacedCharacter> out;
+  for (std::size_t i = 0; i < scene.characters.size(); ++i) {
+    const CharacterSpec& spec = scene.characters[i];
+    core::io::ReadOptions read;
+    read.skeletonPath = spec.skeleton;
+    read.amcFps = spec.fps;
+    core::io::Take take = core::io::toBvh(core::io::readTake(spec.file, read));
+    std::string summary = spec.file;
+    try {
+      if (spec.retarget) {
+        const RetargetSpec& r = *spec.retarget;
+        const core::BodyProportions child =
+            r.age > 0 ? core::childProportions(r.age) : core::childProportionsForStature(r.height);
+        core::RetargetOptions options;
+        options.method = core::parseRetargetMethod(r.method);
+        options.velocityRatio = r.velocityRatio;
+        core::RetargetResult result =
+            core::retargetToProportions(take.skeleton, take.motion, child, options);
+        take.skeleton = std::move(result.skeleton);
+        take.motion = std::move(result.motion);
+        summary += "; retargeted to a child of " + Reader::format(child.statureMetres) + " m (" +
+                   r.method + ")";
+      }
+      if (spec.exaggerate) {
+        const ExaggerateSpec& e = *spec.exaggerate;
+        const core::Sigma sigma = core::Sigma::parse(e.sigma);
+        const double fps = take.motion.fps();
+        const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
+        const core::Trajectories targets =
+            e.mode == "seed"
+                ? core::seedFilter(p, sigma, fps)
+                : core::cartoonFilter(
+                      p, sigma, e.amount > 0 ? e.amount : std::pow(sigma.seconds(fps), 2), fps);
+        core::IkOptions ik;
+        ik.keepFeet = e.keepFeet;
+        core::IkResult solved = core::solveIk(take.skeleton, take.motion, targets, ik);
+        take.skeleton = std::move(solved.skeleton);
+        take.motion = std::move(solved.motion);
+        summary += "; exaggerated (" + e.mode + ", sigma " + e.sigma + ")";
+      }
+    } catch (const std::invalid_argument& ex) {
+      throw core::InputError(scene.path, 0, "/characters/" + std::to_string(i) + ": " + ex.what());
+    }
+    out.push_back({spec.name, place(take, spec), summary});
+  }
+  return out;
+}
+
+}  // namespace trajex::scene

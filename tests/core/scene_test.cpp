@@ -1,0 +1,94 @@
+#include "trajex/scene/scene.h"
+
+#include <gtest/gtest.h>
+
+#include "test_data.h"
+#include "trajex/core/error.h"
+#include "trajex/core/kinematics.h"
+
+namespace trajex::scene {
+namespace {
+
+std::string messageOf(const std::string& json) {
+  try {
+    parseScene(json, "/tmp/s/scene.json");
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), "/tmp/s/scene.json");
+    return e.message();
+  }
+  return "(no error)";
+}
+
+TEST(Scene, ParsesCharactersWithPathsRelativeToTheScene) {
+  const Scene s = parseScene(R"({"characters": [
+      {"name": "a", "file": "walk.bvh", "offset": [1, 2, 3], "heading_deg": 90, "time_offset_s": 0.5},
+      {"file": "/data/x.amc", "skeleton": "x.asf", "retarget": {"to": "child", "age": 6, "method": "naive"},
+       "exaggerate": {"amount": 0.01, "sigma": "6f", "keep_feet": false}}]})",
+                             "/tmp/s/scene.json");
+  ASSERT_EQ(s.characters.size(), 2u);
+  EXPECT_EQ(s.characters[0].file, "/tmp/s/walk.bvh");
+  EXPECT_EQ(s.characters[0].offset[2], 3);
+  EXPECT_EQ(s.characters[0].headingDeg, 90);
+  EXPECT_EQ(s.characters[1].name, "character2");
+  EXPECT_EQ(s.characters[1].file, "/data/x.amc");
+  EXPECT_EQ(s.characters[1].skeleton, "/tmp/s/x.asf");
+  ASSERT_TRUE(s.characters[1].retarget);
+  EXPECT_EQ(s.characters[1].retarget->method, "naive");
+  ASSERT_TRUE(s.characters[1].exaggerate);
+  EXPECT_FALSE(s.characters[1].exaggerate->keepFeet);
+}
+
+TEST(Scene, InvalidScenesNameTheField) {
+  EXPECT_NE(messageOf("{").find("not valid JSON"), std::string::npos);
+  EXPECT_EQ(messageOf("[]"), ": expected an object with \"characters\"");
+  EXPECT_EQ(messageOf(R"({"characters": []})"),
+            "/characters: expected a non-empty array of characters");
+  EXPECT_EQ(messageOf(R"({"characters": [{}]})"),
+            "/characters/0/file: missing (expected a string)");
+  EXPECT_EQ(messageOf(R"({"characters": [{"file": "a.bvh", "offset": [1, 2]}]})"),
+            "/characters/0/offset: expected three numbers [x, y, z]");
+  EXPECT_EQ(messageOf(R"({"characters": [{"file": "a.bvh", "colour": "red"}]})"),
+            "/characters/0/colour: unknown field");
+  EXPECT_EQ(
+      messageOf(
+          R"({"characters": [{"file": "a.bvh"}, {"file": "b.bvh", "retarget": {"to": "child"}}]})"),
+      "/characters/1/retarget: give exactly one of \"age\" and \"height\"");
+  EXPECT_EQ(
+      messageOf(R"({"characters": [{"file": "a.bvh", "retarget": {"to": "child", "age": 1}}]})"),
+      "/characters/0/retarget/age: expected a number from 2 to 99");
+  EXPECT_EQ(
+      messageOf(R"({"characters": [{"file": "a.bvh", "retarget": {"to": "robot", "age": 6}}]})"),
+      "/characters/0/retarget/to: only \"child\" is supported");
+  EXPECT_NE(messageOf(R"({"characters": [{"file": "a.bvh", "exaggerate": {"sigma": "0.5"}}]})")
+                .find("/characters/0/exaggerate/sigma: the filter width '0.5' needs a unit"),
+            std::string::npos);
+  EXPECT_EQ(
+      messageOf(
+          R"({"characters": [{"name": "x", "file": "a.bvh"}, {"name": "x", "file": "b.bvh"}]})"),
+      "/characters/1/name: name 'x' is used twice");
+  EXPECT_EQ(messageOf(R"({"characters": [{"file": "a.bvh", "heading_deg": "north"}]})"),
+            "/characters/0/heading_deg: expected a number");
+}
+
+TEST(Scene, PlacementTurnsShiftsAndDelaysTheCharacter) {
+  const std::string walk = test::projectDataDir() + "/demo/walk.bvh";
+  const Scene s = parseScene(
+      R"({"characters": [{"name": "a", "file": ")" + walk + R"("},
+      {"name": "b", "file": ")" +
+          walk + R"(", "offset": [10, 0, 0], "heading_deg": 90, "time_offset_s": 0.5}]})",
+      "scene.json");
+  const std::vector<PlacedCharacter> c = buildScene(s);
+  ASSERT_EQ(c.size(), 2u);
+  const core::Trajectories a = core::jointPositions(c[0].take.skeleton, c[0].take.motion);
+  const core::Trajectories b = core::jointPositions(c[1].take.skeleton, c[1].take.motion);
+  EXPECT_EQ(b.frameCount(), a.frameCount() + 60);  // 0.5 s at 120 fps of held first pose
+  // Frame 60 of b is frame 0 of a, turned 90° about y and moved 10 along x.
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(core::degToRad(90), Eigen::Vector3d::UnitY()));
+  for (int j = 0; j < a.jointCount(); ++j)
+    EXPECT_LT((b.position(j, 60) - (turn * a.position(j, 0) + Eigen::Vector3d(10, 0, 0))).norm(),
+              1e-9);
+  EXPECT_LT((b.position(0, 0) - b.position(0, 60)).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace trajex::scene
