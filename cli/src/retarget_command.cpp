@@ -1,10 +1,13 @@
 #include <fmt/core.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "common.h"
 #include "trajex/core/error.h"
+#include "trajex/core/io/asf_amc.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/retarget.h"
@@ -20,9 +23,68 @@ struct RetargetArgs {
   std::string method = "sync";
   double velocityRatio = 0;
   double sourceHeight = 0;
+  std::string map;
   std::string output;
   std::string report;
 };
+
+// {"source joint": "target joint", ...}
+std::vector<std::pair<std::string, std::string>> readJointMap(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, 0, "cannot open the joint map");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.empty())
+    throw core::InputError(path, 0,
+                           "expected an object of source joint names to target joint names");
+  std::vector<std::pair<std::string, std::string>> map;
+  for (const auto& [from, to] : j.items()) {
+    if (!to.is_string())
+      throw core::InputError(path, 0, "/" + from + ": expected a target joint name");
+    map.emplace_back(from, to.get<std::string>());
+  }
+  return map;
+}
+
+// Onto another skeleton, read from a BVH or an ASF file.
+int retargetToSkeletonFile(const RetargetArgs& a, const core::io::Take& take) {
+  const std::string ext = std::filesystem::path(a.to).extension().string();
+  core::Skeleton target;
+  if (ext == ".asf" || ext == ".ASF")
+    target = core::io::readAsf(a.to);
+  else if (ext == ".bvh" || ext == ".BVH")
+    target = core::io::readBvh(a.to).skeleton;
+  else
+    throw core::InputError(
+        "--to", 0, "expected 'child' or a skeleton file (.bvh or .asf), found '" + a.to + "'");
+  core::SkeletonRetargetResult r;
+  try {
+    r = core::retargetToSkeleton(
+        take.skeleton, take.motion, target,
+        a.map.empty() ? std::vector<std::pair<std::string, std::string>>{} : readJointMap(a.map));
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError(a.to, 0, e.what());
+  }
+  nlohmann::json pairs = nlohmann::json::object();
+  for (const auto& [from, to] : r.report.pairs) pairs[from] = to;
+  const nlohmann::json report = {
+      {"file", take.motionPath},
+      {"target_skeleton", a.to},
+      {"joint_pairs", pairs},
+      {"scale", r.report.scale},
+      {"tracking_rms", r.report.trackingRms},
+      {"foot_skate", r.report.footSkate},
+      {"bone_length_error_after_ik_max_relative", r.report.boneLengthError}};
+  core::io::writeBvh(a.output, r.skeleton, r.motion);
+  if (!a.report.empty()) core::io::writeFileAtomically(a.report, report.dump(2) + "\n");
+  fmt::print("wrote {} ({} joint pairs, scale {:.3f}, tracking RMS {:.3g})\n", a.output,
+             r.report.pairs.size(), r.report.scale, r.report.trackingRms);
+  return 0;
+}
 }  // namespace
 
 Action addRetargetCommand(CLI::App& app) {
@@ -30,7 +92,10 @@ Action addRetargetCommand(CLI::App& app) {
       "retarget", "Retarget a take to a child's proportions (naive, velocity or sync)");
   auto a = std::make_shared<RetargetArgs>();
   addTakeOptions(*cmd, a->take);
-  cmd->add_option("--to", a->to, "Target character: child")->required();
+  cmd->add_option("--to", a->to, "Target character: child, or a skeleton file (.bvh or .asf)")
+      ->required();
+  cmd->add_option("--map", a->map,
+                  "Joint map JSON for a skeleton file: {\"source joint\": \"target joint\", ...}");
   auto* age = cmd->add_option("--age", a->age, "The child's age in years (2 to 18)");
   auto* height =
       cmd->add_option("--height", a->height, "The child's stature in metres (0.865 to 1.768)");
@@ -54,11 +119,7 @@ Action addRetargetCommand(CLI::App& app) {
     const core::io::Take take = loadTake(a->take);
     checkOutputIsNotInput(a->output, take);
     if (!a->report.empty()) checkOutputIsNotInput(a->report, take);
-    if (a->to != "child")
-      throw core::InputError(
-          "--to", 0,
-          "only 'child' is supported; retargeting onto another skeleton file is not "
-          "available in this version");
+    if (a->to != "child") return retargetToSkeletonFile(*a, take);
     if (a->age == 0 && a->height == 0)
       throw core::InputError("--to child", 0, "give the child's --age or --height");
     core::BodyProportions child;

@@ -377,4 +377,171 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
   return result;
 }
 
+namespace {
+
+// Landmarks and the joint that stands for each in the naming schemes trajex knows.
+struct Landmark {
+  const char* name;
+  std::vector<const char*> joints;  // CMU ASF, cgspeed, other CMU BVH, Bandai Namco
+};
+const std::vector<Landmark>& landmarks() {
+  static const std::vector<Landmark> kLandmarks = {
+      {"pelvis", {"root", "Hips"}},
+      {"left hip", {"lfemur", "LeftHip", "LeftUpLeg", "UpperLeg_L"}},
+      {"left knee", {"ltibia", "LeftKnee", "LeftLeg", "LowerLeg_L"}},
+      {"left ankle", {"lfoot", "LeftAnkle", "LeftFoot", "Foot_L"}},
+      {"left toe", {"ltoes", "LeftToe", "LeftToeBase", "Toes_L"}},
+      {"right hip", {"rfemur", "RightHip", "RightUpLeg", "UpperLeg_R"}},
+      {"right knee", {"rtibia", "RightKnee", "RightLeg", "LowerLeg_R"}},
+      {"right ankle", {"rfoot", "RightAnkle", "RightFoot", "Foot_R"}},
+      {"right toe", {"rtoes", "RightToe", "RightToeBase", "Toes_R"}},
+      {"spine", {"upperback", "Chest", "Spine"}},
+      {"chest", {"thorax", "Chest2", "Spine1", "Chest"}},
+      {"neck", {"lowerneck", "Neck"}},
+      {"head", {"head", "Head"}},
+      {"left shoulder", {"lhumerus", "LeftShoulder", "LeftArm", "UpperArm_L"}},
+      {"left elbow", {"lradius", "LeftElbow", "LeftForeArm", "LowerArm_L"}},
+      {"left wrist", {"lwrist", "LeftWrist", "LeftHand", "Hand_L"}},
+      {"right shoulder", {"rhumerus", "RightShoulder", "RightArm", "UpperArm_R"}},
+      {"right elbow", {"rradius", "RightElbow", "RightForeArm", "LowerArm_R"}},
+      {"right wrist", {"rwrist", "RightWrist", "RightHand", "Hand_R"}},
+  };
+  return kLandmarks;
+}
+
+// The joint of `s` that stands for a landmark. Names two schemes use differently are told apart
+// by what else the skeleton has: the other CMU converter's LeftShoulder is the clavicle (its
+// shoulder joint is LeftArm) and its Spine is the spine; Bandai Namco's Chest is the chest.
+int landmarkJoint(const Skeleton& s, const Landmark& l) {
+  const bool otherConverter = s.find("LeftArm") && s.find("LeftForeArm");
+  const bool bandai = s.find("joint_Root").has_value();
+  const std::string landmark = l.name;
+  for (const char* name : l.joints) {
+    const std::string n(name);
+    if (otherConverter && (n == "LeftShoulder" || n == "RightShoulder" || n == "Chest")) continue;
+    if (bandai && n == "Chest" && landmark == "spine") continue;
+    if (!otherConverter && !bandai && n == "Spine") continue;
+    if (auto j = s.find(n)) return *j;
+  }
+  return -1;
+}
+
+int landmarkJoint(const Skeleton& s, const char* landmark) {
+  for (const Landmark& l : landmarks())
+    if (landmark == std::string(l.name)) return landmarkJoint(s, l);
+  return -1;
+}
+
+// One frame of the rest pose: no rotation, every joint at its offset (BVH translation channels
+// replace offsets, so zero channels would not do for them).
+Motion restMotion(const Skeleton& s, double frameTime) {
+  if (!s.isBvhCompatible())
+    return Motion::fromChannels(s, frameTime, ChannelMatrix::Zero(1, s.channelCount()));
+  std::vector<Eigen::Quaterniond> rotations(s.jointCount(), Eigen::Quaterniond::Identity());
+  std::vector<Eigen::Vector3d> translations(s.jointCount());
+  for (int j = 0; j < s.jointCount(); ++j) translations[j] = s.joint(j).offset;
+  return Motion::fromPose(s, frameTime, rotations, translations);
+}
+
+}  // namespace
+
+SkeletonRetargetResult retargetToSkeleton(
+    const Skeleton& sourceSkeleton, const Motion& motion, const Skeleton& targetIn,
+    const std::vector<std::pair<std::string, std::string>>& jointMap) {
+  const io::Take source = io::toBvh(io::Take{sourceSkeleton, motion, io::Format::Bvh, "", ""});
+  const io::Take target = io::toBvh(
+      io::Take{targetIn, restMotion(targetIn, motion.frameTime()), io::Format::Bvh, "", ""});
+  const Skeleton& s = source.skeleton;
+  const Skeleton& t = target.skeleton;
+  SkeletonRetargetReport report;
+  if (jointMap.empty()) {
+    std::string missing;
+    for (const Landmark& l : landmarks()) {
+      const int a = landmarkJoint(s, l);
+      const int b = landmarkJoint(t, l);
+      if (a >= 0 && b >= 0) {
+        report.pairs.emplace_back(s.name(a), t.name(b));
+      } else {
+        missing += (missing.empty() ? "" : ", ") + std::string(l.name) +
+                   (a < 0 ? " (source)" : "") + (b < 0 ? " (target)" : "");
+      }
+    }
+    if (!missing.empty())
+      throw std::invalid_argument("cannot match the skeletons; unmapped landmarks: " + missing +
+                                  " (give a joint map of source to target names)");
+  } else {
+    for (const auto& [from, to] : jointMap) {
+      if (!s.find(from))
+        throw std::invalid_argument("joint map: the source has no joint '" + from + "'");
+      if (!t.find(to))
+        throw std::invalid_argument("joint map: the target has no joint '" + to + "'");
+      report.pairs.emplace_back(from, to);
+    }
+  }
+
+  // Size: the ratio of the left legs (hip to knee to ankle), measured in the rest poses.
+  const Trajectories sourceRest = jointPositions(s, restMotion(s, motion.frameTime()));
+  const Trajectories targetRest = jointPositions(t, restMotion(t, motion.frameTime()));
+  auto leg = [](const Skeleton& k, const Trajectories& p) {
+    const int h = landmarkJoint(k, "left hip"), n = landmarkJoint(k, "left knee"),
+              a = landmarkJoint(k, "left ankle");
+    if (h < 0 || n < 0 || a < 0) return 0.0;
+    return (p.position(h, 0) - p.position(n, 0)).norm() +
+           (p.position(n, 0) - p.position(a, 0)).norm();
+  };
+  const double sourceLeg = leg(s, sourceRest);
+  const double targetLeg = leg(t, targetRest);
+  if (!(sourceLeg > 0) || !(targetLeg > 0))
+    throw std::invalid_argument(
+        "both skeletons need a left hip, knee and ankle to compare their sizes");
+  report.scale = targetLeg / sourceLeg;
+
+  // Targets: the mapped source joints, scaled about the start point on the ground.
+  const Trajectories sp = jointPositions(s, source.motion);
+  const int frames = source.motion.frameCount();
+  double ground = 1e300;
+  for (int j = 0; j < s.jointCount(); ++j) ground = std::min(ground, sp.channel(j, 1).minCoeff());
+  const int sourceRoot = s.roots().front();
+  const Eigen::Vector3d origin(sp.position(sourceRoot, 0).x(), ground,
+                               sp.position(sourceRoot, 0).z());
+  Trajectories targets(t.jointCount(), frames);
+  std::vector<double> weights(t.jointCount(), 0.0);
+  for (const auto& [from, to] : report.pairs) {
+    const int a = *s.find(from);
+    const int b = *t.find(to);
+    weights[b] = 1;
+    for (int f = 0; f < frames; ++f)
+      targets.setPosition(b, f, origin + report.scale * (sp.position(a, f) - origin));
+  }
+  // The target's own take is its rest pose, carried along by the pelvis so the IK starts close.
+  const int root = t.roots().front();
+  const int pelvis = landmarkJoint(t, "pelvis");
+  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(t.jointCount()) * frames,
+                                            Eigen::Quaterniond::Identity());
+  std::vector<Eigen::Vector3d> translations(rotations.size());
+  for (int j = 0; j < t.jointCount(); ++j)
+    for (int f = 0; f < frames; ++f)
+      translations[static_cast<std::size_t>(j) * frames + f] =
+          j == root && pelvis == root && weights[root] > 0 ? targets.position(root, f)
+                                                           : t.joint(j).offset;
+  const Motion rest = Motion::fromPose(t, motion.frameTime(), rotations, translations);
+  IkOptions ik;
+  ik.jointWeights = weights;
+  ik.maxIterations = 8;
+  ik.poseWeight = 1e-4;  // the rest pose is only a regulariser here, not a pose to stay near
+  IkResult solved = solveIk(t, rest, targets, ik);
+  double sum = 0;
+  int count = 0;
+  for (int j = 0; j < t.jointCount(); ++j)
+    if (weights[j] > 0) {
+      sum += solved.report.trackingRms[j] * solved.report.trackingRms[j];
+      ++count;
+    }
+  report.trackingRms = count ? std::sqrt(sum / count) : 0;
+  report.footSkate = footSkate(detectFootContacts(t, solved.positions, source.motion.fps()),
+                               solved.positions, source.motion.fps());
+  report.boneLengthError = solved.report.boneLengthError;
+  return {std::move(solved.skeleton), std::move(solved.motion), report};
+}
+
 }  // namespace trajex::core

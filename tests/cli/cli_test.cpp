@@ -381,9 +381,20 @@ TEST_F(Cli, RetargetToAChildWritesABvhAndAReport) {
   EXPECT_EQ(run("retarget " + amc + " --to child --age 1 -o " + out.string()).code, 2);
   EXPECT_EQ(run("retarget " + amc + " --to child -o " + out.string()).code, 2);
   EXPECT_EQ(run("retarget " + amc + " --to child --age 6 --height 1.2 -o " + out.string()).code, 2);
-  r = run("retarget " + amc + " --to other.bvh -o " + out.string());
+  r = run("retarget " + amc + " --to " + (dir / "nothere.bvh").string() + " -o " + out.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("only 'child' is supported"), std::string::npos);
+  EXPECT_NE(r.err.find("cannot open the file"), std::string::npos) << r.err;
+  // Onto another skeleton file, with the built-in joint maps or a user map.
+  const std::string cgspeed = data + "/bvh/cmu-cgspeed/131_01.bvh";
+  r = run("retarget " + amc + " --to " + cgspeed + " -o " + out.string() + " --report " +
+          report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(report))["joint_pairs"]["lfemur"], "LeftHip");
+  const fs::path map = write("map.json", R"({"nope": "Hips"})");
+  r = run("retarget " + amc + " --to " + cgspeed + " --map " + map.string() + " -o " +
+          out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("the source has no joint 'nope'"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, ComposeWritesEveryCharacterAndOnePositionsFile) {

@@ -97,5 +97,43 @@ TEST_F(RetargetWalk, SyncKeepsPaceWithoutSliding) {
   EXPECT_EQ(sync.motion.frameCount(), take.motion.frameCount());
 }
 
+TEST_F(RetargetWalk, OntoItsOwnSkeletonTheLandmarksStayPut) {
+  const SkeletonRetargetResult r = retargetToSkeleton(take.skeleton, take.motion, take.skeleton);
+  EXPECT_NEAR(r.report.scale, 1.0, 1e-12);
+  ASSERT_EQ(r.report.pairs.size(), 19u);
+  const Trajectories a = jointPositions(take.skeleton, take.motion);
+  const Trajectories b = jointPositions(r.skeleton, r.motion);
+  for (const auto& [from, to] : r.report.pairs) {
+    const int j = *take.skeleton.find(from);
+    for (int f = 0; f < a.frameCount(); f += 5)
+      EXPECT_LT((a.position(j, f) - b.position(j, f)).norm(), 1e-5) << from << " frame " << f;
+  }
+  EXPECT_LE(r.report.boneLengthError, 1e-9);
+}
+
+TEST_F(RetargetWalk, OntoOtherSkeletonFiles) {
+  const std::string dir = test::realDataDir();
+  for (const char* path :
+       {"bvh/cmu-cgspeed/131_01.bvh", "bvh/bandai-namco/dataset-1_walk_normal_001.bvh"}) {
+    SCOPED_TRACE(path);
+    const io::Take other = io::readTake(dir + "/" + path);
+    const SkeletonRetargetResult r = retargetToSkeleton(take.skeleton, take.motion, other.skeleton);
+    EXPECT_EQ(r.report.pairs.size(), 19u);
+    EXPECT_LE(r.report.boneLengthError, 1e-9);
+    const Trajectories p = jointPositions(r.skeleton, r.motion);
+    const int head = *r.skeleton.find("Head");
+    const int hips = *r.skeleton.find("Hips");
+    double lowest = 1e300;
+    for (int j = 0; j < p.jointCount(); ++j) lowest = std::min(lowest, p.channel(j, 1).minCoeff());
+    const double legs = p.position(hips, 0).y() - lowest;
+    for (int f = 0; f < p.frameCount(); ++f)
+      ASSERT_GT(p.position(head, f).y(), p.position(hips, f).y()) << f;
+    EXPECT_LT(std::abs(lowest), 0.05 * legs);      // the feet stay on the ground
+    EXPECT_LT(r.report.trackingRms, 0.06 * legs);  // landmarks followed within a few centimetres
+  }
+  EXPECT_THROW(retargetToSkeleton(take.skeleton, take.motion, take.skeleton, {{"nope", "root"}}),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace trajex::core

@@ -75,4 +75,27 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
                                      const BodyProportions& target,
                                      const RetargetOptions& options = {});
 
+// Retargeting onto another skeleton. Both skeletons are matched through body landmarks (pelvis,
+// hips, knees, ankles, toes, spine, chest, neck, head, shoulders, elbows, wrists) found by joint
+// name: built-in maps cover CMU ASF, the cgspeed and other CMU BVH conversions and Bandai Namco;
+// `jointMap` (source joint name -> target joint name) replaces them. The source's mapped joint
+// trajectories, scaled by the ratio of leg lengths about the start point on the ground, are the
+// targets of the IK on the other skeleton, starting from its rest pose.
+// Throws std::invalid_argument listing the landmarks that either skeleton lacks.
+struct SkeletonRetargetReport {
+  std::vector<std::pair<std::string, std::string>> pairs;  // source joint, target joint
+  double scale = 1;                                        // target / source leg length
+  double trackingRms = 0;                                  // of the mapped joints, target units
+  double footSkate = 0;
+  double boneLengthError = 0;
+};
+struct SkeletonRetargetResult {
+  Skeleton skeleton;
+  Motion motion;
+  SkeletonRetargetReport report;
+};
+SkeletonRetargetResult retargetToSkeleton(
+    const Skeleton& source, const Motion& motion, const Skeleton& target,
+    const std::vector<std::pair<std::string, std::string>>& jointMap = {});
+
 }  // namespace trajex::core
