@@ -24,7 +24,8 @@ Action addComposeCommand(CLI::App& app) {
       ->required();
   return [scenePath, outDir] {
     const scene::Scene s = scene::readScene(*scenePath);
-    const std::vector<scene::PlacedCharacter> characters = scene::buildScene(s);
+    std::vector<scene::ContactReport> contacts;
+    const std::vector<scene::PlacedCharacter> characters = scene::buildScene(s, &contacts);
     std::error_code ec;
     std::filesystem::create_directories(*outDir, ec);
     if (ec) throw core::InputError(*outDir, 0, "cannot create the folder: " + ec.message());
@@ -44,6 +45,9 @@ Action addComposeCommand(CLI::App& app) {
     }
     const std::string positions = (std::filesystem::path(*outDir) / "positions.csv").string();
     core::io::writeFileAtomically(positions, csv);
+    for (const scene::ContactReport& c : contacts)
+      fmt::print("contact {}: gap {:.3g} mean, {:.3g} max (before: {:.3g} mean, {:.3g} max)\n",
+                 c.description, c.gapAfterMean, c.gapAfterMax, c.gapBeforeMean, c.gapBeforeMax);
     fmt::print("wrote {} ({} characters)\n", positions, characters.size());
     return 0;
   };

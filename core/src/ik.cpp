@@ -475,8 +475,14 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   if (!options.jointWeights.empty()) baseWeight = options.jointWeights;
   Trajectories goal = targets;
   std::vector<double> weight(static_cast<std::size_t>(n) * frames);
-  for (int f = 0; f < frames; ++f)
-    for (int j = 0; j < n; ++j) weight[static_cast<std::size_t>(f) * n + j] = baseWeight[j];
+  if (!options.frameWeights.empty()) {
+    if (options.frameWeights.size() != weight.size())
+      throw std::invalid_argument("IK frame weights: one per frame and joint");
+    weight = options.frameWeights;
+  } else {
+    for (int f = 0; f < frames; ++f)
+      for (int j = 0; j < n; ++j) weight[static_cast<std::size_t>(f) * n + j] = baseWeight[j];
+  }
   const Trajectories originalPositions = jointPositions(s, m0);
   const FootContacts contacts =
       options.contacts.feet.empty()
@@ -492,7 +498,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
           const Eigen::Vector3d planted = targets.position(j, starts[r]);
           for (int f = starts[r]; f <= ends[r]; ++f) {
             goal.setPosition(j, f, planted);
-            weight[static_cast<std::size_t>(f) * n + j] = options.contactWeight * baseWeight[j];
+            weight[static_cast<std::size_t>(f) * n + j] *= options.contactWeight;
           }
         }
     }

@@ -70,6 +70,46 @@ TEST(Scene, InvalidScenesNameTheField) {
             "/characters/0/heading_deg: expected a number");
 }
 
+TEST(Scene, ContactsNameCharactersThatExist) {
+  const std::string two = R"({"name": "a", "file": "a.bvh"}, {"name": "b", "file": "b.bvh"})";
+  EXPECT_EQ(messageOf(R"({"characters": [)" + two +
+                      R"(], "contacts": [{"a": "a", "joint_a": "x", "b": "c", "joint_b": "y"}]})"),
+            "/contacts/0: no character is named 'c'");
+  EXPECT_EQ(messageOf(R"({"characters": [)" + two +
+                      R"(], "contacts": [{"a": "a", "joint_a": "x", "b": "a", "joint_b": "y"}]})"),
+            "/contacts/0: a contact ties two different characters");
+  EXPECT_EQ(
+      messageOf(
+          R"({"characters": [)" + two +
+          R"(], "contacts": [{"a": "a", "joint_a": "x", "b": "b", "joint_b": "y", "frames": [5, 2]}]})"),
+      "/contacts/0/frames: expected [first, last] whole frames, 0 <= first <= last");
+  EXPECT_EQ(messageOf(R"({"characters": [)" + two +
+                      R"(], "contacts": [{"a": "a", "b": "b", "joint_b": "y"}]})"),
+            "/contacts/0/joint_a: missing (expected a string)");
+}
+
+TEST(Scene, HandInHandClosesTheGap) {
+  const std::string walk = test::projectDataDir() + "/demo/walk.bvh";
+  const Scene s =
+      parseScene(R"({"characters": [{"name": "adult", "file": ")" + walk + R"("},
+      {"name": "child", "file": ")" +
+                     walk + R"(", "offset": [11, 0, 0], "retarget": {"to": "child", "age": 6}}],
+      "contacts": [{"a": "adult", "joint_a": "LeftWrist", "b": "child", "joint_b": "RightWrist"}]})",
+                 "scene.json");
+  std::vector<ContactReport> reports;
+  const std::vector<PlacedCharacter> c = buildScene(s, &reports);
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_GT(reports[0].gapBeforeMean, 5.0);  // about 40 cm apart when walking side by side
+  EXPECT_LT(reports[0].gapAfterMean, 0.1 * reports[0].gapBeforeMean);
+  // Both stay rigid and keep walking: the child's root still covers the adult's path.
+  const core::Trajectories a = core::jointPositions(c[0].take.skeleton, c[0].take.motion);
+  const core::Trajectories b = core::jointPositions(c[1].take.skeleton, c[1].take.motion);
+  const int last = a.frameCount() - 1;
+  EXPECT_LT(std::abs((a.position(0, last) - a.position(0, 0)).z() -
+                     (b.position(0, last) - b.position(0, 0)).z()),
+            1.0);
+}
+
 TEST(Scene, PlacementTurnsShiftsAndDelaysTheCharacter) {
   const std::string walk = test::projectDataDir() + "/demo/walk.bvh";
   const Scene s = parseScene(

@@ -83,7 +83,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
     throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) r.fail("", "expected an object with \"characters\"");
-  r.onlyKeys(j, "", {"characters", "$schema", "description"});
+  r.onlyKeys(j, "", {"characters", "contacts", "$schema", "description"});
   if (!j.contains("characters") || !j["characters"].is_array() || j["characters"].empty())
     r.fail("/characters", "expected a non-empty array of characters");
   Scene scene;
@@ -159,6 +159,34 @@ Scene parseScene(const std::string& text, const std::string& path) {
     }
     scene.characters.push_back(std::move(spec));
   }
+  if (j.contains("contacts")) {
+    if (!j["contacts"].is_array()) r.fail("/contacts", "expected an array of contacts");
+    for (std::size_t i = 0; i < j["contacts"].size(); ++i) {
+      const json& c = j["contacts"][i];
+      const std::string where = "/contacts/" + std::to_string(i);
+      if (!c.is_object()) r.fail(where, "expected an object");
+      r.onlyKeys(c, where, {"a", "joint_a", "b", "joint_b", "frames", "weight", "blend_s"});
+      ContactSpec spec;
+      spec.a = r.string(c, "a", where, true);
+      spec.jointA = r.string(c, "joint_a", where, true);
+      spec.b = r.string(c, "b", where, true);
+      spec.jointB = r.string(c, "joint_b", where, true);
+      for (const std::string* name : {&spec.a, &spec.b})
+        if (!names.count(*name)) r.fail(where, "no character is named '" + *name + "'");
+      if (spec.a == spec.b) r.fail(where, "a contact ties two different characters");
+      if (c.contains("frames")) {
+        const json& f = c["frames"];
+        if (!f.is_array() || f.size() != 2 || !f[0].is_number_integer() ||
+            !f[1].is_number_integer() || f[0].get<int>() < 0 || f[1].get<int>() < f[0].get<int>())
+          r.fail(where + "/frames", "expected [first, last] whole frames, 0 <= first <= last");
+        spec.first = f[0].get<int>();
+        spec.last = f[1].get<int>();
+      }
+      spec.weight = r.number(c, "weight", where, 200, 1e-3, 1e6);
+      spec.blendS = r.number(c, "blend_s", where, 0.25, 0, 60);
+      scene.contacts.push_back(spec);
+    }
+  }
   return scene;
 }
 
@@ -204,7 +232,105 @@ core::io::Take place(const core::io::Take& take, const CharacterSpec& spec) {
 
 }  // namespace
 
-std::vector<PlacedCharacter> buildScene(const Scene& scene) {
+namespace {
+
+// Solves every contact: each joint pulled to the midpoint of the pair, blended in and out, then
+// IK on each character that takes part.
+void holdContacts(const Scene& scene, std::vector<PlacedCharacter>& characters,
+                  std::vector<ContactReport>* reports) {
+  if (scene.contacts.empty()) return;
+  auto indexOf = [&](const std::string& name) {
+    for (std::size_t i = 0; i < characters.size(); ++i)
+      if (characters[i].name == name) return static_cast<int>(i);
+    return -1;
+  };
+  std::vector<core::Trajectories> positions;
+  for (const PlacedCharacter& c : characters)
+    positions.push_back(core::jointPositions(c.take.skeleton, c.take.motion));
+  std::vector<core::Trajectories> targets = positions;
+  std::vector<std::vector<double>> weights(characters.size());  // per character: frames × joints
+  for (std::size_t i = 0; i < characters.size(); ++i)
+    weights[i].assign(
+        static_cast<std::size_t>(positions[i].frameCount()) * positions[i].jointCount(), 1.0);
+  std::vector<char> involved(characters.size(), 0);
+  struct Resolved {
+    int a, ja, b, jb, first, last;
+  };
+  std::vector<Resolved> resolved;
+  for (std::size_t k = 0; k < scene.contacts.size(); ++k) {
+    const ContactSpec& c = scene.contacts[k];
+    const std::string where = "/contacts/" + std::to_string(k);
+    const int a = indexOf(c.a), b = indexOf(c.b);
+    const auto ja = characters[a].take.skeleton.find(c.jointA);
+    const auto jb = characters[b].take.skeleton.find(c.jointB);
+    if (!ja)
+      throw core::InputError(scene.path, 0,
+                             where + "/joint_a: '" + c.a + "' has no joint '" + c.jointA + "'");
+    if (!jb)
+      throw core::InputError(scene.path, 0,
+                             where + "/joint_b: '" + c.b + "' has no joint '" + c.jointB + "'");
+    const int frames = std::min(positions[a].frameCount(), positions[b].frameCount());
+    const int last = c.last < 0 ? frames - 1 : std::min(c.last, frames - 1);
+    if (c.first > last)
+      throw core::InputError(scene.path, 0, where + "/frames: outside both characters' frames");
+    const double fps = characters[a].take.motion.fps();
+    const double ramp = std::max(1.0, c.blendS * fps);
+    for (int f = c.first; f <= last; ++f) {
+      const double alpha = std::min({1.0, (f - c.first + 1) / ramp, (last - f + 1) / ramp});
+      const Eigen::Vector3d pa = positions[a].position(*ja, f);
+      const Eigen::Vector3d pb = positions[b].position(*jb, f);
+      const Eigen::Vector3d mid = 0.5 * (pa + pb);
+      targets[a].setPosition(*ja, f, pa + alpha * (mid - pa));
+      targets[b].setPosition(*jb, f, pb + alpha * (mid - pb));
+      weights[a][static_cast<std::size_t>(f) * positions[a].jointCount() + *ja] =
+          1 + alpha * (c.weight - 1);
+      weights[b][static_cast<std::size_t>(f) * positions[b].jointCount() + *jb] =
+          1 + alpha * (c.weight - 1);
+    }
+    involved[a] = involved[b] = 1;
+    resolved.push_back({a, *ja, b, *jb, c.first, last});
+  }
+  for (std::size_t i = 0; i < characters.size(); ++i) {
+    if (!involved[i]) continue;
+    core::IkOptions ik;
+    ik.frameWeights = weights[i];
+    ik.keepFeet = true;
+    core::IkResult solved =
+        core::solveIk(characters[i].take.skeleton, characters[i].take.motion, targets[i], ik);
+    characters[i].take.motion = std::move(solved.motion);
+    characters[i].summary += "; held in contact";
+  }
+  if (!reports) return;
+  for (std::size_t k = 0; k < resolved.size(); ++k) {
+    const Resolved& r = resolved[k];
+    const core::Trajectories pa =
+        core::jointPositions(characters[r.a].take.skeleton, characters[r.a].take.motion);
+    const core::Trajectories pb =
+        core::jointPositions(characters[r.b].take.skeleton, characters[r.b].take.motion);
+    ContactReport rep;
+    rep.description = scene.contacts[k].a + "." + scene.contacts[k].jointA + " - " +
+                      scene.contacts[k].b + "." + scene.contacts[k].jointB;
+    int n = 0;
+    for (int f = r.first; f <= r.last; ++f, ++n) {
+      const double before =
+          (positions[r.a].position(r.ja, f) - positions[r.b].position(r.jb, f)).norm();
+      const double after = (pa.position(r.ja, f) - pb.position(r.jb, f)).norm();
+      rep.gapBeforeMax = std::max(rep.gapBeforeMax, before);
+      rep.gapAfterMax = std::max(rep.gapAfterMax, after);
+      rep.gapBeforeMean += before;
+      rep.gapAfterMean += after;
+    }
+    if (n) {
+      rep.gapBeforeMean /= n;
+      rep.gapAfterMean /= n;
+    }
+    reports->push_back(rep);
+  }
+}
+
+}  // namespace
+
+std::vector<PlacedCharacter> buildScene(const Scene& scene, std::vector<ContactReport>* contacts) {
   std::vector<PlacedCharacter> out;
   for (std::size_t i = 0; i < scene.characters.size(); ++i) {
     const CharacterSpec& spec = scene.characters[i];
@@ -250,6 +376,7 @@ std::vector<PlacedCharacter> buildScene(const Scene& scene) {
     }
     out.push_back({spec.name, place(take, spec), summary});
   }
+  holdContacts(scene, out, contacts);
   return out;
 }
 

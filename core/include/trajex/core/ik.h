@@ -39,6 +39,7 @@ struct IkOptions {
   int maxIterations = 4;
   double tolerance = 1e-9;  // stop when the step is this small (relative to the skeleton size)
   std::vector<double> jointWeights;  // per joint; empty = 1 for every joint
+  std::vector<double> frameWeights;  // per frame and joint (frame-major); replaces jointWeights
   double poseWeight = 1e-2;  // pull towards the original rotations, relative to the bone scale
   bool jointLimits = false;  // clamp to the skeleton's channel limits (ASF `limits`)
   bool keepFeet = false;     // hold planted feet where they land, with contactWeight

@@ -50,9 +50,22 @@ struct CharacterSpec {
   std::optional<ExaggerateSpec> exaggerate;
 };
 
+// A joint of one character held to a joint of another over frames [first, last] (an adult and a
+// child hand in hand). Both characters give way half each: each joint is pulled to the midpoint
+// with `weight` times the weight of the other joints, blended in and out over `blend_s`, and IK
+// keeps both bodies rigid and otherwise as close to their own motion as the contact allows.
+struct ContactSpec {
+  std::string a, jointA;
+  std::string b, jointB;
+  int first = 0, last = -1;  // scene frames, 0-based inclusive; last -1 = to the end
+  double weight = 200;
+  double blendS = 0.25;
+};
+
 struct Scene {
   std::string path;
   std::vector<CharacterSpec> characters;
+  std::vector<ContactSpec> contacts;
 };
 
 Scene readScene(const std::string& path);
@@ -66,6 +79,14 @@ struct PlacedCharacter {
   std::string summary;  // what was done to it, one line
 };
 
-std::vector<PlacedCharacter> buildScene(const Scene& scene);
+// How well a contact holds: the distance between the two joints over its frames.
+struct ContactReport {
+  std::string description;
+  double gapBeforeMax = 0, gapBeforeMean = 0;  // placed characters, before the contact IK
+  double gapAfterMax = 0, gapAfterMean = 0;
+};
+
+std::vector<PlacedCharacter> buildScene(const Scene& scene,
+                                        std::vector<ContactReport>* contacts = nullptr);
 
 }  // namespace trajex::scene
