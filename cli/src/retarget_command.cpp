@@ -63,9 +63,13 @@ int retargetToSkeletonFile(const RetargetArgs& a, const core::io::Take& take) {
         "--to", 0, "expected 'child' or a skeleton file (.bvh or .asf), found '" + a.to + "'");
   core::SkeletonRetargetResult r;
   try {
+    core::RetargetOptions options;
+    options.method = core::parseRetargetMethod(a.method);
+    options.velocityRatio = a.velocityRatio;
     r = core::retargetToSkeleton(
         take.skeleton, take.motion, target,
-        a.map.empty() ? std::vector<std::pair<std::string, std::string>>{} : readJointMap(a.map));
+        a.map.empty() ? std::vector<std::pair<std::string, std::string>>{} : readJointMap(a.map),
+        options);
   } catch (const std::invalid_argument& e) {
     throw core::InputError(a.to, 0, e.what());
   }
@@ -76,6 +80,8 @@ int retargetToSkeletonFile(const RetargetArgs& a, const core::io::Take& take) {
       {"target_skeleton", a.to},
       {"joint_pairs", pairs},
       {"scale", r.report.scale},
+      {"method", a.method},
+      {"root_progress_gap_end", r.report.progressGapEnd},
       {"tracking_rms", r.report.trackingRms},
       {"foot_skate", r.report.footSkate},
       {"bone_length_error_after_ik_max_relative", r.report.boneLengthError}};

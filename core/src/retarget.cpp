@@ -447,7 +447,8 @@ Motion restMotion(const Skeleton& s, double frameTime) {
 
 SkeletonRetargetResult retargetToSkeleton(
     const Skeleton& sourceSkeleton, const Motion& motion, const Skeleton& targetIn,
-    const std::vector<std::pair<std::string, std::string>>& jointMap) {
+    const std::vector<std::pair<std::string, std::string>>& jointMap,
+    const RetargetOptions& options) {
   const io::Take source = io::toBvh(io::Take{sourceSkeleton, motion, io::Format::Bvh, "", ""});
   const io::Take target = io::toBvh(
       io::Take{targetIn, restMotion(targetIn, motion.frameTime()), io::Format::Bvh, "", ""});
@@ -513,6 +514,47 @@ SkeletonRetargetResult retargetToSkeleton(
     for (int f = 0; f < frames; ++f)
       targets.setPosition(b, f, origin + report.scale * (sp.position(a, f) - origin));
   }
+  std::vector<int> mapped;
+  for (int j = 0; j < t.jointCount(); ++j)
+    if (weights[j] > 0) mapped.push_back(j);
+  // The physical size ratio (the files may use different length units, as CMU and Bandai Namco
+  // do); travel is compared in metres.
+  const double unitRatio = s.lengthUnit().metresPerUnit / t.lengthUnit().metresPerUnit;
+  const double k = report.scale / unitRatio;
+  auto horizontalTravel = [&](int f) {
+    Eigen::Vector3d d = sp.position(sourceRoot, f) - sp.position(sourceRoot, 0);
+    d.y() = 0;
+    return d;
+  };
+  if (options.method == RetargetMethod::Velocity) {
+    // Travel moves on at the speed ratio instead of the size ratio.
+    const double r = options.velocityRatio > 0 ? options.velocityRatio : std::sqrt(k);
+    for (int j : mapped)
+      for (int f = 0; f < frames; ++f)
+        targets.setPosition(
+            j, f, targets.position(j, f) + (r / k - 1) * report.scale * horizontalTravel(f));
+  }
+  const FootContacts contacts = detectFootContacts(t, targets, source.motion.fps());
+  if (options.method == RetargetMethod::Sync && std::abs(k - 1) > 1e-9) {
+    // Each step (between foot strikes) stretched by 1/k, so the target covers the source's path.
+    std::vector<int> strikes{0};
+    for (const auto& c : contacts.contact)
+      for (int f = 1; f < frames; ++f)
+        if (c[f] && !c[f - 1]) strikes.push_back(f);
+    strikes.push_back(frames - 1);
+    std::sort(strikes.begin(), strikes.end());
+    std::vector<FrameRange> ranges;
+    const int minimum = std::max(2, static_cast<int>(0.1 * source.motion.fps()));
+    for (std::size_t i = 1; i < strikes.size(); ++i)
+      if (strikes[i] - (ranges.empty() ? 0 : ranges.back().last) >= minimum)
+        ranges.push_back({ranges.empty() ? 0 : ranges.back().last, strikes[i]});
+    if (!ranges.empty()) ranges.back().last = frames - 1;
+    if (ranges.empty()) ranges.push_back({0, frames - 1});
+    FitOptions fit;
+    fit.boundary = Boundary::Reflect;
+    fit.extrapolation = 2.0;
+    targets = stretch(targets, source.motion.fps(), ranges, mapped, 1.0 / k, fit).positions;
+  }
   // The target's own take is its rest pose, carried along by the pelvis so the IK starts close.
   const int root = t.roots().front();
   const int pelvis = landmarkJoint(t, "pelvis");
@@ -529,6 +571,10 @@ SkeletonRetargetResult retargetToSkeleton(
   ik.jointWeights = weights;
   ik.maxIterations = 8;
   ik.poseWeight = 1e-4;  // the rest pose is only a regulariser here, not a pose to stay near
+  if (options.method == RetargetMethod::Sync) {
+    ik.keepFeet = true;
+    ik.contacts = contacts;
+  }
   IkResult solved = solveIk(t, rest, targets, ik);
   double sum = 0;
   int count = 0;
@@ -541,6 +587,14 @@ SkeletonRetargetResult retargetToSkeleton(
   report.footSkate = footSkate(detectFootContacts(t, solved.positions, source.motion.fps()),
                                solved.positions, source.motion.fps());
   report.boneLengthError = solved.report.boneLengthError;
+  if (pelvis >= 0) {
+    // How far behind the source the target ends, in the source's units.
+    const Eigen::Vector3d a = horizontalTravel(frames - 1);
+    Eigen::Vector3d c =
+        solved.positions.position(pelvis, frames - 1) - solved.positions.position(pelvis, 0);
+    c.y() = 0;
+    report.progressGapEnd = (a - c / unitRatio).norm();
+  }
   return {std::move(solved.skeleton), std::move(solved.motion), report};
 }
 

@@ -389,7 +389,10 @@ TEST_F(Cli, RetargetToAChildWritesABvhAndAReport) {
   r = run("retarget " + amc + " --to " + cgspeed + " -o " + out.string() + " --report " +
           report.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(slurp(report))["joint_pairs"]["lfemur"], "LeftHip");
+  const auto onto = nlohmann::json::parse(slurp(report));
+  EXPECT_EQ(onto["joint_pairs"]["lfemur"], "LeftHip");
+  EXPECT_EQ(onto["method"], "sync");
+  EXPECT_LT(onto["root_progress_gap_end"].get<double>(), 1.0);  // keeps pace (CMU units)
   const fs::path map = write("map.json", R"({"nope": "Hips"})");
   r = run("retarget " + amc + " --to " + cgspeed + " --map " + map.string() + " -o " +
           out.string());

@@ -4,6 +4,7 @@
 
 #include "test_data.h"
 #include "trajex/core/ik.h"
+#include "trajex/core/io/bvh.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/core/trajectory_filter.h"
@@ -46,6 +47,24 @@ TEST(IkRealData, BonesAreExactAfterExaggeration) {
       after += (r.positions.joint(j) - targets.joint(j)).rowwise().norm().mean();
     }
     EXPECT_LT(after, 0.6 * before);
+  }
+}
+
+TEST(IkRealData, ExaggeratedTakeWrittenAsBvhReadsBackTheSame) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const char* path :
+       {"asf-amc/02/02_05.amc", "bvh/bandai-namco/dataset-1_walk_childish_001.bvh"}) {
+    SCOPED_TRACE(path);
+    const io::Take take = io::readTake(dir + "/" + path);
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    const IkResult r =
+        solveIk(take.skeleton, take.motion,
+                cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps()));
+    const io::Take back = io::parseBvh(io::formatBvh(r.skeleton, r.motion), "exaggerated.bvh");
+    EXPECT_LT((jointPositions(back.skeleton, back.motion).data() - r.positions.data())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6);
   }
 }
 

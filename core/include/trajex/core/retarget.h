@@ -88,14 +88,19 @@ struct SkeletonRetargetReport {
   double trackingRms = 0;                                  // of the mapped joints, target units
   double footSkate = 0;
   double boneLengthError = 0;
+  double progressGapEnd = 0;  // how far behind the source's progress the target ends (source units)
 };
 struct SkeletonRetargetResult {
   Skeleton skeleton;
   Motion motion;
   SkeletonRetargetReport report;
 };
+// `options.method` acts as for a child: naive scales the whole motion by the leg ratio; velocity
+// then moves the travel on by the speed ratio; sync stretches each step so the target covers the
+// source's path, with planted feet.
 SkeletonRetargetResult retargetToSkeleton(
     const Skeleton& source, const Motion& motion, const Skeleton& target,
-    const std::vector<std::pair<std::string, std::string>>& jointMap = {});
+    const std::vector<std::pair<std::string, std::string>>& jointMap = {},
+    const RetargetOptions& options = {RetargetMethod::Naive, 0, 0});
 
 }  // namespace trajex::core
