@@ -109,6 +109,32 @@ std::vector<BodyPart> classify(const Skeleton& s) {
   return part;
 }
 
+// The sync method's exaggeration: every step (from one foot strike to the next, at least 0.1 s)
+// stretched by `factor` with the end-point fit. Odd reflection at the range ends puts the end
+// points exactly on the chords, so each step covers `factor` times its ground.
+FitResult stretchSteps(const Trajectories& positions, double fps, const FootContacts& contacts,
+                       const std::vector<int>& joints, double factor) {
+  const int frames = positions.frameCount();
+  std::vector<int> strikes{0};
+  for (const auto& c : contacts.contact)
+    for (int f = 1; f < frames; ++f)
+      if (c[f] && !c[f - 1]) strikes.push_back(f);
+  strikes.push_back(frames - 1);
+  std::sort(strikes.begin(), strikes.end());
+  std::vector<FrameRange> ranges;
+  const int minimum = std::max(2, static_cast<int>(0.1 * fps));
+  for (std::size_t i = 1; i < strikes.size(); ++i) {
+    const int start = ranges.empty() ? 0 : ranges.back().last;
+    if (strikes[i] - start >= minimum) ranges.push_back({start, strikes[i]});
+  }
+  if (ranges.empty()) ranges.push_back({0, frames - 1});
+  ranges.back().last = frames - 1;
+  FitOptions fit;
+  fit.boundary = Boundary::Reflect;
+  fit.extrapolation = 2.0;
+  return stretch(positions, fps, ranges, joints, factor, fit);
+}
+
 double ratioOf(const BodyProportions& p, BodyPart part) {
   switch (part) {
     case BodyPart::Trunk:
@@ -332,23 +358,8 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
     // foot strikes) stretched by 1/k with the end-point fit, then IK with planted feet.
     const Trajectories small = jointPositions(child, result.motion);
     const FootContacts contacts = detectFootContacts(child, small, result.motion.fps());
-    std::vector<int> strikes{0};
-    for (const auto& c : contacts.contact)
-      for (int f = 1; f < frames; ++f)
-        if (c[f] && !c[f - 1]) strikes.push_back(f);
-    strikes.push_back(frames - 1);
-    std::sort(strikes.begin(), strikes.end());
-    std::vector<FrameRange> ranges;
-    const int minimum = std::max(2, static_cast<int>(0.1 * result.motion.fps()));
-    for (std::size_t i = 1; i < strikes.size(); ++i)
-      if (strikes[i] - (ranges.empty() ? 0 : ranges.back().last) >= minimum)
-        ranges.push_back({ranges.empty() ? 0 : ranges.back().last, strikes[i]});
-    if (!ranges.empty()) ranges.back().last = frames - 1;
-    if (ranges.empty()) ranges.push_back({0, frames - 1});
-    FitOptions fit;
-    fit.boundary = Boundary::Reflect;  // the end points then lie exactly on the chords
-    fit.extrapolation = 2.0;
-    const FitResult stretched = stretch(small, result.motion.fps(), ranges, {}, 1.0 / k, fit);
+    const FitResult stretched =
+        stretchSteps(small, result.motion.fps(), contacts, std::vector<int>{}, 1.0 / k);
     IkOptions ik;
     ik.keepFeet = true;
     ik.contacts = contacts;
@@ -536,24 +547,8 @@ SkeletonRetargetResult retargetToSkeleton(
   }
   const FootContacts contacts = detectFootContacts(t, targets, source.motion.fps());
   if (options.method == RetargetMethod::Sync && std::abs(k - 1) > 1e-9) {
-    // Each step (between foot strikes) stretched by 1/k, so the target covers the source's path.
-    std::vector<int> strikes{0};
-    for (const auto& c : contacts.contact)
-      for (int f = 1; f < frames; ++f)
-        if (c[f] && !c[f - 1]) strikes.push_back(f);
-    strikes.push_back(frames - 1);
-    std::sort(strikes.begin(), strikes.end());
-    std::vector<FrameRange> ranges;
-    const int minimum = std::max(2, static_cast<int>(0.1 * source.motion.fps()));
-    for (std::size_t i = 1; i < strikes.size(); ++i)
-      if (strikes[i] - (ranges.empty() ? 0 : ranges.back().last) >= minimum)
-        ranges.push_back({ranges.empty() ? 0 : ranges.back().last, strikes[i]});
-    if (!ranges.empty()) ranges.back().last = frames - 1;
-    if (ranges.empty()) ranges.push_back({0, frames - 1});
-    FitOptions fit;
-    fit.boundary = Boundary::Reflect;
-    fit.extrapolation = 2.0;
-    targets = stretch(targets, source.motion.fps(), ranges, mapped, 1.0 / k, fit).positions;
+    // Each step stretched by 1/k, so the target covers the source's path.
+    targets = stretchSteps(targets, source.motion.fps(), contacts, mapped, 1.0 / k).positions;
   }
   // The target's own take is its rest pose, carried along by the pelvis so the IK starts close.
   const int root = t.roots().front();
