@@ -14,3 +14,9 @@ add_executable(trajex_ik_bench ik_bench.cpp)
 target_link_libraries(trajex_ik_bench PRIVATE trajex::core benchmark::benchmark)
 target_compile_definitions(trajex_ik_bench PRIVATE TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh")
 trajex_set_warnings(trajex_ik_bench)
+
+add_executable(trajex_segmentation_bench segmentation_bench.cpp)
+target_link_libraries(trajex_segmentation_bench PRIVATE trajex::segmentation benchmark::benchmark)
+target_compile_definitions(trajex_segmentation_bench PRIVATE
+  TRAJEX_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/mocap")
+trajex_set_warnings(trajex_segmentation_bench)

@@ -11,6 +11,7 @@ add_executable(trajex
   src/exaggerate_command.cpp
   src/retarget_command.cpp
   src/compose_command.cpp
+  src/segment_command.cpp
 )
-target_link_libraries(trajex PRIVATE trajex::core trajex::scene CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(trajex PRIVATE trajex::core trajex::scene trajex::segmentation CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 trajex_set_warnings(trajex)

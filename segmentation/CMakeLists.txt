@@ -1,4 +1,7 @@
-# trajex::segmentation — cuts takes into clips (filled by the segmentation work).
-add_library(trajex_segmentation INTERFACE)
+# trajex::segmentation — cuts takes into clips where the filter response changes; evaluation
+# against labels.
+add_library(trajex_segmentation src/segmentation.cpp)
 add_library(trajex::segmentation ALIAS trajex_segmentation)
-target_link_libraries(trajex_segmentation INTERFACE trajex::core)
+target_include_directories(trajex_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(trajex_segmentation PUBLIC trajex::core)
+trajex_set_warnings(trajex_segmentation)

@@ -32,6 +32,9 @@ trajex_add_test(core_realdata_tests LABEL realdata
   SOURCES core/realdata_test.cpp core/filter_realdata_test.cpp core/ik_realdata_test.cpp core/retarget_test.cpp
   LIBS trajex::core)
 
+trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentation_test.cpp
+  LIBS trajex::segmentation)
+
 if(TARGET trajex_scene)
   trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::scene)
 endif()

@@ -16,5 +16,7 @@ Action addStretchCommand(CLI::App& app);
 Action addExaggerateCommand(CLI::App& app);
 Action addRetargetCommand(CLI::App& app);
 Action addComposeCommand(CLI::App& app);
+Action addSegmentCommand(CLI::App& app);
+Action addSegmentEvalCommand(CLI::App& app);
 
 }  // namespace trajex::cli

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   add(addExaggerateCommand);
   add(addRetargetCommand);
   add(addComposeCommand);
+  add(addSegmentCommand);
+  add(addSegmentEvalCommand);
 
   try {
     app.parse(argc, argv);

@@ -421,4 +421,42 @@ TEST_F(Cli, ComposeWritesEveryCharacterAndOnePositionsFile) {
   EXPECT_NE(r.err.find("/characters/0/offset: expected three numbers"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, SegmentAndEvaluateAgainstTheLabels) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/86/86_01.amc";
+  const std::string labels = data + "/segmentation/cmu86_segments.csv";
+  const fs::path csv = dir / "seg.csv", json = dir / "seg.json", cue = dir / "cue.csv",
+                 clips = dir / "clips";
+  Result r = run("segment " + amc + " -o " + csv.string() + " --json " + json.string() + " --cue " +
+                 cue.string() + " --export-clips " + clips.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(csv).rfind("segment,start_frame,end_frame,start_s,end_s,score\n0,0,", 0), 0u);
+  EXPECT_EQ(nlohmann::json::parse(slurp(json))["frames_are_zero_based"], true);
+  EXPECT_EQ(slurp(cue).rfind("frame,time,cue\n", 0), 0u);
+  EXPECT_TRUE(fs::exists(clips / "86_01_segment00.bvh"));
+  r = run("segment-eval --truth " + labels + " --trial 86_01 --pred " + csv.string() +
+          " --tolerance 1s --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto e = nlohmann::json::parse(r.out);
+  for (const char* key : {"precision", "recall", "f1", "tp", "fp", "fn"})
+    EXPECT_TRUE(e.contains(key)) << key;
+  EXPECT_GE(e["f1"].get<double>(), 0.8);
+  r = run("segment-eval --truth " + labels + " --trial 86_01 --pred " + csv.string());
+  EXPECT_NE(r.out.find("precision"), std::string::npos);
+  // Unknown trial, and segments of another take (frame counts disagree): clear errors.
+  r = run("segment-eval --truth " + labels + " --trial 42_01 --pred " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no segments for trial '42_01'"), std::string::npos) << r.err;
+  r = run("segment-eval --truth " + labels + " --trial 86_09 --pred " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cover 4579 frames but trial 86_09 has 4794"), std::string::npos) << r.err;
+  // An empty prediction (no cuts) is a stated result: F1 0.
+  const fs::path one =
+      write("one.csv", "segment,start_frame,end_frame,start_s,end_s,score\n0,0,4578,0,38.15,1\n");
+  r = run("segment-eval --truth " + labels + " --trial 86_01 --pred " + one.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["f1"], 0.0);
+  EXPECT_EQ(run("segment " + amc + " --min-length 3f -o " + csv.string()).code, 2);
+}
+
 }  // namespace

@@ -1,0 +1,84 @@
+#pragma once
+
+// Cutting takes into clips where the filter response changes, and scoring cuts against labels.
+//
+// The cue. Each joint's LoG response magnitude |j_k ⊗ G''_σ| is divided by its own median over
+// the take (so neither the length unit nor a few fast joints dominate; a rigid motion of the
+// whole take changes nothing, since the LoG is zero-mean) and compressed with log(1 + x). The
+// "log" cue is the novelty of these per-joint features: the distance between their mean over
+// the window before a frame and over the window after it. It peaks where the way the body moves
+// changes — walking into a jump, a punch into walking — which is where a take is cut.
+// The "bones" cue does the same with the bone-length change the cartoon filter causes (per bone
+// |relative change|); "combined" averages the two after scaling each to its own maximum.
+// Cuts are the cue's local maxima above a fraction of its maximum, kept greedily from the
+// highest, at least the minimum segment length apart.
+
+#include <string>
+#include <vector>
+
+#include "trajex/core/log_kernel.h"
+#include "trajex/core/motion.h"
+#include "trajex/core/skeleton.h"
+#include "trajex/core/trajectories.h"
+
+namespace trajex::segmentation {
+
+enum class CueKind { Log, Bones, Combined };
+CueKind parseCueKind(const std::string& name);  // log, bones, combined
+
+// A time series the vis and GUI can plot, one value per frame.
+struct Cue {
+  std::string name;
+  std::vector<double> values;
+};
+
+struct CueOptions {
+  CueKind kind = CueKind::Log;
+  std::vector<core::Sigma> sigmas{
+      {0.1, core::SigmaUnit::Seconds}};  // several: features side by side
+  double windowS = 1.5;                  // novelty window on each side of a frame
+};
+
+Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
+               const CueOptions& options = {});
+
+struct CutOptions {
+  double minSegmentS = 3.0;  // no two cuts closer than this, none closer to the ends
+  double threshold = 0.4;    // a cut's cue value relative to the take's maximum
+};
+
+// 0-based frames where the take is cut; each cut is the last frame of a segment.
+std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options = {});
+
+struct Segment {
+  int first = 0, last = 0;  // 0-based, inclusive
+  double score = 0;  // cue value at the cut that ends it, relative to the maximum (1 at the end)
+};
+std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, const Cue& cue);
+
+// CSV `segment,start_frame,end_frame,start_s,end_s,score` (0-based, inclusive) and JSON.
+std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime);
+std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
+                               const std::string& file);
+// Reads trajex's own segment CSV back as cut frames (the end of every segment but the last).
+std::vector<int> readPredictedCuts(const std::string& csvPath, int* frames = nullptr);
+
+// Boundary precision/recall/F1: each true cut matches at most one predicted cut within the
+// tolerance, nearest pairs first.
+struct Evaluation {
+  int tp = 0, fp = 0, fn = 0;
+  double precision = 0, recall = 0, f1 = 0;
+  std::vector<std::pair<int, int>> matched;  // true cut, predicted cut
+  std::vector<int> missed;                   // true cuts without a match
+  std::vector<int> spurious;                 // predicted cuts without a match
+};
+Evaluation evaluateCuts(const std::vector<int>& truth, const std::vector<int>& predicted,
+                        int toleranceFrames);
+
+// Cuts (0-based) of one trial from a label CSV like cmu86_segments.csv: 1-based inclusive
+// segments; the cut after a segment ending at 1-based frame e is 0-based frame e − 1.
+// `frames` receives the trial's frame count (its last end frame).
+std::vector<int> readTruthCuts(const std::string& csvPath, const std::string& trial,
+                               int* frames = nullptr);
+
+}  // namespace trajex::segmentation

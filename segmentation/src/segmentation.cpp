@@ -1,0 +1,279 @@
+#include "trajex/segmentation/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "trajex/core/error.h"
+#include "trajex/core/trajectory_filter.h"
+
+namespace trajex::segmentation {
+
+CueKind parseCueKind(const std::string& name) {
+  if (name == "log") return CueKind::Log;
+  if (name == "bones") return CueKind::Bones;
+  if (name == "combined") return CueKind::Combined;
+  throw std::invalid_argument("unknown cue '" + name + "'; expected log, bones or combined");
+}
+
+namespace {
+
+// Each column divided by its median, then log(1 + x); columns that never move are dropped.
+void normalise(Eigen::MatrixXd& m) {
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    Eigen::VectorXd v = m.col(c);
+    if (v.size() == 0) continue;
+    double* mid = v.data() + v.size() / 2;
+    std::nth_element(v.data(), mid, v.data() + v.size());
+    const double median = *mid;
+    if (median > 0)
+      m.col(c) = (m.col(c).array() / median).log1p().matrix();
+    else
+      m.col(c).setZero();
+  }
+}
+
+// Distance between the mean feature vectors before and after each frame.
+std::vector<double> novelty(const Eigen::MatrixXd& features, int window) {
+  const int n = static_cast<int>(features.rows());
+  std::vector<double> out(n, 0.0);
+  if (window < 1 || 2 * window > n) return out;
+  // Running sums make every frame O(features) whatever the window.
+  Eigen::MatrixXd prefix = Eigen::MatrixXd::Zero(n + 1, features.cols());
+  for (int f = 0; f < n; ++f) prefix.row(f + 1) = prefix.row(f) + features.row(f);
+  for (int f = window; f + window <= n; ++f) {
+    const Eigen::RowVectorXd before = (prefix.row(f) - prefix.row(f - window)) / window;
+    const Eigen::RowVectorXd after = (prefix.row(f + window) - prefix.row(f)) / window;
+    out[f] = (after - before).norm();
+  }
+  return out;
+}
+
+std::vector<double> scaledToMax(std::vector<double> v) {
+  const double m = v.empty() ? 0 : *std::max_element(v.begin(), v.end());
+  if (m > 0)
+    for (double& x : v) x /= m;
+  return v;
+}
+
+}  // namespace
+
+Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
+               const CueOptions& options) {
+  if (options.sigmas.empty()) throw std::invalid_argument("give at least one filter width");
+  const int frames = positions.frameCount();
+  const int window = static_cast<int>(std::lround(options.windowS * fps));
+  auto features = [&](bool bones) {
+    std::vector<Eigen::MatrixXd> blocks;
+    for (const core::Sigma& sigma : options.sigmas) {
+      Eigen::MatrixXd m;
+      if (bones) {
+        const core::Trajectories filtered =
+            core::cartoonFilter(positions, sigma, std::pow(sigma.seconds(fps), 2), fps);
+        m = core::boneLengths(skeleton, positions, filtered).relative.cwiseAbs();
+      } else {
+        m = core::responseMagnitude(core::logResponse(positions, sigma, fps));
+      }
+      normalise(m);
+      blocks.push_back(std::move(m));
+    }
+    Eigen::Index cols = 0;
+    for (const auto& b : blocks) cols += b.cols();
+    Eigen::MatrixXd all(frames, cols);
+    Eigen::Index at = 0;
+    for (const auto& b : blocks) {
+      all.middleCols(at, b.cols()) = b;
+      at += b.cols();
+    }
+    return all;
+  };
+  Cue cue;
+  switch (options.kind) {
+    case CueKind::Log:
+      cue = {"log", novelty(features(false), window)};
+      break;
+    case CueKind::Bones:
+      cue = {"bones", novelty(features(true), window)};
+      break;
+    case CueKind::Combined: {
+      const std::vector<double> a = scaledToMax(novelty(features(false), window));
+      const std::vector<double> b = scaledToMax(novelty(features(true), window));
+      cue.name = "combined";
+      cue.values.resize(frames);
+      for (int f = 0; f < frames; ++f) cue.values[f] = 0.5 * (a[f] + b[f]);
+      break;
+    }
+  }
+  return cue;
+}
+
+std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options) {
+  const auto& v = cue.values;
+  const int n = static_cast<int>(v.size());
+  const int gap = std::max(1, static_cast<int>(std::lround(options.minSegmentS * fps)));
+  const double top = n ? *std::max_element(v.begin(), v.end()) : 0;
+  if (!(top > 0)) return {};
+  std::vector<std::pair<double, int>> peaks;
+  for (int f = 1; f + 1 < n; ++f)
+    if (v[f] >= v[f - 1] && v[f] > v[f + 1] && v[f] >= options.threshold * top)
+      peaks.emplace_back(v[f], f);
+  std::sort(peaks.begin(), peaks.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<int> cuts;
+  for (const auto& [value, f] : peaks) {
+    if (f < gap - 1 || f > n - 1 - gap)
+      continue;  // segments at the ends are at least `gap` long too
+    if (std::all_of(cuts.begin(), cuts.end(), [&](int c) { return std::abs(c - f) >= gap; }))
+      cuts.push_back(f);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  return cuts;
+}
+
+std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, const Cue& cue) {
+  std::vector<Segment> out;
+  const double top =
+      cue.values.empty()
+          ? 0
+          : std::max(1e-300, *std::max_element(cue.values.begin(), cue.values.end()));
+  int first = 0;
+  for (int c : cuts) {
+    out.push_back(
+        {first, c, top > 0 && c < static_cast<int>(cue.values.size()) ? cue.values[c] / top : 0});
+    first = c + 1;
+  }
+  if (frames > 0) out.push_back({first, frames - 1, 1.0});
+  return out;
+}
+
+std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "segment,start_frame,end_frame,start_s,end_s,score\n";
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    out << i << ',' << segments[i].first << ',' << segments[i].last << ','
+        << segments[i].first * frameTime << ',' << segments[i].last * frameTime << ','
+        << segments[i].score << '\n';
+  return out.str();
+}
+
+std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
+                               const std::string& file) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "{\n  \"file\": \"" << file
+      << "\",\n  \"frames_are_zero_based\": true,\n  \"segments\": [";
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    out << (i ? "," : "") << "\n    {\"segment\": " << i
+        << ", \"start_frame\": " << segments[i].first << ", \"end_frame\": " << segments[i].last
+        << ", \"start_s\": " << segments[i].first * frameTime
+        << ", \"end_s\": " << segments[i].last * frameTime << ", \"score\": " << segments[i].score
+        << "}";
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
+namespace {
+std::vector<std::vector<std::string>> readCsv(const std::string& path, const std::string& header) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, 0, "cannot open the file");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  long number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1) {
+      if (line.rfind(header, 0) != 0)
+        throw core::InputError(path, 1, "expected the header " + header + ",...");
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    fields.push_back(std::to_string(number));  // the line, for errors
+    rows.push_back(std::move(fields));
+  }
+  return rows;
+}
+
+int wholeNumber(const std::string& path, const std::vector<std::string>& row, std::size_t i,
+                const char* what) {
+  const long line = std::stol(row.back());
+  if (i + 1 >= row.size())
+    throw core::InputError(path, line, std::string("expected a ") + what + " column");
+  try {
+    std::size_t used = 0;
+    const int v = std::stoi(row[i], &used);
+    if (used != row[i].size()) throw std::invalid_argument("trailing text");
+    return v;
+  } catch (const std::exception&) {
+    throw core::InputError(path, line,
+                           std::string("expected a whole ") + what + ", found '" + row[i] + "'");
+  }
+}
+}  // namespace
+
+std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
+  const auto rows = readCsv(path, "segment,start_frame,end_frame");
+  std::vector<int> ends;
+  for (const auto& r : rows) ends.push_back(wholeNumber(path, r, 2, "end_frame"));
+  std::sort(ends.begin(), ends.end());
+  if (frames) *frames = ends.empty() ? 0 : ends.back() + 1;
+  if (!ends.empty()) ends.pop_back();  // the last segment ends with the take
+  return ends;
+}
+
+Evaluation evaluateCuts(const std::vector<int>& truth, const std::vector<int>& predicted,
+                        int tolerance) {
+  Evaluation e;
+  struct Pair {
+    int distance, t, p;
+  };
+  std::vector<Pair> pairs;
+  for (int t = 0; t < static_cast<int>(truth.size()); ++t)
+    for (int p = 0; p < static_cast<int>(predicted.size()); ++p)
+      if (const int d = std::abs(truth[t] - predicted[p]); d <= tolerance)
+        pairs.push_back({d, t, p});
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.distance != b.distance ? a.distance < b.distance
+                                    : (a.t != b.t ? a.t < b.t : a.p < b.p);
+  });
+  std::vector<char> usedT(truth.size(), 0), usedP(predicted.size(), 0);
+  for (const Pair& pr : pairs) {
+    if (usedT[pr.t] || usedP[pr.p]) continue;
+    usedT[pr.t] = usedP[pr.p] = 1;
+    e.matched.emplace_back(truth[pr.t], predicted[pr.p]);
+  }
+  std::sort(e.matched.begin(), e.matched.end());
+  for (std::size_t t = 0; t < truth.size(); ++t)
+    if (!usedT[t]) e.missed.push_back(truth[t]);
+  for (std::size_t p = 0; p < predicted.size(); ++p)
+    if (!usedP[p]) e.spurious.push_back(predicted[p]);
+  e.tp = static_cast<int>(e.matched.size());
+  e.fp = static_cast<int>(e.spurious.size());
+  e.fn = static_cast<int>(e.missed.size());
+  e.precision =
+      predicted.empty() ? 0 : static_cast<double>(e.tp) / static_cast<double>(predicted.size());
+  e.recall = truth.empty() ? 0 : static_cast<double>(e.tp) / static_cast<double>(truth.size());
+  e.f1 = e.precision + e.recall > 0 ? 2 * e.precision * e.recall / (e.precision + e.recall) : 0;
+  return e;
+}
+
+std::vector<int> readTruthCuts(const std::string& path, const std::string& trial, int* frames) {
+  const auto rows = readCsv(path, "trial,segment,label,start_frame,end_frame");
+  std::vector<int> ends;
+  for (const auto& r : rows)
+    if (!r.empty() && r[0] == trial) ends.push_back(wholeNumber(path, r, 4, "end_frame"));
+  if (ends.empty()) throw core::InputError(path, 0, "no segments for trial '" + trial + "'");
+  std::sort(ends.begin(), ends.end());
+  if (frames) *frames = ends.back();
+  std::vector<int> cuts;
+  for (std::size_t i = 0; i + 1 < ends.size(); ++i) cuts.push_back(ends[i] - 1);
+  return cuts;
+}
+
+}  // namespace trajex::segmentation

@@ -1,0 +1,166 @@
+#include "trajex/segmentation/segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test_data.h"
+#include "trajex/core/error.h"
+#include "trajex/core/io/reader.h"
+#include "trajex/core/kinematics.h"
+
+namespace trajex::segmentation {
+namespace {
+
+TEST(Evaluation, CountsMatchesOnHandMadeCases) {
+  // Truth 100, 200, 300; predictions 105 (hit), 190 and 210 (one hit, one spare), 500 (miss).
+  Evaluation e = evaluateCuts({100, 200, 300}, {105, 190, 210, 500}, 10);
+  EXPECT_EQ(e.tp, 2);
+  EXPECT_EQ(e.fp, 2);
+  EXPECT_EQ(e.fn, 1);
+  EXPECT_DOUBLE_EQ(e.precision, 0.5);
+  EXPECT_DOUBLE_EQ(e.recall, 2.0 / 3);
+  EXPECT_NEAR(e.f1, 2 * 0.5 * (2.0 / 3) / (0.5 + 2.0 / 3), 1e-15);
+  EXPECT_EQ(e.missed, std::vector<int>{300});
+  // Each true cut matches once: two predictions near one truth give one hit.
+  e = evaluateCuts({100}, {98, 102}, 5);
+  EXPECT_EQ(e.tp, 1);
+  EXPECT_EQ(e.fp, 1);
+  // The nearest pairs are matched first.
+  e = evaluateCuts({100, 110}, {108}, 10);
+  ASSERT_EQ(e.matched.size(), 1u);
+  EXPECT_EQ(e.matched[0].first, 110);
+  // Empty predictions: recall 0, F1 0, no division by zero.
+  e = evaluateCuts({100}, {}, 10);
+  EXPECT_EQ(e.f1, 0);
+  EXPECT_EQ(e.fn, 1);
+}
+
+TEST(Cuts, PeaksAboveTheThresholdAndApart) {
+  Cue cue{"test", std::vector<double>(1000, 0.0)};
+  auto bump = [&](int at, double height) {
+    for (int f = at - 20; f <= at + 20; ++f)
+      cue.values[f] += height * (1 - std::abs(f - at) / 21.0);
+  };
+  bump(300, 1.0);
+  bump(340, 0.9);  // too close to 300
+  bump(600, 0.5);
+  bump(800, 0.2);  // below the threshold
+  CutOptions options;
+  options.minSegmentS = 1.0;
+  options.threshold = 0.4;
+  EXPECT_EQ(findCuts(cue, 100, options), (std::vector<int>{300, 600}));
+  const auto segments = segmentsFromCuts({300, 600}, 1000, cue);
+  ASSERT_EQ(segments.size(), 3u);
+  EXPECT_EQ(segments[1].first, 301);
+  EXPECT_EQ(segments[1].last, 600);
+  EXPECT_EQ(segments[2].last, 999);
+}
+
+TEST(SegmentFiles, CsvReadsBackAsCuts) {
+  Cue cue{"test", std::vector<double>(500, 1.0)};
+  const std::string csv = formatSegmentsCsv(segmentsFromCuts({99, 299}, 500, cue), 0.01);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "segment,start_frame,end_frame,start_s,end_s,score");
+  const std::string path = std::filesystem::temp_directory_path() / "trajex-segments-test.csv";
+  std::ofstream(path) << csv;
+  int frames = 0;
+  EXPECT_EQ(readPredictedCuts(path, &frames), (std::vector<int>{99, 299}));
+  EXPECT_EQ(frames, 500);
+  std::filesystem::remove(path);
+  EXPECT_THROW(readTruthCuts("/nonexistent.csv", "86_01"), core::InputError);
+}
+
+class LabelledTakes : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = test::realDataDir();
+    if (dir.empty()) {
+      if (test::runningInCi()) FAIL() << "real mocap data not found; CI must have it";
+      GTEST_SKIP() << "real mocap data not found: set TRAJEX_DATA_DIR";
+    }
+  }
+  std::string dir;
+};
+
+TEST_F(LabelledTakes, ReadsTheCmu86Labels) {
+  int frames = 0;
+  const std::vector<int> cuts =
+      readTruthCuts(dir + "/segmentation/cmu86_segments.csv", "86_01", &frames);
+  EXPECT_EQ(frames, 4579);
+  EXPECT_EQ(cuts, (std::vector<int>{549, 1149, 1979, 2499, 3199, 4064}));
+  EXPECT_THROW(readTruthCuts(dir + "/segmentation/cmu86_segments.csv", "99_99"), core::InputError);
+}
+
+TEST_F(LabelledTakes, FilterResponseCutsMatchTheLabels) {
+  for (const char* trial : {"86_01", "86_09"}) {
+    SCOPED_TRACE(trial);
+    const core::io::Take take = core::io::readTake(dir + "/asf-amc/86/" + trial + ".amc");
+    const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
+    const std::vector<int> truth = readTruthCuts(dir + "/segmentation/cmu86_segments.csv", trial);
+    const Cue cue = computeCue(take.skeleton, p, take.motion.fps());
+    const std::vector<int> cuts = findCuts(cue, take.motion.fps());
+    EXPECT_GE(evaluateCuts(truth, cuts, 120).f1, 0.8);  // ±1 s
+  }
+}
+
+TEST_F(LabelledTakes, CutsDoNotDependOnUnitsOrWhereTheTakeIs) {
+  const core::io::Take take = core::io::readTake(dir + "/asf-amc/86/86_09.amc");
+  const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
+  const double fps = take.motion.fps();
+  const std::vector<int> reference = findCuts(computeCue(take.skeleton, p, fps), fps);
+  core::Trajectories inches = p;
+  inches.data() *= 39.37;
+  EXPECT_EQ(findCuts(computeCue(take.skeleton, inches, fps), fps), reference);
+  // A rigid motion of the whole take: turned 70° about y and moved.
+  core::Trajectories moved = p;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (int j = 0; j < p.jointCount(); ++j)
+    for (int f = 0; f < p.frameCount(); ++f)
+      moved.setPosition(j, f, r * p.position(j, f) + Eigen::Vector3d(50, 3, -20));
+  EXPECT_EQ(findCuts(computeCue(take.skeleton, moved, fps), fps), reference);
+}
+
+TEST_F(LabelledTakes, CutsBetweenConcatenatedRealMotions) {
+  // A walk, punches and the walk again from subject 02, one after the other (each moved to start
+  // where the previous one ends, so the joins do not jump): cuts at the known joins. (02_04,
+  // "jump, balance", is left out: it holds a change of behaviour of its own.)
+  std::vector<core::io::Take> takes;
+  for (const char* name : {"02_01", "02_05", "02_01"})
+    takes.push_back(core::io::readTake(dir + "/asf-amc/02/" + name + ".amc"));
+  std::vector<core::Trajectories> parts;
+  for (const auto& t : takes) parts.push_back(core::jointPositions(t.skeleton, t.motion));
+  parts[1] = [&] {  // the first 6 s of the long punch take
+    core::Trajectories part(parts[1].jointCount(), 720);
+    part.data() = parts[1].data().topRows(720);
+    return part;
+  }();
+  int frames = 0;
+  for (const auto& p : parts) frames += p.frameCount();
+  core::Trajectories all(parts[0].jointCount(), frames);
+  std::vector<int> joins;
+  int at = 0;
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) {
+      const Eigen::Vector3d end = all.position(0, at - 1);
+      shift = end - parts[i].position(0, 0);
+      shift.y() = 0;
+      joins.push_back(at - 1);
+    }
+    for (int f = 0; f < parts[i].frameCount(); ++f)
+      for (int j = 0; j < all.jointCount(); ++j)
+        all.setPosition(j, at + f, parts[i].position(j, f) + shift);
+    at += parts[i].frameCount();
+  }
+  const double fps = 120;
+  CutOptions options;
+  options.minSegmentS = 2.0;  // the walk is only 2.9 s long
+  const std::vector<int> cuts = findCuts(computeCue(takes[0].skeleton, all, fps), fps, options);
+  const Evaluation e = evaluateCuts(joins, cuts, 60);  // ±0.5 s
+  EXPECT_EQ(e.tp, 2) << "cuts found: " << ::testing::PrintToString(cuts) << " joins "
+                     << ::testing::PrintToString(joins);
+}
+
+}  // namespace
+}  // namespace trajex::segmentation
