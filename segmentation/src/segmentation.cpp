@@ -159,12 +159,33 @@ std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frame
   return out.str();
 }
 
+namespace {
+// A JSON string literal.
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\u00";
+      out += hex[(c >> 4) & 15];
+      out += hex[c & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+}  // namespace
+
 std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
                                const std::string& file) {
   std::ostringstream out;
   out.precision(10);
-  out << "{\n  \"file\": \"" << file
-      << "\",\n  \"frames_are_zero_based\": true,\n  \"segments\": [";
+  out << "{\n  \"file\": " << quoted(file)
+      << ",\n  \"frames_are_zero_based\": true,\n  \"segments\": [";
   for (std::size_t i = 0; i < segments.size(); ++i)
     out << (i ? "," : "") << "\n    {\"segment\": " << i
         << ", \"start_frame\": " << segments[i].first << ", \"end_frame\": " << segments[i].last

@@ -69,6 +69,10 @@ TEST(SegmentFiles, CsvReadsBackAsCuts) {
   EXPECT_EQ(frames, 500);
   std::filesystem::remove(path);
   EXPECT_THROW(readTruthCuts("/nonexistent.csv", "86_01"), core::InputError);
+  // File names are JSON-escaped.
+  const std::string json =
+      formatSegmentsJson(segmentsFromCuts({99}, 500, cue), 0.01, "a\"b\\c.bvh");
+  EXPECT_NE(json.find(R"("file": "a\"b\\c.bvh")"), std::string::npos) << json;
 }
 
 class LabelledTakes : public ::testing::Test {
