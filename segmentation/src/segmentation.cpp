@@ -122,7 +122,8 @@ std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options)
   std::sort(peaks.begin(), peaks.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<int> cuts;
-  for (const auto& [value, f] : peaks) {
+  for (const auto& peak : peaks) {
+    const int f = peak.second;  // a plain variable: clang 14 cannot capture structured bindings
     if (f < gap - 1 || f > n - 1 - gap)
       continue;  // segments at the ends are at least `gap` long too
     if (std::all_of(cuts.begin(), cuts.end(), [&](int c) { return std::abs(c - f) >= gap; }))
