@@ -114,11 +114,7 @@ std::map<std::string, double> asfLengths(const std::string& path) {
 class CmuWalk : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string dir = test::realDataDir();
-    if (dir.empty()) {
-      if (test::runningInCi()) FAIL() << "real mocap data not found; CI must have it";
-      GTEST_SKIP() << "real mocap data not found: set TRAJEX_DATA_DIR";
-    }
+    TRAJEX_REQUIRE_REAL_DATA(dir);
     asfPath = dir + "/asf-amc/02/02.asf";
     take = readTake(dir + "/asf-amc/02/02_01.amc");
     positions = jointPositions(take.skeleton, take.motion);

@@ -30,11 +30,7 @@ TEST(ChildProportions, FollowTheTabulatedRatiosAndStatures) {
 class RetargetWalk : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string dir = test::realDataDir();
-    if (dir.empty()) {
-      if (test::runningInCi()) FAIL() << "real mocap data not found; CI must have it";
-      GTEST_SKIP() << "real mocap data not found: set TRAJEX_DATA_DIR";
-    }
+    TRAJEX_REQUIRE_REAL_DATA(dir);
     take = io::readTake(dir + "/asf-amc/02/02_01.amc");
   }
   RetargetResult run(RetargetMethod m, const BodyProportions& p) {

@@ -78,11 +78,8 @@ TEST(SegmentFiles, CsvReadsBackAsCuts) {
 class LabelledTakes : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = test::realDataDir();
-    if (dir.empty()) {
-      if (test::runningInCi()) FAIL() << "real mocap data not found; CI must have it";
-      GTEST_SKIP() << "real mocap data not found: set TRAJEX_DATA_DIR";
-    }
+    TRAJEX_REQUIRE_REAL_DATA(found);
+    dir = found;
   }
   std::string dir;
 };
