@@ -4,6 +4,7 @@
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCommand.h>
 #include <vtkGlyph3DMapper.h>
 #include <vtkLightKit.h>
 #include <vtkMatrix4x4.h>
@@ -27,16 +28,20 @@ namespace trajex::vis {
 namespace {
 
 // Bones as tubes and joints as spheres over one vtkPoints, so a new frame only moves points.
+// The joints are drawn as point sprites shaded as spheres (one vertex each) rather than as
+// sphere meshes: with Mesa's software rasterizer the meshes' 20,000 triangles for two
+// characters cost more than everything else in a frame. A sprite's size is in pixels, so it is
+// set from the camera before every render (fitJointSprites).
 struct SkeletonActors {
   vtkNew<vtkPoints> points;
   vtkNew<vtkPolyData> bones;
   vtkNew<vtkTubeFilter> tubes;
   vtkNew<vtkPolyDataMapper> boneMapper;
   vtkNew<vtkActor> boneActor;
-  vtkNew<vtkSphereSource> sphere;
   vtkNew<vtkPolyData> joints;
-  vtkNew<vtkGlyph3DMapper> jointMapper;
+  vtkNew<vtkPolyDataMapper> jointMapper;
   vtkNew<vtkActor> jointActor;
+  double jointRadius = 0;
 
   void build(const std::vector<int>& parents, double radius, const Rgb& color, double opacity) {
     points->SetNumberOfPoints(static_cast<vtkIdType>(parents.size()));
@@ -54,14 +59,17 @@ struct SkeletonActors {
     tubes->CappingOn();
     boneMapper->SetInputConnection(tubes->GetOutputPort());
     boneActor->SetMapper(boneMapper);
-    sphere->SetRadius(1.8 * radius);
-    sphere->SetThetaResolution(16);
-    sphere->SetPhiResolution(12);
+    jointRadius = 1.8 * radius;
+    vtkNew<vtkCellArray> vertices;
+    for (std::size_t j = 0; j < parents.size(); ++j) {
+      const vtkIdType id = static_cast<vtkIdType>(j);
+      vertices->InsertNextCell(1, &id);
+    }
     joints->SetPoints(points);
+    joints->SetVerts(vertices);
     jointMapper->SetInputData(joints);
-    jointMapper->SetSourceConnection(sphere->GetOutputPort());
-    jointMapper->ScalingOff();
     jointActor->SetMapper(jointMapper);
+    jointActor->GetProperty()->SetRenderPointsAsSpheres(true);
     for (vtkActor* a : {boneActor.Get(), jointActor.Get()}) {
       a->GetProperty()->SetColor(color[0], color[1], color[2]);
       a->GetProperty()->SetOpacity(opacity);
@@ -79,6 +87,26 @@ struct SkeletonActors {
   void addTo(vtkRenderer* renderer) {
     renderer->AddActor(boneActor);
     renderer->AddActor(jointActor);
+  }
+  // Sprite diameter in pixels for a sphere of jointRadius at the skeleton's depth (its joints
+  // lie within a few percent of that depth at any distance the camera frames them from).
+  void fitJointSprites(vtkRenderer* renderer) {
+    if (points->GetNumberOfPoints() == 0) return;
+    vtkCamera* camera = renderer->GetActiveCamera();
+    const int* size = renderer->GetSize();
+    double bounds[6];
+    points->GetBounds(bounds);
+    const Eigen::Vector3d center(0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+                                 0.5 * (bounds[4] + bounds[5]));
+    double halfHeight = camera->GetParallelScale();  // world units over half the viewport
+    if (!camera->GetParallelProjection()) {
+      const Eigen::Vector3d eye(camera->GetPosition());
+      const Eigen::Vector3d focus(camera->GetFocalPoint());
+      const double depth = (center - eye).dot((focus - eye).normalized());
+      halfHeight = std::max(depth, 1e-9) * std::tan(0.5 * camera->GetViewAngle() * M_PI / 180.0);
+    }
+    const double pixels = 2.0 * jointRadius * 0.5 * size[1] / std::max(halfHeight, 1e-12);
+    jointActor->GetProperty()->SetPointSize(static_cast<float>(std::clamp(pixels, 1.0, 255.0)));
   }
 };
 
@@ -142,6 +170,13 @@ struct SceneView::Impl {
   vtkSmartPointer<vtkActor> ground;
   bool labels = false;
   int frame = 0;
+  unsigned long spriteObserver = 0;
+
+  ~Impl() { renderer->RemoveObserver(spriteObserver); }
+  void fitJointSprites(vtkObject*, unsigned long, void*) {
+    for (auto& c : characters) c.actors->fitJointSprites(renderer);
+    for (auto& g : ghosts) g->fitJointSprites(renderer);
+  }
 };
 
 SceneView::SceneView() : impl_(std::make_unique<Impl>()) {
@@ -152,6 +187,8 @@ SceneView::SceneView() : impl_(std::make_unique<Impl>()) {
   impl_->lights->SetKeyLightIntensity(0.85);
   impl_->lights->AddLightsToRenderer(r);
   r->UseDepthPeelingOn();  // the ghosts are translucent
+  impl_->spriteObserver =
+      r->AddObserver(vtkCommand::StartEvent, impl_.get(), &Impl::fitJointSprites);
 }
 
 SceneView::~SceneView() = default;
