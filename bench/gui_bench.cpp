@@ -16,7 +16,7 @@
 #include "trajex/core/kinematics.h"
 #include "trajex/core/retarget.h"
 #include "trajex/vis/scene_view.h"
-#include "vtk_view.h"
+#include "vtk_view_widget.h"
 
 using namespace trajex;
 
@@ -32,7 +32,7 @@ void BM_Playback2Characters1280x720(benchmark::State& state) {
   const core::io::Take walk = core::io::readTake(TRAJEX_DEMO_CLIP);
   const core::RetargetResult child =
       core::retargetToProportions(walk.skeleton, walk.motion, core::childProportions(6));
-  gui::VtkView view(true);
+  gui::VtkViewWidget view(true, gui::VtkSurface::NativeWindow);
   view.resize(1280, 720);
   view.show();
   if (!QTest::qWaitForWindowExposed(&view)) {
@@ -63,7 +63,7 @@ void BM_Playback2Characters1280x720(benchmark::State& state) {
     int frame = 0;
     while (clock.elapsed() < 10000) {
       scene.setFrame(frame++ % scene.frameCount());
-      view.update();
+      view.requestPaint();
       const int before = view.framesPainted();
       while (view.framesPainted() == before) QApplication::processEvents(QEventLoop::AllEvents, 5);
       frameMs.push_back(view.lastRenderMs());
@@ -90,6 +90,9 @@ void BM_PlaybackInTheMainWindow(benchmark::State& state) {
     window.addChild(6, "sync");
     window.session().waitForBuild();
     QApplication::processEvents();
+    // Grown so the 3D view in it is 1280x720, as in the standalone benchmark.
+    window.resize(window.size() - window.view3d().size() + QSize(1280, 720));
+    QTest::qWait(200);
     const int start = window.view3d().framesPainted();
     QElapsedTimer clock;
     clock.start();

@@ -1,7 +1,11 @@
 # trajex-gui — the Qt6 desktop application; the only place Qt is linked. VTK is embedded through
-# the small QOpenGLWidget adapter in src/vtk_view.cpp (Debian's VTK::GUISupportQt is Qt5-built).
+# a small adapter of its own, src/vtk_bridge.cpp, shown on a QOpenGLWidget (src/vtk_view.cpp) or
+# a native QWindow (src/vtk_window.cpp); Debian's VTK::GUISupportQt is Qt5-built.
 add_library(trajex_gui STATIC
+  src/vtk_bridge.cpp
   src/vtk_view.cpp
+  src/vtk_window.cpp
+  src/vtk_view_widget.cpp
   src/session.cpp
   src/main_window.cpp
   src/panels.cpp

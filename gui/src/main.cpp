@@ -1,6 +1,8 @@
-// trajex-gui: the desktop application. `trajex-gui [FILE.bvh|FILE.amc|SCENE.json]`.
+// trajex-gui: the desktop application.
+// `trajex-gui [--widget-views] [FILE.bvh|FILE.amc|SCENE.json]`.
 
 #include <QApplication>
+#include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <QTimer>
 
@@ -14,12 +16,23 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("trajex");
   QApplication::setApplicationName("trajex");
-  trajex::gui::MainWindow window;
+  QCommandLineParser parser;
+  parser.setApplicationDescription("trajex: motion-capture analysis and stylisation");
+  parser.addHelpOption();
+  const QCommandLineOption widgetViews(
+      "widget-views",
+      "Draw the 3D view and the plots as OpenGL widgets instead of native windows "
+      "(slower without a GPU driver; for platforms where native child windows "
+      "misbehave).");
+  parser.addOption(widgetViews);
+  parser.addPositionalArgument("file", "A take (BVH, ASF/AMC) or a scene file to open.", "[file]");
+  parser.process(app);
+  trajex::gui::MainWindow window(parser.isSet(widgetViews) ? trajex::gui::VtkSurface::Widget
+                                                           : trajex::gui::VtkSurface::NativeWindow);
   window.resize(1440, 900);
   window.show();
-  const QStringList args = QApplication::arguments();
-  if (args.size() > 1) {
-    const QString path = args.at(1);
+  if (!parser.positionalArguments().isEmpty()) {
+    const QString path = parser.positionalArguments().first();
     QTimer::singleShot(0, &window, [&window, path] {
       path.endsWith(".json") ? window.openScene(path) : window.openFile(path);
     });

@@ -24,6 +24,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
@@ -47,20 +48,21 @@
 #include "trajex/vis/plots.h"
 #include "trajex/vis/scene_view.h"
 #include "undo_commands.h"
-#include "vtk_view.h"
+#include "vtk_view_widget.h"
 
 namespace trajex::gui {
 
 namespace fs = std::filesystem;
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), undo_(new QUndoStack(this)) {
+MainWindow::MainWindow(VtkSurface surface, QWidget* parent)
+    : QMainWindow(parent), surface_(surface), undo_(new QUndoStack(this)) {
   setWindowTitle("trajex");
   setAcceptDrops(true);
   setDockNestingEnabled(true);
-  view3d_ = new VtkView(true, this);
+  view3d_ = new VtkViewWidget(true, surface_, this);
   setCentralWidget(view3d_);
-  connect(view3d_, &VtkView::clicked, this, &MainWindow::pickJoint);
-  connect(view3d_, &VtkView::dragStarted, this, [this](double x, double y) {
+  connect(&view3d_->vtk(), &VtkBridge::clicked, this, &MainWindow::pickJoint);
+  connect(&view3d_->vtk(), &VtkBridge::dragStarted, this, [this](double x, double y) {
     // The handle drawn nearest the press, within 15 pixels.
     draggedHandle_ = -1;
     double best = 15 * devicePixelRatioF();
@@ -72,17 +74,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), undo_(new QUndoSt
       }
     }
   });
-  connect(view3d_, &VtkView::dragged, this, [this](double x, double y) {
+  connect(&view3d_->vtk(), &VtkBridge::dragged, this, [this](double x, double y) {
     if (draggedHandle_ < 0 || !scene_) return;
     handles_[draggedHandle_].point = scene_->fromPixel({x, y}, handles_[draggedHandle_].point);
     scene_->moveHandle(draggedHandle_, handles_[draggedHandle_].point);
-    view3d_->update();
+    view3d_->requestPaint();
   });
-  connect(view3d_, &VtkView::dragFinished, this, [this](double x, double y) {
+  connect(&view3d_->vtk(), &VtkBridge::dragFinished, this, [this](double x, double y) {
     if (draggedHandle_ >= 0) dragHandle(draggedHandle_, x, y);
     draggedHandle_ = -1;
   });
-  connect(view3d_, &VtkView::painted, this, [this] {
+  connect(&view3d_->vtk(), &VtkBridge::painted, this, [this] {
     // Frames painted per second over the last second, for the status bar.
     const qint64 now = QDateTime::currentMSecsSinceEpoch();
     if (lastFpsSample_ == 0) lastFpsSample_ = now;
@@ -361,9 +363,9 @@ void MainWindow::buildPlots() {
   QDockWidget* previous = nullptr;
   QDockWidget* first = nullptr;
   for (int p = 0; p < PlotCount; ++p) {
-    plotViews_[p] = new VtkView(false, this);
+    plotViews_[p] = new VtkViewWidget(false, surface_, this);
     plotViews_[p]->setMinimumHeight(180);
-    connect(plotViews_[p], &VtkView::clicked, this, [this, p](double x, double y) {
+    connect(&plotViews_[p]->vtk(), &VtkBridge::clicked, this, [this, p](double x, double y) {
       // Clicking a plot seeks the timeline to the time under the mouse.
       if (!charts_[p]) return;
       const auto [t, value] = charts_[p]->fromScreen(x, y);
@@ -629,7 +631,7 @@ void MainWindow::rebuildScene() {
     next->renderer()->ResetCameraClippingRange();
   }
   scene_ = std::move(next);
-  view3d_->update();
+  view3d_->requestPaint();
 }
 
 void MainWindow::rebuildPlots() {
@@ -757,7 +759,7 @@ void MainWindow::setSpeed(double speed) {
 
 void MainWindow::updateFrameViews() {
   if (scene_) scene_->setFrame(frame_);
-  view3d_->update();
+  view3d_->requestPaint();
   const double t = frame_ * frameTime();
   // While playing, the plots' cursors move ten times a second: each plot is a VTK render of
   // its own, and the 3D view's frame rate matters more. Hidden plot docks do not paint at all.
@@ -768,7 +770,7 @@ void MainWindow::updateFrameViews() {
   for (int p = 0; p < PlotCount; ++p)
     if (charts_[p]) {
       charts_[p]->setCursor(t);
-      if (plotViews_[p]->isVisible()) plotViews_[p]->update();
+      if (plotViews_[p]->isVisible()) plotViews_[p]->requestPaint();
     }
   slider_->blockSignals(true);
   slider_->setValue(frame_);
@@ -845,6 +847,19 @@ bool MainWindow::writeImage(const QImage& image, const QString& path) {
 
 bool MainWindow::exportViewPng(const QString& path) {
   return writeImage(view3d_->grabFramebuffer(), path);
+}
+
+QImage MainWindow::screenshot() {
+  QImage image = grab().toImage();
+  // Views in native windows are not part of what QWidget::grab() draws: their frames are drawn in.
+  if (surface_ == VtkSurface::NativeWindow) {
+    QPainter painter(&image);
+    for (VtkViewWidget* view : findChildren<VtkViewWidget*>())
+      if (view->isVisible())
+        painter.drawImage(QRect(view->mapTo(this, QPoint(0, 0)), view->size()),
+                          view->grabFramebuffer());
+  }
+  return image;
 }
 
 bool MainWindow::exportPlotPng(int plot, const QString& path) {

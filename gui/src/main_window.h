@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "session.h"
+#include "vtk_view_widget.h"
 
 class QCheckBox;
 class QComboBox;
@@ -37,12 +38,12 @@ class SceneView;
 
 namespace trajex::gui {
 
-class VtkView;
-
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  explicit MainWindow(QWidget* parent = nullptr);
+  // The VTK views are drawn on native windows unless `surface` says otherwise (see
+  // vtk_view_widget.h).
+  explicit MainWindow(VtkSurface surface = VtkSurface::NativeWindow, QWidget* parent = nullptr);
   ~MainWindow() override;
 
   // The actions a user (or a test) takes; each reports errors in a dialog unless `quiet`.
@@ -75,6 +76,8 @@ class MainWindow : public QMainWindow {
   bool exportClips(const QString& folder);
   bool exportBvh(int character, const QString& path);
   bool exportViewPng(const QString& path);
+  // The whole window as it looks, its VTK views included.
+  QImage screenshot();
   bool exportPlotPng(int plot, const QString& path);
   bool exportVideo(int first, int last, const QString& path);
   QString compareWithLabels(const QString& labels, const QString& trial, double toleranceS);
@@ -92,8 +95,8 @@ class MainWindow : public QMainWindow {
   int frame() const { return frame_; }
   int frameCount() const;
   bool playing() const;
-  VtkView& view3d() { return *view3d_; }
-  VtkView& plotView(int plot) { return *plotViews_[plot]; }
+  VtkViewWidget& view3d() { return *view3d_; }
+  VtkViewWidget& plotView(int plot) { return *plotViews_[plot]; }
   vis::ChartView* chart(int plot) { return charts_[plot].get(); }
   vis::SceneView* sceneView() { return scene_.get(); }
   QString selectedJoint() const { return selectedJoint_; }
@@ -134,10 +137,11 @@ class MainWindow : public QMainWindow {
   double frameTime() const;
 
   Session session_;
+  VtkSurface surface_;
   QUndoStack* undo_;
-  VtkView* view3d_;
+  VtkViewWidget* view3d_;
   std::unique_ptr<vis::SceneView> scene_;
-  VtkView* plotViews_[PlotCount] = {};
+  VtkViewWidget* plotViews_[PlotCount] = {};
   std::unique_ptr<vis::ChartView> charts_[PlotCount];
   QTreeWidget* joints_ = nullptr;
   QSlider* slider_ = nullptr;

@@ -13,6 +13,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
+#include <QWindow>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,12 +26,13 @@
 #include "trajex/vis/offscreen.h"
 #include "trajex/vis/palette.h"
 #include "trajex/vis/scene_view.h"
-#include "vtk_view.h"
+#include "vtk_view_widget.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using trajex::gui::MainWindow;
+using trajex::gui::VtkSurface;
 
 // Every Qt and VTK warning, so a session can assert there were none.
 std::vector<std::string>& warnings() {
@@ -62,11 +64,13 @@ class Gui : public ::testing::Test {
     TRAJEX_REQUIRE_REAL_DATA(found);
     (void)found;
     warnings().clear();
-    window = std::make_unique<MainWindow>();
+    window = std::make_unique<MainWindow>(surface());
     window->setQuiet(true);  // errors go to lastError() instead of a modal dialog
     window->resize(1280, 720);
     window->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+    window->activateWindow();  // shortcuts go to the active window
+    ASSERT_TRUE(QTest::qWaitForWindowActive(window.get()));
   }
   void TearDown() override {
     if (window) window->undoStack().setClean();
@@ -85,13 +89,40 @@ class Gui : public ::testing::Test {
       QTest::qWait(20);
     }
   }
+  virtual VtkSurface surface() const { return VtkSurface::NativeWindow; }
+  // Where the 3D view takes mouse and keyboard input: its native window or its GL widget.
+  QObject* view3dInput() {
+    auto& v = window->view3d();
+    return v.nativeWindow() ? static_cast<QObject*>(v.nativeWindow()) : v.glWidget();
+  }
+  void clickView3d(QPoint at) {
+    auto& v = window->view3d();
+    if (QWindow* w = v.nativeWindow())
+      QTest::mouseClick(w, Qt::LeftButton, {}, at);
+    else
+      QTest::mouseClick(v.glWidget(), Qt::LeftButton, {}, at);
+  }
+  void keyView3d(Qt::Key key) {
+    auto& v = window->view3d();
+    if (QWindow* w = v.nativeWindow())
+      QTest::keyClick(w, key);
+    else
+      QTest::keyClick(v.glWidget(), key);
+  }
+  void showsATakeAndPicksAJoint();
   int characters() const { return static_cast<int>(window->session().build()->characters.size()); }
 
   std::unique_ptr<MainWindow> window;
   QTemporaryDir tmp;
 };
 
-TEST_F(Gui, OpensARealTakeAndShowsIt) {
+// The same window with its views drawn as QOpenGLWidgets (`trajex-gui --widget-views`).
+class GuiWidgetViews : public Gui {
+ protected:
+  VtkSurface surface() const override { return VtkSurface::Widget; }
+};
+
+void Gui::showsATakeAndPicksAJoint() {
   open("asf-amc/02/02_01.amc");
   ASSERT_NE(window->session().build(), nullptr);
   EXPECT_EQ(window->frameCount(), 343);
@@ -110,11 +141,30 @@ TEST_F(Gui, OpensARealTakeAndShowsIt) {
   EXPECT_GT(c.red(), c.blue() + 60) << c.name().toStdString();
   EXPECT_GT(colour[0], colour[2]);
   // Picking: a click on the head selects it.
-  QTest::mouseClick(&window->view3d(), Qt::LeftButton, {},
-                    QPoint(static_cast<int>(head.x() / dpr),
-                           window->view3d().height() - static_cast<int>(head.y() / dpr)));
+  const QPoint headInView(static_cast<int>(head.x() / dpr),
+                          window->view3d().height() - 1 - static_cast<int>(head.y() / dpr));
+  clickView3d(headInView);
   EXPECT_EQ(window->selectedJoint().toStdString(), "head");
+  // The window's shortcuts still work with the 3D view focused.
+  keyView3d(Qt::Key_Space);
+  EXPECT_TRUE(window->playing());
+  keyView3d(Qt::Key_Space);
+  EXPECT_FALSE(window->playing());
+  // The screenshot shows the 3D view, not a hole where its native window is.
+  settle();
+  const QImage shot = window->screenshot();
+  const QPoint inShot = window->view3d().mapTo(window.get(), headInView) * shot.devicePixelRatio();
+  const QColor s = shot.pixelColor(inShot);
+  EXPECT_GT(s.red(), s.blue() + 60) << s.name().toStdString();
   EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
+TEST_F(Gui, OpensARealTakeAndShowsIt) {
+  showsATakeAndPicksAJoint();
+}
+
+TEST_F(GuiWidgetViews, OpensARealTakeAndShowsIt) {
+  showsATakeAndPicksAJoint();
 }
 
 TEST_F(Gui, BadFilesAreReportedWithFileAndLine) {
@@ -162,7 +212,7 @@ TEST_F(Gui, StretchesEndPointsAndDragsAHandle) {
   auto send = [&](QEvent::Type type, QPointF where, Qt::MouseButtons buttons) {
     QMouseEvent e(type, where, window->view3d().mapToGlobal(where), Qt::LeftButton, buttons,
                   Qt::ControlModifier);
-    QApplication::sendEvent(&window->view3d(), &e);
+    QApplication::sendEvent(view3dInput(), &e);
   };
   send(QEvent::MouseButtonPress, from, Qt::LeftButton);
   send(QEvent::MouseMove, from + QPointF(20, 0), Qt::LeftButton);
@@ -183,7 +233,7 @@ TEST_F(Gui, StretchesEndPointsAndDragsAHandle) {
   fs::create_directories(TRAJEX_TEST_OUTPUT_DIR);
   window->seek(420);
   settle();
-  window->grab().save(QString(TRAJEX_TEST_OUTPUT_DIR) + "/stretched_end_point.png");
+  window->screenshot().save(QString(TRAJEX_TEST_OUTPUT_DIR) + "/stretched_end_point.png");
   window->undoStack().undo();
   settle();
   EXPECT_EQ(window->session().scene().characters[0].exaggerate->stretch, 3);
@@ -246,7 +296,7 @@ TEST_F(Gui, MainWindowMatchesItsScreenshot) {
   window->seek(300);
   settle();
   const QString actual = tmp.filePath("main_window.png");
-  ASSERT_TRUE(window->grab().save(actual));
+  ASSERT_TRUE(window->screenshot().save(actual));
   auto image = trajex::vis::readPng(actual.toStdString());
   EXPECT_GT(trajex::vis::greyVariance(image), 20);
   const fs::path baseline = fs::path(TRAJEX_PROJECT_DATA_DIR) / "baselines" / "gui_main_window.png";
