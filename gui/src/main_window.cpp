@@ -365,6 +365,13 @@ void MainWindow::buildPlots() {
   for (int p = 0; p < PlotCount; ++p) {
     plotViews_[p] = new VtkViewWidget(false, surface_, this);
     plotViews_[p]->setMinimumHeight(180);
+    plotViews_[p]->vtk().setPlayhead([this, p]() -> std::optional<VtkBridge::Playhead> {
+      if (!charts_[p] || frameCount() == 0) return std::nullopt;
+      const double t = frame_ * frameTime();
+      const auto [x, y0] = charts_[p]->toScreen(t, charts_[p]->yMin());
+      const double y1 = charts_[p]->toScreen(t, charts_[p]->yMax()).second;
+      return VtkBridge::Playhead{x, y0, y1};
+    });
     connect(&plotViews_[p]->vtk(), &VtkBridge::clicked, this, [this, p](double x, double y) {
       // Clicking a plot seeks the timeline to the time under the mouse.
       if (!charts_[p]) return;
@@ -648,7 +655,6 @@ void MainWindow::rebuildPlots() {
   auto install = [&](int p, std::unique_ptr<vis::ChartView> chart) {
     plotViews_[p]->setRenderer(chart->renderer());
     charts_[p] = std::move(chart);
-    charts_[p]->setCursor(frame_ * frameTime());
   };
   try {
     auto trajectory = std::make_unique<vis::ChartView>(devicePixelRatioF());
@@ -694,7 +700,6 @@ void MainWindow::rebuildSegmentPlot() {
   }
   plotViews_[SegmentPlot]->setRenderer(chart->renderer());
   charts_[SegmentPlot] = std::move(chart);
-  charts_[SegmentPlot]->setCursor(frame_ * frameTime());
   // Band labels need the chart's layout: place them after the next paint.
   QTimer::singleShot(0, this, [this] {
     if (charts_[SegmentPlot]) {
@@ -760,22 +765,23 @@ void MainWindow::setSpeed(double speed) {
 void MainWindow::updateFrameViews() {
   if (scene_) scene_->setFrame(frame_);
   view3d_->requestPaint();
-  const double t = frame_ * frameTime();
-  // While playing, the plots' cursors move ten times a second: each plot is a VTK render of
-  // its own, and the 3D view's frame rate matters more. Hidden plot docks do not paint at all.
+  // While playing, the 3D view shows every frame it can, the plots' playheads follow 30 times a
+  // second and the slider and status texts 10 times. Moving a playhead shows the chart's last
+  // frame again with the line over it (no render of the chart), but even that is a pass over
+  // the plot's pixels with a software rasterizer. Hidden plot docks do not paint at all.
   const qint64 now = QDateTime::currentMSecsSinceEpoch();
-  // So do the slider and the status texts: every repainted widget is recomposed with the view.
-  if (playing() && now - lastPlotUpdate_ < 100) return;
-  lastPlotUpdate_ = now;
-  for (int p = 0; p < PlotCount; ++p)
-    if (charts_[p]) {
-      charts_[p]->setCursor(t);
-      if (plotViews_[p]->isVisible()) plotViews_[p]->requestPaint();
-    }
-  slider_->blockSignals(true);
-  slider_->setValue(frame_);
-  slider_->blockSignals(false);
-  updateStatus();
+  if (!playing() || now - lastPlayheadUpdate_ >= 33) {
+    lastPlayheadUpdate_ = now;
+    for (int p = 0; p < PlotCount; ++p)
+      if (charts_[p] && plotViews_[p]->isVisible()) plotViews_[p]->vtk().requestPlayhead();
+  }
+  if (!playing() || now - lastStatusUpdate_ >= 100) {
+    lastStatusUpdate_ = now;
+    slider_->blockSignals(true);
+    slider_->setValue(frame_);
+    slider_->blockSignals(false);
+    updateStatus();
+  }
 }
 
 void MainWindow::updateStatus() {

@@ -181,7 +181,8 @@ class MainWindow : public QMainWindow {
   double speed_ = 1;
   bool loop_ = true;
   qint64 lastTick_ = 0;
-  qint64 lastPlotUpdate_ = 0;
+  qint64 lastPlayheadUpdate_ = 0;
+  qint64 lastStatusUpdate_ = 0;
   double measuredFps_ = 0;
   int paintsAtLastSecond_ = 0;
   qint64 lastFpsSample_ = 0;

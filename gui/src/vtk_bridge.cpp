@@ -14,6 +14,8 @@
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
 
 namespace trajex::gui {
 
@@ -44,7 +46,7 @@ VtkBridge::~VtkBridge() = default;
 void VtkBridge::onWindowEvent(vtkObject*, unsigned long event, void* callData) {
   switch (event) {
     case vtkCommand::RenderEvent:
-      surface_.schedulePaint();
+      requestRender();
       break;
     case vtkCommand::WindowMakeCurrentEvent:
       // Inside a paint the context is current and the target framebuffer bound; making it
@@ -55,7 +57,7 @@ void VtkBridge::onWindowEvent(vtkObject*, unsigned long event, void* callData) {
       *static_cast<bool*>(callData) = QOpenGLContext::currentContext() == surface_.glContext();
       break;
     case vtkCommand::WindowFrameEvent:
-      if (!inPaint_) surface_.schedulePaint();
+      if (!inPaint_) requestRender();
       break;
   }
 }
@@ -68,6 +70,20 @@ void VtkBridge::setRenderer(vtkRenderer* renderer) {
     renderer->SetViewport(0, 0, 1, 1);
     window_->AddRenderer(renderer);
   }
+  requestRender();
+}
+
+void VtkBridge::setPlayhead(std::function<std::optional<Playhead>()> where) {
+  playhead_ = std::move(where);
+  requestPlayhead();
+}
+
+void VtkBridge::requestRender() {
+  needsRender_ = true;
+  surface_.schedulePaint();
+}
+
+void VtkBridge::requestPlayhead() {
   surface_.schedulePaint();
 }
 
@@ -97,9 +113,43 @@ void VtkBridge::resize(int logicalWidth, int logicalHeight) {
   const int w = static_cast<int>(logicalWidth * dpr), h = static_cast<int>(logicalHeight * dpr);
   interactor_->UpdateSize(w, h);
   window_->SetSize(w, h);
+  needsRender_ = true;
 }
 
-void VtkBridge::render() {
+namespace {
+
+// Clears `rect` (x, y, width, height in framebuffer pixels; the whole framebuffer if empty) in
+// the colour channels `mask` selects, leaving the GL state as it was.
+void clearRect(QOpenGLFunctions* gl, const GLint* rect, const GLboolean* mask,
+               const GLfloat* rgba) {
+  GLboolean oldMask[4];
+  gl->glGetBooleanv(GL_COLOR_WRITEMASK, oldMask);
+  GLfloat oldClear[4];
+  gl->glGetFloatv(GL_COLOR_CLEAR_VALUE, oldClear);
+  const GLboolean scissored = gl->glIsEnabled(GL_SCISSOR_TEST);
+  GLint oldBox[4];
+  gl->glGetIntegerv(GL_SCISSOR_BOX, oldBox);
+  if (rect) {
+    gl->glEnable(GL_SCISSOR_TEST);
+    gl->glScissor(rect[0], rect[1], rect[2], rect[3]);
+  } else {
+    gl->glDisable(GL_SCISSOR_TEST);
+  }
+  gl->glColorMask(mask[0], mask[1], mask[2], mask[3]);
+  gl->glClearColor(rgba[0], rgba[1], rgba[2], rgba[3]);
+  gl->glClear(GL_COLOR_BUFFER_BIT);
+  gl->glColorMask(oldMask[0], oldMask[1], oldMask[2], oldMask[3]);
+  gl->glClearColor(oldClear[0], oldClear[1], oldClear[2], oldClear[3]);
+  gl->glScissor(oldBox[0], oldBox[1], oldBox[2], oldBox[3]);
+  if (scissored)
+    gl->glEnable(GL_SCISSOR_TEST);
+  else
+    gl->glDisable(GL_SCISSOR_TEST);
+}
+
+}  // namespace
+
+void VtkBridge::paint() {
   inPaint_ = true;
   QElapsedTimer timer;
   timer.start();
@@ -108,25 +158,42 @@ void VtkBridge::render() {
   vtkOpenGLState* state = window_->GetState();
   state->Reset();
   state->Push();
-  window_->Render();
+  if (needsRender_) {
+    window_->Render();
+    needsRender_ = false;
+    ++framesRendered_;
+  } else {
+    window_->BlitDisplayFramebuffer();  // the frame rendered last, still in VTK's framebuffer
+  }
   state->Pop();
+  drawPlayhead();
   // Translucent drawing (the plots' bands, the ghosts) leaves alpha below 1 in the target
   // framebuffer, and Qt would then blend the view with what lies behind the window: make the
-  // frame opaque.
-  QOpenGLFunctions* gl = surface_.glContext()->functions();
-  GLboolean mask[4];
-  gl->glGetBooleanv(GL_COLOR_WRITEMASK, mask);
-  GLfloat clear[4];
-  gl->glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
-  gl->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
-  gl->glClearColor(0, 0, 0, 1);
-  gl->glClear(GL_COLOR_BUFFER_BIT);
-  gl->glColorMask(mask[0], mask[1], mask[2], mask[3]);
-  gl->glClearColor(clear[0], clear[1], clear[2], clear[3]);
+  // frame opaque. A target without alpha (the native windows) needs nothing; the masked clear
+  // is a pass over every pixel with a software rasterizer.
+  if (surface_.glContext()->format().alphaBufferSize() > 0) {
+    const GLboolean alphaOnly[4] = {GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE};
+    const GLfloat opaque[4] = {0, 0, 0, 1};
+    clearRect(surface_.glContext()->functions(), nullptr, alphaOnly, opaque);
+  }
   lastRenderMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
   ++framesPainted_;
   inPaint_ = false;
   emit painted();
+}
+
+void VtkBridge::drawPlayhead() {
+  const std::optional<Playhead> p = playhead_ ? playhead_() : std::nullopt;
+  if (!p || !std::isfinite(p->x) || !std::isfinite(p->y0) || !std::isfinite(p->y1)) return;
+  // A 1.5-point line, as the charts draw theirs; a scissored clear is the cheapest way to fill
+  // a rectangle.
+  const int width = std::max(1, static_cast<int>(std::lround(1.5 * surface_.pixelRatio())));
+  const GLint rect[4] = {static_cast<GLint>(std::lround(p->x - 0.5 * width)),
+                         static_cast<GLint>(std::lround(std::min(p->y0, p->y1))), width,
+                         static_cast<GLint>(std::lround(std::abs(p->y1 - p->y0)))};
+  const GLboolean all[4] = {GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE};
+  const GLfloat dark[4] = {0.1f, 0.1f, 0.1f, 1.0f};
+  clearRect(surface_.glContext()->functions(), rect, all, dark);
 }
 
 void VtkBridge::release() {

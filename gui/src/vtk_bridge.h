@@ -14,6 +14,8 @@
 
 #include <QObject>
 #include <QPoint>
+#include <functional>
+#include <optional>
 
 class QMouseEvent;
 class QOpenGLContext;
@@ -50,10 +52,25 @@ class VtkBridge : public QObject {
   vtkRenderer* renderer() const;
   vtkGenericOpenGLRenderWindow* renderWindow() const;
 
-  // The surface's context must be current for these three, and for render() the framebuffer
-  // the frame goes to must be bound.
+  // A vertical line over the chart, in VTK display pixels: the plots' playhead. It is drawn
+  // over the frame VTK last rendered, so moving it costs no render of the chart (which, with
+  // Mesa's software rasterizer, takes longer than a frame of the 3D view).
+  struct Playhead {
+    double x, y0, y1;
+  };
+  // Asked at every paint, after the frame is rendered (the chart's layout is known then).
+  void setPlayhead(std::function<std::optional<Playhead>()> where);
+
+  // The scene changed: render it at the next paint.
+  void requestRender();
+  // Only the playhead moved: the next paint shows the last frame again with the playhead.
+  void requestPlayhead();
+
+  // The surface's context must be current for these three, and for paint() the framebuffer the
+  // frame goes to must be bound. paint() renders if the scene changed since the last render,
+  // else shows the frame rendered last; then draws the playhead.
   void initialize(int logicalWidth, int logicalHeight);
-  void render();
+  void paint();
   void release();  // frees VTK's GL resources before the context goes
 
   void resize(int logicalWidth, int logicalHeight);
@@ -62,9 +79,10 @@ class VtkBridge : public QObject {
   void mouseMove(QMouseEvent* event);
   void wheel(QWheelEvent* event);
 
-  // Milliseconds the last paint spent in VTK's Render().
+  // Milliseconds the last paint spent in VTK's Render() (or showing the last frame again).
   double lastRenderMs() const { return lastRenderMs_; }
   int framesPainted() const { return framesPainted_; }
+  int framesRendered() const { return framesRendered_; }
 
  signals:
   // A press and release without a drag, in VTK display pixels (origin bottom left).
@@ -79,6 +97,7 @@ class VtkBridge : public QObject {
   void forward(QMouseEvent* event, unsigned long vtkEvent);
   void onWindowEvent(vtkObject* caller, unsigned long event, void* callData);
   double displayY(double logicalY) const;
+  void drawPlayhead();
 
   Surface& surface_;
   bool interactive_;
@@ -88,8 +107,11 @@ class VtkBridge : public QObject {
   QPoint pressedAt_;
   bool inPaint_ = false;
   bool dragging_ = false;
+  bool needsRender_ = true;
+  std::function<std::optional<Playhead>()> playhead_;
   double lastRenderMs_ = 0;
   int framesPainted_ = 0;
+  int framesRendered_ = 0;
 };
 
 }  // namespace trajex::gui

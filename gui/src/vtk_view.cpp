@@ -23,7 +23,7 @@ void VtkView::resizeGL(int w, int h) {
 }
 
 void VtkView::paintGL() {
-  vtk_.render();  // into the widget's framebuffer, which Qt has bound
+  vtk_.paint();  // into the widget's framebuffer, which Qt has bound
 }
 
 }  // namespace trajex::gui

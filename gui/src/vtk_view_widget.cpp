@@ -29,10 +29,7 @@ VtkBridge& VtkViewWidget::vtk() {
 }
 
 void VtkViewWidget::requestPaint() {
-  if (window_)
-    window_->update();
-  else
-    view_->update();
+  vtk().requestRender();
 }
 
 QImage VtkViewWidget::grabFramebuffer() {

@@ -32,7 +32,7 @@ class VtkViewWidget : public QWidget {
 
   VtkBridge& vtk();
   void setRenderer(vtkRenderer* renderer) { vtk().setRenderer(renderer); }
-  // Paints soon; several requests before the paint give one frame.
+  // Renders soon (the scene changed); several requests before the paint give one frame.
   void requestPaint();
   // The view's frame as it is now.
   QImage grabFramebuffer();

@@ -10,7 +10,11 @@ namespace trajex::gui {
 
 VtkWindow::VtkWindow(bool interactive) : vtk_(*this, interactive) {
   setSurfaceType(QWindow::OpenGLSurface);
-  setFormat(QSurfaceFormat::defaultFormat());
+  // VTK renders into framebuffers of its own (with alpha) and blits the frame here: the window
+  // itself needs no alpha, and without it a compositor cannot show it translucent.
+  QSurfaceFormat format = QSurfaceFormat::defaultFormat();
+  format.setAlphaBufferSize(0);
+  setFormat(format);
 }
 
 VtkWindow::~VtkWindow() {
@@ -66,13 +70,13 @@ void VtkWindow::resizeEvent(QResizeEvent* event) {
 
 void VtkWindow::paintNow() {
   if (!isExposed() || !begin()) return;
-  vtk_.render();  // VTK blits its frame into the window's back buffer, bound now
+  vtk_.paint();  // VTK blits its frame into the window's back buffer, bound now
   context_->swapBuffers(this);
 }
 
 QImage VtkWindow::grabFramebuffer() {
   if (!begin()) return {};
-  vtk_.render();
+  vtk_.paint();
   const double dpr = devicePixelRatio();
   const int w = static_cast<int>(width() * dpr), h = static_cast<int>(height() * dpr);
   QImage image(w, h, QImage::Format_RGBA8888);

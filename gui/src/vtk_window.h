@@ -21,8 +21,6 @@ class VtkWindow : public QWindow, private VtkBridge::Surface {
   ~VtkWindow() override;
 
   VtkBridge& vtk() { return vtk_; }
-  // Paints soon; several requests before the paint give one frame.
-  void update() { schedulePaint(); }
   // The frame as it is now (drawn afresh, not shown).
   QImage grabFramebuffer();
 

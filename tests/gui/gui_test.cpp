@@ -8,6 +8,7 @@
 
 #include <QApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QImage>
 #include <QSettings>
 #include <QTemporaryDir>
@@ -165,6 +166,45 @@ TEST_F(Gui, OpensARealTakeAndShowsIt) {
 
 TEST_F(GuiWidgetViews, OpensARealTakeAndShowsIt) {
   showsATakeAndPicksAJoint();
+}
+
+// Seeking moves each plot's playhead without rendering its chart again: the line is drawn
+// over the chart's last frame, at the time's pixel.
+void playheadFollowsWithoutRendering(MainWindow& window) {
+  auto& view = window.plotView(MainWindow::TrajectoryPlot);
+  const int rendered = view.vtk().framesRendered();
+  const int painted = view.vtk().framesPainted();
+  window.seek(200);
+  for (int i = 0; i < 5; ++i) QTest::qWait(20);
+  EXPECT_EQ(view.vtk().framesRendered(), rendered) << "the chart was rendered again";
+  EXPECT_GT(view.vtk().framesPainted(), painted) << "the playhead did not move";
+  const QImage image = view.grabFramebuffer();
+  EXPECT_EQ(view.vtk().framesRendered(), rendered);
+  const trajex::vis::ChartView& chart = *window.chart(MainWindow::TrajectoryPlot);
+  const double t = 200 * window.session().build()->primary.motion.frameTime();
+  const auto [x, y0] = chart.toScreen(t, chart.yMin());
+  const double y1 = chart.toScreen(t, chart.yMax()).second;
+  auto darkFraction = [&](int column) {
+    int dark = 0, all = 0;
+    for (int y = static_cast<int>(y0) + 2; y < static_cast<int>(y1) - 2; ++y, ++all) {
+      const QColor c = image.pixelColor(column, image.height() - 1 - y);
+      dark += c.red() < 60 && c.green() < 60 && c.blue() < 60;
+    }
+    return all > 0 ? static_cast<double>(dark) / all : 0.0;
+  };
+  ASSERT_GT(y1 - y0, 50) << "the plot area is " << y1 - y0 << " pixels high";
+  EXPECT_GT(darkFraction(static_cast<int>(std::lround(x))), 0.9);
+  EXPECT_LT(darkFraction(static_cast<int>(std::lround(x)) + 30), 0.5);
+}
+
+TEST_F(Gui, PlotPlayheadFollowsWithoutRenderingTheChart) {
+  open("asf-amc/02/02_01.amc");
+  playheadFollowsWithoutRendering(*window);
+}
+
+TEST_F(GuiWidgetViews, PlotPlayheadFollowsWithoutRenderingTheChart) {
+  open("asf-amc/02/02_01.amc");
+  playheadFollowsWithoutRendering(*window);
 }
 
 TEST_F(Gui, BadFilesAreReportedWithFileAndLine) {
@@ -362,6 +402,17 @@ TEST_F(Gui, AScriptedSessionRaisesNoWarnings) {
   });
   act([&] { QTest::keyClick(window.get(), Qt::Key_Right); });
   act([&] { QTest::keyClick(window.get(), Qt::Key_Z, Qt::ControlModifier); });
+  // A plot dock floated (its native view moves to a window of its own), played over, docked.
+  auto* plotDock = window->findChild<QDockWidget*>("plot0");
+  ASSERT_NE(plotDock, nullptr);
+  act([&] { plotDock->setFloating(true); });
+  act([&] {
+    const int painted = window->plotView(MainWindow::TrajectoryPlot).framesPainted();
+    window->seek(30);
+    QTest::qWait(100);
+    EXPECT_GT(window->plotView(MainWindow::TrajectoryPlot).framesPainted(), painted);
+  });
+  act([&] { plotDock->setFloating(false); });
   EXPECT_GE(actions, 20);
   EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
   for (const auto& w : warnings()) ADD_FAILURE() << w;
