@@ -77,8 +77,10 @@ void BM_Playback2Characters1280x720(benchmark::State& state) {
 }
 BENCHMARK(BM_Playback2Characters1280x720)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
-// The whole window playing: the walk and a child, the 3D view, the timeline and a plot dock.
-void BM_PlaybackInTheMainWindow(benchmark::State& state) {
+// The whole window playing: the walk and a child, the 3D view, the timeline and a plot dock;
+// with `exaggerated`, the walk cartoon-filtered with planted feet, its original drawn
+// see-through over it.
+void playInTheMainWindow(benchmark::State& state, bool exaggerated) {
   for (auto _ : state) {
     gui::MainWindow window;
     window.setQuiet(true);
@@ -87,6 +89,10 @@ void BM_PlaybackInTheMainWindow(benchmark::State& state) {
     if (!QTest::qWaitForWindowExposed(&window)) state.SkipWithError("the window was not shown");
     window.openFile(TRAJEX_DEMO_CLIP);
     window.session().waitForBuild();
+    if (exaggerated) {
+      window.setExaggeration("cartoon", 0.1, 0, true);
+      window.session().waitForBuild();
+    }
     window.addChild(6, "sync");
     window.session().waitForBuild();
     QApplication::processEvents();
@@ -107,7 +113,18 @@ void BM_PlaybackInTheMainWindow(benchmark::State& state) {
     window.undoStack().setClean();
   }
 }
+void BM_PlaybackInTheMainWindow(benchmark::State& state) {
+  playInTheMainWindow(state, false);
+}
 BENCHMARK(BM_PlaybackInTheMainWindow)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_PlaybackExaggeratedInTheMainWindow(benchmark::State& state) {
+  playInTheMainWindow(state, true);
+}
+BENCHMARK(BM_PlaybackExaggeratedInTheMainWindow)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 void BM_Open86_01ToFirstFrame(benchmark::State& state) {
   const std::string amc = dataDir() + "/asf-amc/86/86_01.amc";

@@ -14,6 +14,7 @@
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkShaderProperty.h>
 #include <vtkSmartPointer.h>
 #include <vtkSphereSource.h>
 #include <vtkTextProperty.h>
@@ -26,6 +27,18 @@
 namespace trajex::vis {
 
 namespace {
+
+// Every other pixel, in a checkerboard, is left undrawn: the actor looks about half transparent
+// but is drawn as opaque geometry. True translucency makes VTK peel depth layers, several passes
+// over every pixel of the frame; with Mesa's software rasterizer one translucent skeleton took
+// the desktop application's playback from about 90 to 21 frames per second.
+void drawScreenDoor(vtkActor* actor) {
+  actor->GetShaderProperty()->AddFragmentShaderReplacement(
+      "//VTK::Clip::Impl", true,
+      "//VTK::Clip::Impl\n"
+      "  if (mod(floor(gl_FragCoord.x) + floor(gl_FragCoord.y), 2.0) > 0.5) discard;\n",
+      false);
+}
 
 // Bones as tubes and joints as spheres over one vtkPoints, so a new frame only moves points.
 // The joints are drawn as point sprites shaded as spheres (one vertex each) rather than as
@@ -43,7 +56,10 @@ struct SkeletonActors {
   vtkNew<vtkActor> jointActor;
   double jointRadius = 0;
 
-  void build(const std::vector<int>& parents, double radius, const Rgb& color, double opacity) {
+  // opacity < 1 is true translucency (the ghosts in rendered stills); screenDoor draws the
+  // skeleton see-through at the cost of an opaque one (the reference in the desktop view).
+  void build(const std::vector<int>& parents, double radius, const Rgb& color, double opacity,
+             bool screenDoor = false) {
     points->SetNumberOfPoints(static_cast<vtkIdType>(parents.size()));
     vtkNew<vtkCellArray> lines;
     for (std::size_t j = 0; j < parents.size(); ++j)
@@ -72,7 +88,8 @@ struct SkeletonActors {
     jointActor->GetProperty()->SetRenderPointsAsSpheres(true);
     for (vtkActor* a : {boneActor.Get(), jointActor.Get()}) {
       a->GetProperty()->SetColor(color[0], color[1], color[2]);
-      a->GetProperty()->SetOpacity(opacity);
+      a->GetProperty()->SetOpacity(screenDoor ? 1.0 : opacity);
+      if (screenDoor) drawScreenDoor(a);
       a->GetProperty()->SetSpecular(0.2);
       a->GetProperty()->SetSpecularPower(20);
     }
@@ -205,8 +222,8 @@ int SceneView::addCharacter(CharacterInput input) {
   c.color = input.reference ? kOriginalTrajectory : characterColor(index);
   c.radius = 0.012 * standingHeight(input.positions);
   c.actors = std::make_unique<SkeletonActors>();
-  c.actors->build(input.parents, input.reference ? 0.8 * c.radius : c.radius, c.color,
-                  input.reference ? 0.35 : 1.0);
+  c.actors->build(input.parents, input.reference ? 0.8 * c.radius : c.radius,
+                  input.reference ? kReferenceSkeleton : c.color, 1.0, input.reference);
   c.actors->addTo(impl_->renderer);
   c.input = std::move(input);
   for (std::size_t j = 0; j < c.input.jointNames.size(); ++j) {
@@ -300,7 +317,7 @@ int SceneView::addHandle(const Eigen::Vector3d& point, const Rgb& color) {
   auto actor = vtkSmartPointer<vtkActor>::New();
   actor->SetMapper(mapper);
   actor->GetProperty()->SetColor(color[0], color[1], color[2]);
-  actor->GetProperty()->SetOpacity(0.6);
+  drawScreenDoor(actor);
   actor->SetPosition(point.x(), point.y(), point.z());
   impl_->renderer->AddActor(actor);
   impl_->handles.emplace_back(actor, point);

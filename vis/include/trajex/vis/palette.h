@@ -15,6 +15,8 @@ Rgb characterColor(int index);
 inline constexpr Rgb kStartGhost{0.20, 0.40, 0.95};
 inline constexpr Rgb kEndGhost{0.90, 0.15, 0.15};
 inline constexpr Rgb kOriginalTrajectory{0.25, 0.25, 0.25};
+// The reference skeleton, drawn see-through (half its pixels) so it reads as a light grey.
+inline constexpr Rgb kReferenceSkeleton{0.5, 0.5, 0.5};
 inline constexpr Rgb kTargetMarker{0.90, 0.15, 0.15};
 inline constexpr Rgb kBackgroundTop{0.80, 0.84, 0.90};
 inline constexpr Rgb kBackgroundBottom{0.97, 0.97, 0.97};

@@ -25,7 +25,7 @@ struct CharacterInput {
   std::vector<int> parents;  // per joint, −1 for a root; parent < child
   std::vector<std::string> jointNames;
   core::Trajectories positions;  // the motion shown, in file units
-  // A reference drawn translucent in grey (the take before exaggeration, over the result)
+  // A reference drawn see-through in grey (the take before exaggeration, over the result)
   // instead of in the character's own colour.
   bool reference = false;
 };
