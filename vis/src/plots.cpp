@@ -39,8 +39,12 @@ std::string lengthUnitLabel(double metresPerUnit) {
   if (std::abs(metresPerUnit - 1) < 1e-12) return "m";
   if (std::abs(metresPerUnit - 0.01) < 1e-12) return "cm";
   if (std::abs(metresPerUnit - 0.0254) < 1e-12) return "in";
+  // Short enough to fit along the y axis of a plot in a dock: "×5.644 cm" (CMU's ASF units).
   char text[64];
-  std::snprintf(text, sizeof text, "units of %.4g m", metresPerUnit);
+  if (metresPerUnit < 1)
+    std::snprintf(text, sizeof text, "\u00d7%.4g cm", 100 * metresPerUnit);
+  else
+    std::snprintf(text, sizeof text, "\u00d7%.4g m", metresPerUnit);
   return text;
 }
 

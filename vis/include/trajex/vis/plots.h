@@ -17,7 +17,8 @@
 
 namespace trajex::vis {
 
-// "m", "cm", or "units of 0.05644 m": an axis title's length unit.
+// "m", "cm", "in", or a multiple such as "×5.644 cm" (one unit is 5.644 cm): an axis title's
+// length unit.
 std::string lengthUnitLabel(double metresPerUnit);
 
 struct PlotContext {
