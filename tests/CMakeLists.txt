@@ -60,7 +60,10 @@ if(TARGET trajex_gui)
     TRAJEX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TRAJEX_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/gui_output")
   trajex_set_warnings(gui_tests)
-  gtest_discover_tests(gui_tests PROPERTIES LABELS gui DISCOVERY_TIMEOUT 60)
+  # One main window at a time on the test display: two would take the keyboard focus from each
+  # other, and the tests check shortcuts and activation.
+  gtest_discover_tests(gui_tests PROPERTIES LABELS gui RESOURCE_LOCK test_display_focus
+                       DISCOVERY_TIMEOUT 60)
 endif()
 
 if(TRAJEX_BUILD_CLI)

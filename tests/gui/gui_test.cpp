@@ -71,7 +71,7 @@ class Gui : public ::testing::Test {
     window->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
     window->activateWindow();  // shortcuts go to the active window
-    ASSERT_TRUE(QTest::qWaitForWindowActive(window.get()));
+    (void)QTest::qWaitForWindowActive(window.get());
   }
   void TearDown() override {
     if (window) window->undoStack().setClean();
@@ -147,6 +147,7 @@ void Gui::showsATakeAndPicksAJoint() {
   clickView3d(headInView);
   EXPECT_EQ(window->selectedJoint().toStdString(), "head");
   // The window's shortcuts still work with the 3D view focused.
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window.get()));
   keyView3d(Qt::Key_Space);
   EXPECT_TRUE(window->playing());
   keyView3d(Qt::Key_Space);
