@@ -649,6 +649,8 @@ void MainWindow::rebuildPlots() {
     context.jointNames.push_back(b->primary.skeleton.name(j));
   context.frameTime = b->primary.motion.frameTime();
   context.unit = vis::lengthUnitLabel(b->primary.skeleton.lengthUnit().metresPerUnit);
+  if (const auto& e = session_.scene().characters[0].exaggerate; e && e->movesEndPoints())
+    context.modifiedLabel = "end points moved";
   const auto joint = b->primary.skeleton.find(selectedJoint_.toStdString());
   const std::vector<int> joints = joint ? std::vector<int>{*joint} : std::vector<int>{0};
   const double fps = b->primary.motion.fps();

@@ -62,7 +62,8 @@ void plotTrajectories(ChartView& view, const PlotContext& c, const core::Traject
       view.addLine(filtered ? name + " original" : name, t, column(original.data(), 3 * j + a),
                    color, filtered ? 1.5 : 2.0, filtered.has_value());
       if (filtered)
-        view.addLine(name + " filtered", t, column(filtered->data(), 3 * j + a), color, 2.5);
+        view.addLine(name + " " + c.modifiedLabel, t, column(filtered->data(), 3 * j + a), color,
+                     2.5);
     }
   view.setTitle(c.title.empty() ? "Joint trajectories" : c.title);
   view.setAxisTitles("time (s)", "position (" + c.unit + ")");

@@ -26,10 +26,11 @@ struct PlotContext {
   double frameTime = 1.0 / 120;
   std::string unit = "units";  // the take's length unit, for axis titles
   std::string title;
+  std::string modifiedLabel = "filtered";  // what the legend calls the changed trajectories
 };
 
-// x, y and z of each joint over time; with `filtered`, the original dashed and the filtered
-// solid in the same colour.
+// x, y and z of each joint over time; with `filtered`, the original dashed and the filtered (or
+// otherwise modified: context.modifiedLabel) solid in the same colour.
 void plotTrajectories(ChartView& view, const PlotContext& context,
                       const core::Trajectories& original,
                       const std::optional<core::Trajectories>& filtered,
