@@ -214,6 +214,25 @@ void VtkBridge::forward(QMouseEvent* event, unsigned long vtkEvent) {
   interactor_->InvokeEvent(vtkEvent, event);
 }
 
+void VtkBridge::forwardButton(QMouseEvent* event, bool pressed) {
+  switch (event->button()) {
+    case Qt::LeftButton:
+      forward(event,
+              pressed ? vtkCommand::LeftButtonPressEvent : vtkCommand::LeftButtonReleaseEvent);
+      break;
+    case Qt::MiddleButton:
+      forward(event,
+              pressed ? vtkCommand::MiddleButtonPressEvent : vtkCommand::MiddleButtonReleaseEvent);
+      break;
+    case Qt::RightButton:
+      forward(event,
+              pressed ? vtkCommand::RightButtonPressEvent : vtkCommand::RightButtonReleaseEvent);
+      break;
+    default:
+      break;
+  }
+}
+
 void VtkBridge::mousePress(QMouseEvent* event) {
   pressedAt_ = event->position().toPoint();
   const double dpr = surface_.pixelRatio();
@@ -222,20 +241,7 @@ void VtkBridge::mousePress(QMouseEvent* event) {
     emit dragStarted(event->position().x() * dpr, displayY(event->position().y()));
     return;
   }
-  if (!interactive_) return;
-  switch (event->button()) {
-    case Qt::LeftButton:
-      forward(event, vtkCommand::LeftButtonPressEvent);
-      break;
-    case Qt::MiddleButton:
-      forward(event, vtkCommand::MiddleButtonPressEvent);
-      break;
-    case Qt::RightButton:
-      forward(event, vtkCommand::RightButtonPressEvent);
-      break;
-    default:
-      break;
-  }
+  if (interactive_) forwardButton(event, true);
 }
 
 void VtkBridge::mouseRelease(QMouseEvent* event) {
@@ -245,19 +251,7 @@ void VtkBridge::mouseRelease(QMouseEvent* event) {
     emit dragFinished(event->position().x() * dpr, displayY(event->position().y()));
     return;
   }
-  if (interactive_) switch (event->button()) {
-      case Qt::LeftButton:
-        forward(event, vtkCommand::LeftButtonReleaseEvent);
-        break;
-      case Qt::MiddleButton:
-        forward(event, vtkCommand::MiddleButtonReleaseEvent);
-        break;
-      case Qt::RightButton:
-        forward(event, vtkCommand::RightButtonReleaseEvent);
-        break;
-      default:
-        break;
-    }
+  if (interactive_) forwardButton(event, false);
   if (event->button() == Qt::LeftButton &&
       (event->position().toPoint() - pressedAt_).manhattanLength() <= 4)
     emit clicked(event->position().x() * dpr, displayY(event->position().y()));

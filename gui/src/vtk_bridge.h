@@ -95,6 +95,7 @@ class VtkBridge : public QObject {
 
  private:
   void forward(QMouseEvent* event, unsigned long vtkEvent);
+  void forwardButton(QMouseEvent* event, bool pressed);  // left, middle, right
   void onWindowEvent(vtkObject* caller, unsigned long event, void* callData);
   double displayY(double logicalY) const;
   void drawPlayhead();

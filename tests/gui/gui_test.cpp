@@ -3,8 +3,10 @@
 // baseline, and a scripted session of many actions with no Qt or VTK warning.
 
 #include <gtest/gtest.h>
+#include <vtkCamera.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
+#include <vtkRenderer.h>
 
 #include <QApplication>
 #include <QDir>
@@ -103,6 +105,19 @@ class Gui : public ::testing::Test {
     else
       QTest::mouseClick(v.glWidget(), Qt::LeftButton, {}, at);
   }
+  // A left-button drag across the 3D view, in steps.
+  void dragView3d(QPoint from, QPoint to) {
+    auto drag = [&](auto* target) {
+      QTest::mousePress(target, Qt::LeftButton, {}, from);
+      for (int i = 1; i <= 5; ++i) QTest::mouseMove(target, from + (to - from) * i / 5);
+      QTest::mouseRelease(target, Qt::LeftButton, {}, to);
+    };
+    auto& v = window->view3d();
+    if (QWindow* w = v.nativeWindow())
+      drag(w);
+    else
+      drag(v.glWidget());
+  }
   void keyView3d(Qt::Key key) {
     auto& v = window->view3d();
     if (QWindow* w = v.nativeWindow())
@@ -158,6 +173,11 @@ void Gui::showsATakeAndPicksAJoint() {
   const QPoint inShot = window->view3d().mapTo(window.get(), headInView) * shot.devicePixelRatio();
   const QColor s = shot.pixelColor(inShot);
   EXPECT_GT(s.red(), s.blue() + 60) << s.name().toStdString();
+  // A left drag rotates the camera: the mouse reaches VTK's interactor through either surface.
+  vtkCamera* camera = window->sceneView()->renderer()->GetActiveCamera();
+  const Eigen::Vector3d eyeBefore(camera->GetPosition());
+  dragView3d(QPoint(200, 200), QPoint(260, 200));
+  EXPECT_GT((Eigen::Vector3d(camera->GetPosition()) - eyeBefore).norm(), 1e-3);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
