@@ -5,10 +5,10 @@
 // renders into a Qt OpenGL surface's context and blits its frame into that surface's
 // framebuffer, and Qt's mouse events are forwarded to a vtkGenericRenderWindowInteractor.
 //
-// VtkBridge is the VTK half, shared by the two Qt surfaces it is shown on: VtkView, a
-// QOpenGLWidget (the plots, which dock and float like any widget), and VtkWindow, a native
-// QWindow (the 3D view, which must play at a high frame rate). The vis module's SceneView and
-// ChartView renderers are shown unchanged on either.
+// VtkBridge is the VTK half, shared by the two Qt surfaces it is shown on: VtkWindow, a native
+// QWindow that swaps to the screen on its own (the default), and VtkView, a QOpenGLWidget that
+// Qt composes with its window (see vtk_view_widget.h for why the native one is the default).
+// The vis module's SceneView and ChartView renderers are shown unchanged on either.
 
 #include <vtkSmartPointer.h>
 

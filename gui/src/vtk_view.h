@@ -1,7 +1,7 @@
 #pragma once
 
-// A VTK renderer on a QOpenGLWidget (see vtk_bridge.h): the plots, which live in dock widgets
-// that float, tab and resize like any other widget.
+// A VTK renderer on a QOpenGLWidget (see vtk_bridge.h), composed by Qt with the rest of its
+// window like any widget: the views' surface with `trajex-gui --widget-views`.
 
 #include <QOpenGLWidget>
 
