@@ -83,31 +83,32 @@ void runBatch(benchmark::State& state, const std::string& op, int threads, int r
   state.counters["peak_MB_per_process"] = peakMegabytes(rss);
 }
 
-void BM_Positions1Thread(benchmark::State& s) {
-  runBatch(s, "positions", 1, 0);
-}
-void BM_Positions2Threads(benchmark::State& s) {
-  runBatch(s, "positions", 2, 0);
-}
-void BM_Exaggerate1Thread(benchmark::State& s) {
-  runBatch(s, "exaggerate", 1, 0);
-}
-void BM_Exaggerate2Threads(benchmark::State& s) {
-  runBatch(s, "exaggerate", 2, 0);
-}
-BENCHMARK(BM_Positions1Thread)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK(BM_Positions2Threads)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK(BM_Exaggerate1Thread)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK(BM_Exaggerate2Threads)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+// Named runBatch/Positions1Thread and so on in the output.
+BENCHMARK_CAPTURE(runBatch, Positions1Thread, "positions", 1, 0)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(runBatch, Positions2Threads, "positions", 2, 0)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(runBatch, Exaggerate1Thread, "exaggerate", 1, 0)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(runBatch, Exaggerate2Threads, "exaggerate", 2, 0)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 #ifdef TRAJEX_MPIRUN
-void BM_Positions2Ranks(benchmark::State& s) {
-  runBatch(s, "positions", 1, 2);
-}
-void BM_Exaggerate2Ranks(benchmark::State& s) {
-  runBatch(s, "exaggerate", 1, 2);
-}
-BENCHMARK(BM_Positions2Ranks)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK(BM_Exaggerate2Ranks)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(runBatch, Positions2Ranks, "positions", 1, 2)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(runBatch, Exaggerate2Ranks, "exaggerate", 1, 2)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 #endif
 
 }  // namespace

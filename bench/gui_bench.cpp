@@ -77,16 +77,23 @@ void BM_Playback2Characters1280x720(benchmark::State& state) {
 }
 BENCHMARK(BM_Playback2Characters1280x720)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
+// A main window of `size` on screen, errors kept out of dialogs.
+bool showMainWindow(gui::MainWindow& window, QSize size, benchmark::State& state) {
+  window.setQuiet(true);
+  window.resize(size);
+  window.show();
+  if (QTest::qWaitForWindowExposed(&window)) return true;
+  state.SkipWithError("the window was not shown");
+  return false;
+}
+
 // The whole window playing: the walk and a child, the 3D view, the timeline and a plot dock;
 // with `exaggerated`, the walk cartoon-filtered with planted feet, its original drawn
 // see-through over it.
 void playInTheMainWindow(benchmark::State& state, bool exaggerated) {
   for (auto _ : state) {
     gui::MainWindow window;
-    window.setQuiet(true);
-    window.resize(1600, 1000);
-    window.show();
-    if (!QTest::qWaitForWindowExposed(&window)) state.SkipWithError("the window was not shown");
+    if (!showMainWindow(window, {1600, 1000}, state)) return;
     window.openFile(TRAJEX_DEMO_CLIP);
     window.session().waitForBuild();
     if (exaggerated) {
@@ -113,15 +120,11 @@ void playInTheMainWindow(benchmark::State& state, bool exaggerated) {
     window.undoStack().setClean();
   }
 }
-void BM_PlaybackInTheMainWindow(benchmark::State& state) {
-  playInTheMainWindow(state, false);
-}
-BENCHMARK(BM_PlaybackInTheMainWindow)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-
-void BM_PlaybackExaggeratedInTheMainWindow(benchmark::State& state) {
-  playInTheMainWindow(state, true);
-}
-BENCHMARK(BM_PlaybackExaggeratedInTheMainWindow)
+BENCHMARK_CAPTURE(playInTheMainWindow, Plain, false)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(playInTheMainWindow, Exaggerated, true)
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
@@ -134,10 +137,7 @@ void BM_Open86_01ToFirstFrame(benchmark::State& state) {
   }
   for (auto _ : state) {
     gui::MainWindow window;
-    window.setQuiet(true);
-    window.resize(1280, 720);
-    window.show();
-    if (!QTest::qWaitForWindowExposed(&window)) state.SkipWithError("the window was not shown");
+    if (!showMainWindow(window, {1280, 720}, state)) return;
     QApplication::processEvents();
     QElapsedTimer clock;
     clock.start();

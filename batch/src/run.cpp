@@ -37,29 +37,26 @@ namespace trajex::batch {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+// Each operation's name on the command line, in the records and in the summary.
+constexpr std::pair<Op, const char*> kOpNames[] = {{Op::Positions, "positions"},
+                                                   {Op::Exaggerate, "exaggerate"},
+                                                   {Op::Retarget, "retarget"},
+                                                   {Op::Segment, "segment"},
+                                                   {Op::Render, "render"}};
+
 Op parseOp(const std::string& name) {
-  if (name == "positions") return Op::Positions;
-  if (name == "exaggerate") return Op::Exaggerate;
-  if (name == "retarget") return Op::Retarget;
-  if (name == "segment") return Op::Segment;
-  if (name == "render") return Op::Render;
-  throw std::invalid_argument("unknown operation '" + name +
-                              "'; expected positions, exaggerate, retarget, segment or render");
+  std::string expected;
+  const std::size_t count = std::size(kOpNames);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (name == kOpNames[i].second) return kOpNames[i].first;
+    expected.append(i == 0 ? "" : i + 1 == count ? " or " : ", ").append(kOpNames[i].second);
+  }
+  throw std::invalid_argument("unknown operation '" + name + "'; expected " + expected);
 }
 
 const char* opName(Op op) {
-  switch (op) {
-    case Op::Positions:
-      return "positions";
-    case Op::Exaggerate:
-      return "exaggerate";
-    case Op::Retarget:
-      return "retarget";
-    case Op::Segment:
-      return "segment";
-    case Op::Render:
-      return "render";
-  }
+  for (const auto& [o, n] : kOpNames)
+    if (o == op) return n;
   return "?";
 }
 

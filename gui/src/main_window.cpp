@@ -859,14 +859,13 @@ bool MainWindow::exportViewPng(const QString& path) {
 
 QImage MainWindow::screenshot() {
   QImage image = grab().toImage();
-  // Views in native windows are not part of what QWidget::grab() draws: their frames are drawn in.
-  if (surface_ == VtkSurface::NativeWindow) {
-    QPainter painter(&image);
-    for (VtkViewWidget* view : findChildren<VtkViewWidget*>())
-      if (view->isVisible())
-        painter.drawImage(QRect(view->mapTo(this, QPoint(0, 0)), view->size()),
-                          view->grabFramebuffer());
-  }
+  // Views in native windows are not part of what QWidget::grab() draws: every view's frame is
+  // drawn in (for widget views, over the same pixels).
+  QPainter painter(&image);
+  for (VtkViewWidget* view : findChildren<VtkViewWidget*>())
+    if (view->isVisible())
+      painter.drawImage(QRect(view->mapTo(this, QPoint(0, 0)), view->size()),
+                        view->grabFramebuffer());
   return image;
 }
 

@@ -9,35 +9,24 @@
 
 namespace trajex::gui {
 
-class SceneCommand : public QUndoCommand {
+// A part of the session's state before and after an edit; undo and redo hand one to `Apply`.
+template <typename State, auto Apply>
+class StateCommand : public QUndoCommand {
  public:
-  SceneCommand(Session* session, scene::Scene before, scene::Scene after, const QString& text)
+  StateCommand(Session* session, State before, State after, const QString& text)
       : QUndoCommand(text),
         session_(session),
         before_(std::move(before)),
         after_(std::move(after)) {}
-  void redo() override { session_->setScene(after_); }
-  void undo() override { session_->setScene(before_); }
+  void redo() override { (session_->*Apply)(after_); }
+  void undo() override { (session_->*Apply)(before_); }
 
  private:
   Session* session_;
-  scene::Scene before_, after_;
+  State before_, after_;
 };
 
-class SegmentsCommand : public QUndoCommand {
- public:
-  SegmentsCommand(Session* session, std::vector<SegmentEntry> before,
-                  std::vector<SegmentEntry> after, const QString& text)
-      : QUndoCommand(text),
-        session_(session),
-        before_(std::move(before)),
-        after_(std::move(after)) {}
-  void redo() override { session_->setSegments(after_); }
-  void undo() override { session_->setSegments(before_); }
-
- private:
-  Session* session_;
-  std::vector<SegmentEntry> before_, after_;
-};
+using SceneCommand = StateCommand<scene::Scene, &Session::setScene>;
+using SegmentsCommand = StateCommand<std::vector<SegmentEntry>, &Session::setSegments>;
 
 }  // namespace trajex::gui
