@@ -5,6 +5,8 @@ add_library(trajex_core
   src/skeleton.cpp
   src/motion.cpp
   src/kinematics.cpp
+  src/joint_names.cpp
+  src/bvh_layout.cpp
   src/log_kernel.cpp
   src/convolution.cpp
   src/trajectory_filter.cpp
@@ -43,6 +45,4 @@ endif()
 target_compile_features(trajex_core PUBLIC cxx_std_20)
 trajex_set_warnings(trajex_core)
 
-if(TRAJEX_BUILD_CLI OR TRAJEX_BUILD_VIS)
-  add_subdirectory(scene)
-endif()
+add_subdirectory(scene)

@@ -16,29 +16,6 @@
 
 namespace trajex::core {
 
-Boundary parseBoundary(std::string_view name) {
-  if (name == "hold") return Boundary::Hold;
-  if (name == "mirror") return Boundary::Mirror;
-  if (name == "linear") return Boundary::Linear;
-  if (name == "reflect") return Boundary::Reflect;
-  throw std::invalid_argument("unknown boundary '" + std::string(name) +
-                              "'; expected hold, mirror, linear or reflect");
-}
-
-const char* boundaryName(Boundary b) {
-  switch (b) {
-    case Boundary::Hold:
-      return "hold";
-    case Boundary::Mirror:
-      return "mirror";
-    case Boundary::Linear:
-      return "linear";
-    case Boundary::Reflect:
-      return "reflect";
-  }
-  return "?";
-}
-
 namespace {
 
 // Least-squares slope of the first (or, reversed, last) few samples.
@@ -195,7 +172,7 @@ bool useDirect(const Kernel& kernel, ConvolutionMethod method) {
 
 void checkKernel(const Kernel& kernel) {
   if (kernel.taps.size() != 2 * static_cast<std::size_t>(kernel.radius) + 1)
-    throw std::invalid_argument("kernel taps do not match its radius");
+    throw std::logic_error("kernel taps do not match its radius");
 }
 
 }  // namespace
@@ -203,7 +180,7 @@ void checkKernel(const Kernel& kernel) {
 void convolve(std::span<const double> x, const Kernel& kernel, Boundary boundary,
               std::span<double> y, ConvolutionMethod method) {
   checkKernel(kernel);
-  if (y.size() != x.size()) throw std::invalid_argument("convolve: output size differs from input");
+  if (y.size() != x.size()) throw std::logic_error("convolve: output size differs from input");
   if (x.empty()) return;
   std::vector<double> p;
   pad(x, kernel.radius, boundary, p);

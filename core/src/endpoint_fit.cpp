@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "trajex/core/convolution.h"
+#include "trajex/core/error.h"
 #include "trajex/core/trajectory_filter.h"
 
 namespace trajex::core {
@@ -28,10 +29,10 @@ namespace {
 
 void checkRange(const Trajectories& positions, const FrameRange& range) {
   if (range.first < 0 || range.last >= positions.frameCount() || range.last <= range.first)
-    throw std::invalid_argument("frame range " + std::to_string(range.first) + ":" +
-                                std::to_string(range.last) +
-                                " must hold at least two frames of the take's 0.." +
-                                std::to_string(positions.frameCount() - 1));
+    throw InputError("frame range " + std::to_string(range.first) + ":" +
+                     std::to_string(range.last) +
+                     " must hold at least two frames of the take's 0.." +
+                     std::to_string(positions.frameCount() - 1));
 }
 
 // The blend weight w whose end displacement d1 + w·(d2 − d1) has the target's length, and how it
@@ -77,13 +78,13 @@ Blend chooseWeight(const Eigen::Vector3d& d1, const Eigen::Vector3d& d2, double 
 FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
                        std::span<const EndPointTarget> targets, const FitOptions& options) {
   checkRange(positions, range);
-  if (targets.empty()) throw std::invalid_argument("give at least one end-point target");
+  if (targets.empty()) throw InputError("give at least one end-point target");
   std::set<int> seen;
   for (const EndPointTarget& t : targets) {
     if (t.joint < 0 || t.joint >= positions.jointCount())
-      throw std::invalid_argument("target joint out of range");
-    if (!seen.insert(t.joint).second) throw std::invalid_argument("a joint has two targets");
-    if (!t.point.allFinite()) throw std::invalid_argument("target point is not finite");
+      throw std::logic_error("target joint out of range");
+    if (!seen.insert(t.joint).second) throw InputError("a joint has two targets");
+    if (!t.point.allFinite()) throw InputError("target point is not finite");
   }
   const int a = range.first;
   const int n = range.count();
@@ -139,14 +140,13 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
     fit.gain1 = chord > chordScale ? d1.norm() / chord : 0;
     fit.gain2 = chord > chordScale ? d2.norm() / chord : 0;
     if (goal.norm() <= chordScale)
-      throw std::invalid_argument("the target of joint " + std::to_string(t.joint) +
-                                  " is its start point; there is no path to exaggerate towards it");
+      throw InputError("the target of joint " + std::to_string(t.joint) +
+                       " is its start point; there is no path to exaggerate towards it");
     const Blend blend = chooseWeight(d1, d2, goal.norm(), options.extrapolation);
     const Eigen::Vector3d d = (1 - blend.w) * d1 + blend.w * d2;
     if (d.norm() <= chordScale)
-      throw std::invalid_argument(
-          "joint " + std::to_string(t.joint) +
-          " does not move over the range; its end cannot be placed by rotation");
+      throw InputError("joint " + std::to_string(t.joint) +
+                       " does not move over the range; its end cannot be placed by rotation");
     fit.method = blend.method;
     fit.weight = blend.w;
     fit.scale = blend.method == FitMethod::Fallback ? goal.norm() / d.norm() : 1.0;
@@ -181,13 +181,13 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
 
 FitResult stretch(const Trajectories& positions, double fps, std::span<const FrameRange> ranges,
                   std::span<const int> joints, double factor, const FitOptions& options) {
-  if (ranges.empty()) throw std::invalid_argument("give at least one frame range");
-  if (!std::isfinite(factor)) throw std::invalid_argument("the stretch factor must be finite");
+  if (ranges.empty()) throw InputError("give at least one frame range");
+  if (!std::isfinite(factor)) throw InputError("the stretch factor must be finite");
   std::vector<FrameRange> sorted(ranges.begin(), ranges.end());
   std::sort(sorted.begin(), sorted.end(),
             [](const FrameRange& x, const FrameRange& y) { return x.first < y.first; });
   for (std::size_t i = 1; i < sorted.size(); ++i)
-    if (sorted[i].first < sorted[i - 1].last) throw std::invalid_argument("frame ranges overlap");
+    if (sorted[i].first < sorted[i - 1].last) throw InputError("frame ranges overlap");
   std::vector<int> chosen(joints.begin(), joints.end());
   if (chosen.empty())
     for (int j = 0; j < positions.jointCount(); ++j) chosen.push_back(j);
@@ -206,9 +206,8 @@ FitResult stretch(const Trajectories& positions, double fps, std::span<const Fra
       targets.push_back({j, start + factor * chord});
     }
     if (targets.empty())
-      throw std::invalid_argument("no chosen joint moves between frames " +
-                                  std::to_string(range.first) + " and " +
-                                  std::to_string(range.last));
+      throw InputError("no chosen joint moves between frames " + std::to_string(range.first) +
+                       " and " + std::to_string(range.last));
     FitResult step = fitEndPoints(result.positions, fps, range, targets, options);
     result.positions = std::move(step.positions);
     result.segments.push_back(std::move(step.segments.front()));
@@ -220,7 +219,7 @@ EndPointLine measureEndPointLine(const Trajectories& positions, double fps, int 
                                  const FrameRange& range, const Sigma& sigma1, const Sigma& sigma2,
                                  int steps, Boundary boundary) {
   checkRange(positions, range);
-  if (steps < 2) throw std::invalid_argument("at least two widths are needed");
+  if (steps < 2) throw std::logic_error("at least two widths are needed");
   Trajectories one(1, positions.frameCount());
   one.joint(0) = positions.joint(joint);
   const Eigen::Vector3d start = one.position(0, range.first);

@@ -3,9 +3,10 @@
 namespace trajex::core {
 
 std::string InputError::format(const std::string& file, long line, const std::string& message) {
+  if (file.empty()) return message;
   std::string s;
   s.reserve(file.size() + message.size() + 24);
-  s.append(file.empty() ? std::string_view("<input>") : std::string_view(file));
+  s.append(file);
   if (line > 0) {
     s.push_back(':');
     s.append(std::to_string(line));

@@ -12,36 +12,14 @@
 #include <memory>
 #include <stdexcept>
 
-#include "trajex/core/io/bvh.h"
+#include "trajex/core/bvh_layout.h"
+#include "trajex/core/error.h"
+#include "trajex/core/joint_names.h"
 #include "trajex/core/kinematics.h"
 
 namespace trajex::core {
 
 namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// -1 left, +1 right, 0 unknown, from common naming schemes (CMU ASF lfoot, cgspeed LeftFoot,
-// Bandai Namco Foot_L).
-int sideOf(const std::string& name) {
-  const std::string n = lower(name);
-  if (n.find("left") != std::string::npos || n.rfind("l", 0) == 0 || n.ends_with("_l") ||
-      n.ends_with(".l"))
-    return -1;
-  if (n.find("right") != std::string::npos || n.rfind("r", 0) == 0 || n.ends_with("_r") ||
-      n.ends_with(".r"))
-    return 1;
-  return 0;
-}
-
-bool isFootJoint(const std::string& name) {
-  const std::string n = lower(name);
-  return n.find("foot") != std::string::npos || n.find("ankle") != std::string::npos ||
-         n.find("toe") != std::string::npos;
-}
 
 Eigen::Matrix3d cross(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -399,7 +377,7 @@ FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& po
   FootContacts out;
   std::vector<int> left, right;
   for (int j = 0; j < skeleton.jointCount(); ++j) {
-    if (!isFootJoint(skeleton.name(j))) continue;
+    if (!isFootName(skeleton.name(j))) continue;
     const int side = sideOf(skeleton.name(j));
     if (side < 0) left.push_back(j);
     if (side > 0) right.push_back(j);
@@ -453,16 +431,14 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
                  const IkOptions& options) {
   if (targets.jointCount() != skeleton.jointCount() ||
       targets.frameCount() != original.frameCount())
-    throw std::invalid_argument(
-        "IK targets must have one trajectory per joint and one row per frame");
-  if (!targets.data().allFinite())
-    throw std::invalid_argument("IK targets contain non-finite values");
+    throw std::logic_error("IK targets must have one trajectory per joint and one row per frame");
+  if (!targets.data().allFinite()) throw InputError("IK targets contain non-finite values");
   if (!options.jointWeights.empty() &&
       static_cast<int>(options.jointWeights.size()) != skeleton.jointCount())
-    throw std::invalid_argument("IK joint weights: one per joint");
+    throw std::logic_error("IK joint weights: one per joint");
 
   // Work on the BVH layout of the take (identical world motion); limits come from the original.
-  const io::Take bvh = io::toBvh(io::Take{skeleton, original, io::Format::Bvh, "", ""});
+  const SkeletalMotion bvh = toBvhLayout(skeleton, original);
   const Skeleton& s = bvh.skeleton;
   const Motion& m0 = bvh.motion;
   const Model model = buildModel(s);
@@ -477,7 +453,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   std::vector<double> weight(static_cast<std::size_t>(n) * frames);
   if (!options.frameWeights.empty()) {
     if (options.frameWeights.size() != weight.size())
-      throw std::invalid_argument("IK frame weights: one per frame and joint");
+      throw std::logic_error("IK frame weights: one per frame and joint");
     weight = options.frameWeights;
   } else {
     for (int f = 0; f < frames; ++f)

@@ -7,7 +7,7 @@ namespace trajex::core {
 WorldMotion forwardKinematics(const Skeleton& skeleton, const Motion& motion,
                               const FkOptions& options) {
   if (motion.jointCount() != skeleton.jointCount())
-    throw std::invalid_argument("motion and skeleton have different joint counts");
+    throw std::logic_error("motion and skeleton have different joint counts");
   const int n = skeleton.jointCount();
   const int frames = motion.frameCount();
   WorldMotion out;
@@ -56,7 +56,7 @@ Trajectories jointPositions(const Skeleton& skeleton, const Motion& motion) {
 Trajectories endSitePositions(const Skeleton& skeleton, const Motion& motion,
                               const WorldMotion& world) {
   if (world.rotations.empty())
-    throw std::invalid_argument("endSitePositions needs world rotations (FkOptions::rotations)");
+    throw std::logic_error("endSitePositions needs world rotations (FkOptions::rotations)");
   const int frames = motion.frameCount();
   Trajectories out(skeleton.endSiteCount(), frames);
   int e = 0;

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::core {
 
 Sigma Sigma::parse(std::string_view text) {
@@ -15,8 +17,7 @@ Sigma Sigma::parse(std::string_view text) {
   double v = 0;
   auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (ec != std::errc() || ptr == text.data())
-    throw std::invalid_argument("expected a filter width such as 0.5s or 6f, found '" + original +
-                                "'");
+    throw InputError("expected a filter width such as 0.5s or 6f, found '" + original + "'");
   std::string_view unit(ptr, text.data() + text.size() - ptr);
   while (!unit.empty() && unit.front() == ' ') unit.remove_prefix(1);
   Sigma s;
@@ -26,14 +27,13 @@ Sigma Sigma::parse(std::string_view text) {
   else if (unit == "f" || unit == "frames" || unit == "frame")
     s.unit = SigmaUnit::Frames;
   else if (unit.empty())
-    throw std::invalid_argument("the filter width '" + original +
-                                "' needs a unit: s (seconds) or f (frames), e.g. 0.5s or 6f");
+    throw InputError("the filter width '" + original +
+                     "' needs a unit: s (seconds) or f (frames), e.g. 0.5s or 6f");
   else
-    throw std::invalid_argument("unknown unit '" + std::string(unit) + "' in filter width '" +
-                                original + "'; expected s (seconds) or f (frames)");
+    throw InputError("unknown unit '" + std::string(unit) + "' in filter width '" + original +
+                     "'; expected s (seconds) or f (frames)");
   if (!(v > 0) || !std::isfinite(v))
-    throw std::invalid_argument("the filter width must be a positive number, found '" + original +
-                                "'");
+    throw InputError("the filter width must be a positive number, found '" + original + "'");
   return s;
 }
 
@@ -54,10 +54,9 @@ int truncationRadius(double sigmaFrames) {
 namespace {
 void checkSigma(const Sigma& sigma, double fps) {
   if (!(sigma.value > 0) || !std::isfinite(sigma.value))
-    throw std::invalid_argument("the filter width must be positive");
-  if (!(fps > 0)) throw std::invalid_argument("the frame rate must be positive");
-  if (sigma.frames(fps) > 1e6)
-    throw std::invalid_argument("the filter width is over a million frames");
+    throw InputError("the filter width must be positive");
+  if (!(fps > 0)) throw InputError("the frame rate must be positive");
+  if (sigma.frames(fps) > 1e6) throw InputError("the filter width is over a million frames");
 }
 }  // namespace
 

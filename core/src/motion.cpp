@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::core {
 
 namespace {
@@ -31,11 +33,10 @@ inline void multiplyByAxisRotation(Eigen::Quaterniond& q, int axis, double halfA
 
 Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values) {
   if (!(frameTime > 0) || !std::isfinite(frameTime))
-    throw std::invalid_argument("frame time must be a positive number of seconds");
+    throw InputError("frame time must be a positive number of seconds");
   if (values.cols() != skeleton.channelCount())
-    throw std::invalid_argument("motion has " + std::to_string(values.cols()) +
-                                " channels, the skeleton " +
-                                std::to_string(skeleton.channelCount()));
+    throw InputError("motion has " + std::to_string(values.cols()) + " channels, the skeleton " +
+                     std::to_string(skeleton.channelCount()));
   Motion m;
   m.frames_ = static_cast<int>(values.rows());
   m.joints_ = skeleton.jointCount();
@@ -141,10 +142,10 @@ Motion Motion::fromPose(const Skeleton& skeleton, double frameTime,
                         std::span<const Eigen::Quaterniond> rotations,
                         std::span<const Eigen::Vector3d> translations) {
   if (!skeleton.isBvhCompatible())
-    throw std::invalid_argument("fromPose needs a BVH-compatible skeleton");
+    throw std::logic_error("fromPose needs a BVH-compatible skeleton");
   const int n = skeleton.jointCount();
   if (rotations.size() % n != 0 || translations.size() != rotations.size())
-    throw std::invalid_argument("fromPose: rotations and translations must be joints × frames");
+    throw std::logic_error("fromPose: rotations and translations must be joints × frames");
   const int frames = static_cast<int>(rotations.size() / n);
   ChannelMatrix values(frames, skeleton.channelCount());
   const bool degrees = skeleton.angleUnit() == AngleUnit::Degrees;

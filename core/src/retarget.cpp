@@ -6,8 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trajex/core/bvh_layout.h"
 #include "trajex/core/endpoint_fit.h"
-#include "trajex/core/io/bvh.h"
+#include "trajex/core/error.h"
+#include "trajex/core/joint_names.h"
 #include "trajex/core/kinematics.h"
 
 namespace trajex::core {
@@ -57,15 +59,8 @@ double statureAt(double age) {
   return kStature.back().second;
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-bool has(const std::string& name, std::initializer_list<const char*> words) {
-  const std::string n = lower(name);
-  for (const char* w : words)
-    if (n.find(w) != std::string::npos) return true;
-  return false;
+bool has(const std::string& name, std::initializer_list<std::string_view> words) {
+  return nameHasAny(name, words);
 }
 
 std::vector<BodyPart> classify(const Skeleton& s) {
@@ -187,8 +182,7 @@ double measuredStature(const Skeleton& s, const Motion& m) {
 }  // namespace
 
 BodyProportions childProportions(double age) {
-  if (!(age >= 2) || age > 99)
-    throw std::invalid_argument("child proportions are tabulated from age 2");
+  if (!(age >= 2) || age > 99) throw InputError("child proportions are tabulated from age 2");
   BodyProportions p;
   if (age >= kRows[6].age) {
     p = fromRow(kRows[6]);
@@ -217,8 +211,7 @@ BodyProportions childProportions(double age) {
 
 BodyProportions childProportionsForStature(double h) {
   if (!(h >= kStature.front().second) || h > kStature.back().second)
-    throw std::invalid_argument(
-        "child stature must be between 0.865 m (age 2) and 1.768 m (adult)");
+    throw InputError("child stature must be between 0.865 m (age 2) and 1.768 m (adult)");
   double age = kStature.back().first;
   for (std::size_t i = 1; i < kStature.size(); ++i)
     if (h <= kStature[i].second) {
@@ -266,18 +259,10 @@ const char* bodyPartName(BodyPart p) {
   return "?";
 }
 
-RetargetMethod parseRetargetMethod(const std::string& name) {
-  if (name == "naive") return RetargetMethod::Naive;
-  if (name == "velocity") return RetargetMethod::Velocity;
-  if (name == "sync") return RetargetMethod::Sync;
-  throw std::invalid_argument("unknown retargeting method '" + name +
-                              "'; expected naive, velocity or sync");
-}
-
 RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& motion,
                                      const BodyProportions& target,
                                      const RetargetOptions& options) {
-  const io::Take source = io::toBvh(io::Take{skeleton, motion, io::Format::Bvh, "", ""});
+  const SkeletalMotion source = toBvhLayout(skeleton, motion);
   const Skeleton& s = source.skeleton;
   const int n = s.jointCount();
   const int frames = source.motion.frameCount();
@@ -286,7 +271,7 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
                                                          : measuredStature(s, source.motion);
   report.targetStature = target.statureMetres;
   if (!(report.sourceStature > 0.3))
-    throw std::invalid_argument("cannot measure the source skeleton's stature");
+    throw InputError("cannot measure the source skeleton's stature");
   const BodyProportions adult = adultProportions(report.sourceStature);
   const std::vector<BodyPart> parts = classify(s);
   auto scaleOf = [&](BodyPart p) {
@@ -390,57 +375,12 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
 
 namespace {
 
-// Landmarks and the joint that stands for each in the naming schemes trajex knows.
-struct Landmark {
-  const char* name;
-  std::vector<const char*> joints;  // CMU ASF, cgspeed, other CMU BVH, Bandai Namco
-};
-const std::vector<Landmark>& landmarks() {
-  static const std::vector<Landmark> kLandmarks = {
-      {"pelvis", {"root", "Hips"}},
-      {"left hip", {"lfemur", "LeftHip", "LeftUpLeg", "UpperLeg_L"}},
-      {"left knee", {"ltibia", "LeftKnee", "LeftLeg", "LowerLeg_L"}},
-      {"left ankle", {"lfoot", "LeftAnkle", "LeftFoot", "Foot_L"}},
-      {"left toe", {"ltoes", "LeftToe", "LeftToeBase", "Toes_L"}},
-      {"right hip", {"rfemur", "RightHip", "RightUpLeg", "UpperLeg_R"}},
-      {"right knee", {"rtibia", "RightKnee", "RightLeg", "LowerLeg_R"}},
-      {"right ankle", {"rfoot", "RightAnkle", "RightFoot", "Foot_R"}},
-      {"right toe", {"rtoes", "RightToe", "RightToeBase", "Toes_R"}},
-      {"spine", {"upperback", "Chest", "Spine"}},
-      {"chest", {"thorax", "Chest2", "Spine1", "Chest"}},
-      {"neck", {"lowerneck", "Neck"}},
-      {"head", {"head", "Head"}},
-      {"left shoulder", {"lhumerus", "LeftShoulder", "LeftArm", "UpperArm_L"}},
-      {"left elbow", {"lradius", "LeftElbow", "LeftForeArm", "LowerArm_L"}},
-      {"left wrist", {"lwrist", "LeftWrist", "LeftHand", "Hand_L"}},
-      {"right shoulder", {"rhumerus", "RightShoulder", "RightArm", "UpperArm_R"}},
-      {"right elbow", {"rradius", "RightElbow", "RightForeArm", "LowerArm_R"}},
-      {"right wrist", {"rwrist", "RightWrist", "RightHand", "Hand_R"}},
-  };
-  return kLandmarks;
+// The joint that stands for a landmark, −1 when the skeleton has none.
+int landmarkIndex(const Skeleton& s, const Landmark& l) {
+  return landmarkJoint(s, l).value_or(-1);
 }
-
-// The joint of `s` that stands for a landmark. Names two schemes use differently are told apart
-// by what else the skeleton has: the other CMU converter's LeftShoulder is the clavicle (its
-// shoulder joint is LeftArm) and its Spine is the spine; Bandai Namco's Chest is the chest.
-int landmarkJoint(const Skeleton& s, const Landmark& l) {
-  const bool otherConverter = s.find("LeftArm") && s.find("LeftForeArm");
-  const bool bandai = s.find("joint_Root").has_value();
-  const std::string landmark = l.name;
-  for (const char* name : l.joints) {
-    const std::string n(name);
-    if (otherConverter && (n == "LeftShoulder" || n == "RightShoulder" || n == "Chest")) continue;
-    if (bandai && n == "Chest" && landmark == "spine") continue;
-    if (!otherConverter && !bandai && n == "Spine") continue;
-    if (auto j = s.find(n)) return *j;
-  }
-  return -1;
-}
-
-int landmarkJoint(const Skeleton& s, const char* landmark) {
-  for (const Landmark& l : landmarks())
-    if (landmark == std::string(l.name)) return landmarkJoint(s, l);
-  return -1;
+int landmarkIndex(const Skeleton& s, const char* landmark) {
+  return landmarkJoint(s, std::string_view(landmark)).value_or(-1);
 }
 
 // One frame of the rest pose: no rotation, every joint at its offset (BVH translation channels
@@ -460,17 +400,16 @@ SkeletonRetargetResult retargetToSkeleton(
     const Skeleton& sourceSkeleton, const Motion& motion, const Skeleton& targetIn,
     const std::vector<std::pair<std::string, std::string>>& jointMap,
     const RetargetOptions& options) {
-  const io::Take source = io::toBvh(io::Take{sourceSkeleton, motion, io::Format::Bvh, "", ""});
-  const io::Take target = io::toBvh(
-      io::Take{targetIn, restMotion(targetIn, motion.frameTime()), io::Format::Bvh, "", ""});
+  const SkeletalMotion source = toBvhLayout(sourceSkeleton, motion);
+  const SkeletalMotion target = toBvhLayout(targetIn, restMotion(targetIn, motion.frameTime()));
   const Skeleton& s = source.skeleton;
   const Skeleton& t = target.skeleton;
   SkeletonRetargetReport report;
   if (jointMap.empty()) {
     std::string missing;
     for (const Landmark& l : landmarks()) {
-      const int a = landmarkJoint(s, l);
-      const int b = landmarkJoint(t, l);
+      const int a = landmarkIndex(s, l);
+      const int b = landmarkIndex(t, l);
       if (a >= 0 && b >= 0) {
         report.pairs.emplace_back(s.name(a), t.name(b));
       } else {
@@ -479,14 +418,12 @@ SkeletonRetargetResult retargetToSkeleton(
       }
     }
     if (!missing.empty())
-      throw std::invalid_argument("cannot match the skeletons; unmapped landmarks: " + missing +
-                                  " (give a joint map of source to target names)");
+      throw InputError("cannot match the skeletons; unmapped landmarks: " + missing +
+                       " (give a joint map of source to target names)");
   } else {
     for (const auto& [from, to] : jointMap) {
-      if (!s.find(from))
-        throw std::invalid_argument("joint map: the source has no joint '" + from + "'");
-      if (!t.find(to))
-        throw std::invalid_argument("joint map: the target has no joint '" + to + "'");
+      if (!s.find(from)) throw InputError("joint map: the source has no joint '" + from + "'");
+      if (!t.find(to)) throw InputError("joint map: the target has no joint '" + to + "'");
       report.pairs.emplace_back(from, to);
     }
   }
@@ -495,8 +432,8 @@ SkeletonRetargetResult retargetToSkeleton(
   const Trajectories sourceRest = jointPositions(s, restMotion(s, motion.frameTime()));
   const Trajectories targetRest = jointPositions(t, restMotion(t, motion.frameTime()));
   auto leg = [](const Skeleton& k, const Trajectories& p) {
-    const int h = landmarkJoint(k, "left hip"), n = landmarkJoint(k, "left knee"),
-              a = landmarkJoint(k, "left ankle");
+    const int h = landmarkIndex(k, "left hip"), n = landmarkIndex(k, "left knee"),
+              a = landmarkIndex(k, "left ankle");
     if (h < 0 || n < 0 || a < 0) return 0.0;
     return (p.position(h, 0) - p.position(n, 0)).norm() +
            (p.position(n, 0) - p.position(a, 0)).norm();
@@ -504,8 +441,7 @@ SkeletonRetargetResult retargetToSkeleton(
   const double sourceLeg = leg(s, sourceRest);
   const double targetLeg = leg(t, targetRest);
   if (!(sourceLeg > 0) || !(targetLeg > 0))
-    throw std::invalid_argument(
-        "both skeletons need a left hip, knee and ankle to compare their sizes");
+    throw InputError("both skeletons need a left hip, knee and ankle to compare their sizes");
   report.scale = targetLeg / sourceLeg;
 
   // Targets: the mapped source joints, scaled about the start point on the ground.
@@ -552,7 +488,7 @@ SkeletonRetargetResult retargetToSkeleton(
   }
   // The target's own take is its rest pose, carried along by the pelvis so the IK starts close.
   const int root = t.roots().front();
-  const int pelvis = landmarkJoint(t, "pelvis");
+  const int pelvis = landmarkIndex(t, "pelvis");
   std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(t.jointCount()) * frames,
                                             Eigen::Quaterniond::Identity());
   std::vector<Eigen::Vector3d> translations(rotations.size());

@@ -6,10 +6,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::core {
 
 EulerOrder EulerOrder::fromString(const std::string& s) {
-  if (s.size() != 3) throw std::invalid_argument("rotation order must have 3 letters: " + s);
+  if (s.size() != 3) throw InputError("rotation order must have 3 letters: " + s);
   EulerOrder order;
   for (int i = 0; i < 3; ++i) {
     switch (std::toupper(static_cast<unsigned char>(s[i]))) {
@@ -23,10 +25,10 @@ EulerOrder EulerOrder::fromString(const std::string& s) {
         order.axes[i] = Axis::Z;
         break;
       default:
-        throw std::invalid_argument("rotation order letters must be X, Y or Z: " + s);
+        throw InputError("rotation order letters must be X, Y or Z: " + s);
     }
   }
-  if (!order.valid()) throw std::invalid_argument("rotation order repeats an axis: " + s);
+  if (!order.valid()) throw InputError("rotation order repeats an axis: " + s);
   return order;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::core {
 
 bool isRotation(Channel c) {
@@ -53,7 +55,7 @@ std::string_view channelName(Channel c) {
 
 Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUnit)
     : joints_(std::move(joints)), unit_(std::move(unit)), angleUnit_(angleUnit) {
-  if (joints_.empty()) throw std::invalid_argument("a skeleton needs at least one joint");
+  if (joints_.empty()) throw InputError("a skeleton needs at least one joint");
   const int n = jointCount();
   parents_.resize(n);
   channelOffsets_.resize(n);
@@ -63,16 +65,15 @@ Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUn
   animatedTranslation_.assign(n, 0);
   for (int j = 0; j < n; ++j) {
     Joint& joint = joints_[j];
-    if (joint.name.empty())
-      throw std::invalid_argument("joint " + std::to_string(j) + " has no name");
+    if (joint.name.empty()) throw InputError("joint " + std::to_string(j) + " has no name");
     if (joint.parent < -1 || joint.parent >= j)
-      throw std::invalid_argument("joint '" + joint.name + "' must come after its parent");
+      throw InputError("joint '" + joint.name + "' must come after its parent");
     if (!byName_.emplace(joint.name, j).second)
-      throw std::invalid_argument("joint name '" + joint.name + "' is used twice");
+      throw InputError("joint name '" + joint.name + "' is used twice");
     if (!joint.offset.allFinite() || (joint.endSite && !joint.endSite->allFinite()))
-      throw std::invalid_argument("joint '" + joint.name + "' has a non-finite offset");
+      throw InputError("joint '" + joint.name + "' has a non-finite offset");
     if (!joint.limits.empty() && joint.limits.size() != joint.channels.size())
-      throw std::invalid_argument("joint '" + joint.name + "' needs one limit per channel");
+      throw InputError("joint '" + joint.name + "' needs one limit per channel");
     joint.axis.normalize();
     parents_[j] = joint.parent;
     channelOffsets_[j] = channelCount_;
@@ -83,17 +84,16 @@ Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUn
     for (int c = 0; c < static_cast<int>(joint.channels.size()); ++c) {
       const Channel ch = joint.channels[c];
       if (std::find(seen.begin(), seen.end(), ch) != seen.end())
-        throw std::invalid_argument("joint '" + joint.name + "' repeats channel " +
-                                    std::string(channelName(ch)));
+        throw InputError("joint '" + joint.name + "' repeats channel " +
+                         std::string(channelName(ch)));
       seen.push_back(ch);
       if (isRotation(ch)) rotationIndices.push_back(c);
       if (isTranslation(ch)) animatedTranslation_[j] = 1;
       if (ch == Channel::Length) {
         if (joint.convention != ChannelConvention::Asf)
-          throw std::invalid_argument("joint '" + joint.name + "': length channels are ASF only");
+          throw InputError("joint '" + joint.name + "': length channels are ASF only");
         if (joint.lengthDirection.norm() < 1e-12)
-          throw std::invalid_argument("joint '" + joint.name +
-                                      "': length channel needs a direction");
+          throw InputError("joint '" + joint.name + "': length channel needs a direction");
       }
     }
     if (joint.convention == ChannelConvention::Asf)
@@ -102,7 +102,7 @@ Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUn
     EulerOrder order;
     if (joint.rotationOrder) {
       if (!joint.rotationOrder->valid())
-        throw std::invalid_argument("joint '" + joint.name + "' has an invalid rotation order");
+        throw InputError("joint '" + joint.name + "' has an invalid rotation order");
       order = *joint.rotationOrder;
     } else {
       std::array<bool, 3> used{false, false, false};

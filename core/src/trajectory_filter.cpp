@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "trajex/core/error.h"
 
 namespace trajex::core {
 
@@ -20,21 +23,29 @@ Trajectories seedFilter(const Trajectories& positions, const Sigma& sigma, doubl
 
 Trajectories cartoonFilter(const Trajectories& positions, const Sigma& sigma, double amount,
                            double fps, Boundary boundary) {
-  if (!std::isfinite(amount))
-    throw std::invalid_argument("the cartoon amount must be a finite number");
+  if (!std::isfinite(amount)) throw InputError("the cartoon amount must be a finite number");
   Trajectories out = logResponse(positions, sigma, fps, boundary);
   out.data() = positions.data() - amount * out.data();
   return out;
 }
 
-Trajectories filterTrajectories(const Trajectories& positions, const std::string& mode,
-                                const Sigma& sigma, double amount, double fps, Boundary boundary) {
-  if (mode == "seed") return seedFilter(positions, sigma, fps, boundary);
-  if (mode != "cartoon")
-    throw std::invalid_argument("unknown filter '" + mode + "'; expected seed or cartoon");
-  return cartoonFilter(positions, sigma,
-                       std::isnan(amount) ? std::pow(sigma.seconds(fps), 2) : amount, fps,
-                       boundary);
+Trajectories applySeedFilter(const Trajectories& positions, const FilterParams& p) {
+  return seedFilter(positions, p.sigma, p.fps, p.boundary);
+}
+
+Trajectories applyCartoonFilter(const Trajectories& positions, const FilterParams& p) {
+  return cartoonFilter(positions, p.sigma,
+                       std::isnan(p.amount) ? std::pow(p.sigma.seconds(p.fps), 2) : p.amount, p.fps,
+                       p.boundary);
+}
+
+Trajectories filterTrajectories(const Trajectories& positions, FilterMode mode,
+                                const FilterParams& params) {
+  const FilterModeRow& row = choiceRow(mode);
+  if (!row.takesAmount && !std::isnan(params.amount))
+    throw InputError("the " + std::string(row.name) +
+                     " filter has no amount; choose the cartoon filter for one");
+  return row.apply(positions, params);
 }
 
 Trajectories logResponse(const Trajectories& positions, const Sigma& sigma, double fps,
@@ -53,8 +64,7 @@ BoneLengthSignals boneLengths(const Skeleton& skeleton, const Trajectories& orig
   if (original.jointCount() != skeleton.jointCount() ||
       filtered.jointCount() != skeleton.jointCount() ||
       original.frameCount() != filtered.frameCount())
-    throw std::invalid_argument(
-        "boneLengths: trajectories do not match the skeleton or each other");
+    throw std::logic_error("boneLengths: trajectories do not match the skeleton or each other");
   const double scale = std::max(skeleton.restHeight(), 1e-300);
   BoneLengthSignals out;
   for (int j = 0; j < skeleton.jointCount(); ++j) {

@@ -8,6 +8,7 @@
 
 #include "trajex/core/convolution.h"
 #include "trajex/core/endpoint_fit.h"
+#include "trajex/core/error.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/trajectory_filter.h"
 
@@ -21,11 +22,11 @@ TEST(Sigma, ParsesExplicitUnitsOnly) {
   EXPECT_EQ(Sigma::parse("6f").unit, SigmaUnit::Frames);
   EXPECT_DOUBLE_EQ(Sigma::parse("6 frames").value, 6);
   EXPECT_DOUBLE_EQ(Sigma::parse("0.25 s").frames(120), 30);
-  EXPECT_THROW(Sigma::parse("0.5"), std::invalid_argument);
-  EXPECT_THROW(Sigma::parse("0s"), std::invalid_argument);
-  EXPECT_THROW(Sigma::parse("-1f"), std::invalid_argument);
-  EXPECT_THROW(Sigma::parse("nan s"), std::invalid_argument);
-  EXPECT_THROW(Sigma::parse("2 parsecs"), std::invalid_argument);
+  EXPECT_THROW(Sigma::parse("0.5"), InputError);
+  EXPECT_THROW(Sigma::parse("0s"), InputError);
+  EXPECT_THROW(Sigma::parse("-1f"), InputError);
+  EXPECT_THROW(Sigma::parse("nan s"), InputError);
+  EXPECT_THROW(Sigma::parse("2 parsecs"), InputError);
 }
 
 TEST(Kernels, SeedKernelInFramesIsThePaperFormulaSampled) {
@@ -120,14 +121,14 @@ TEST(Convolution, ConstantsAndLinesPassTheCartoonKernel) {
     const std::vector<double> c(300, 7.5);
     std::vector<double> y(300);
     convolve(c, k, b, y);
-    for (double v : y) EXPECT_NEAR(v, 0, 1e-9) << boundaryName(b);
+    for (double v : y) EXPECT_NEAR(v, 0, 1e-9) << core::choiceName(b);
     // A line: every sample for reflect and linear; away from the ends for hold and mirror.
     const std::vector<double> line = ramp(300, -2, 0.3);
     convolve(line, k, b, y);
     const bool exactAtEnds = b == Boundary::Reflect || b == Boundary::Linear;
     for (int i = 0; i < 300; ++i)
       if (exactAtEnds || (i > k.radius && i < 300 - k.radius)) {
-        EXPECT_NEAR(y[i], 0, 1e-8) << boundaryName(b) << i;
+        EXPECT_NEAR(y[i], 0, 1e-8) << core::choiceName(b) << i;
       }
   }
 }
@@ -147,8 +148,8 @@ TEST(Convolution, BoundaryModesOnARamp) {
   convolve(x, box, Boundary::Reflect, y);
   EXPECT_NEAR(y[0], 0, 1e-15);
   EXPECT_NEAR(y[4], 4, 1e-15);
-  EXPECT_EQ(parseBoundary("reflect"), Boundary::Reflect);
-  EXPECT_THROW(parseBoundary("wrap"), std::invalid_argument);
+  EXPECT_EQ(parseChoice<Boundary>("reflect", "--boundary"), Boundary::Reflect);
+  EXPECT_THROW(parseChoice<Boundary>("wrap", "--boundary"), InputError);
 }
 
 TEST(Convolution, GaussianBumpHasTheAnalyticSecondDerivative) {
@@ -199,7 +200,7 @@ TEST(Convolution, DirectAndFftAgree) {
           double tapScale = 0;
           for (double v : k.taps) tapScale += std::abs(v);
           EXPECT_LT((d.data() - f.data()).cwiseAbs().maxCoeff(), 1e-9 * scale * tapScale)
-              << "n=" << n << " sigma=" << sigma << " " << boundaryName(b);
+              << "n=" << n << " sigma=" << sigma << " " << core::choiceName(b);
         }
       }
   }
@@ -306,18 +307,18 @@ TEST(EndPointFit, StretchChainsSegments) {
   EXPECT_LT((r.positions.position(0, 190) - r.positions.position(0, 100) - 3.0 * chord2).norm(),
             1e-9);
   EXPECT_THROW(stretch(t, 120, std::vector<FrameRange>{{0, 50}, {40, 90}}, joints, 2.0),
-               std::invalid_argument);
+               InputError);
 }
 
 TEST(EndPointFit, RejectsDegenerateInput) {
   const Trajectories t = randomTake(2, 50, 2);
   const EndPointTarget atStart{0, t.position(0, 10)};
-  EXPECT_THROW(fitEndPoints(t, 120, {10, 40}, std::span(&atStart, 1)), std::invalid_argument);
+  EXPECT_THROW(fitEndPoints(t, 120, {10, 40}, std::span(&atStart, 1)), InputError);
   const EndPointTarget ok{0, t.position(0, 40) * 2};
-  EXPECT_THROW(fitEndPoints(t, 120, {10, 10}, std::span(&ok, 1)), std::invalid_argument);
-  EXPECT_THROW(fitEndPoints(t, 120, {10, 60}, std::span(&ok, 1)), std::invalid_argument);
+  EXPECT_THROW(fitEndPoints(t, 120, {10, 10}, std::span(&ok, 1)), InputError);
+  EXPECT_THROW(fitEndPoints(t, 120, {10, 60}, std::span(&ok, 1)), InputError);
   const std::vector<EndPointTarget> twice{ok, ok};
-  EXPECT_THROW(fitEndPoints(t, 120, {10, 40}, twice), std::invalid_argument);
+  EXPECT_THROW(fitEndPoints(t, 120, {10, 40}, twice), InputError);
 }
 
 TEST(BoneLengths, UnfilteredTrajectoriesHaveNoChange) {

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "trajex/core/error.h"
 #include "trajex/core/kinematics.h"
 
 namespace trajex::core {
@@ -179,10 +180,10 @@ TEST(Ik, ThreadCountDoesNotChangeTheResult) {
 TEST(Ik, RejectsMismatchedTargets) {
   const Skeleton s = branching();
   const Motion m = wanderingTake(s, 10, 1);
-  EXPECT_THROW(solveIk(s, m, Trajectories(s.jointCount(), 9)), std::invalid_argument);
+  EXPECT_THROW(solveIk(s, m, Trajectories(s.jointCount(), 9)), std::logic_error);
   Trajectories bad = jointPositions(s, m);
   bad.data()(3, 3) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(solveIk(s, m, bad), std::invalid_argument);
+  EXPECT_THROW(solveIk(s, m, bad), InputError);
 }
 
 }  // namespace

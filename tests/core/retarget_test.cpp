@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "test_data.h"
+#include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
 
@@ -19,12 +20,12 @@ TEST(ChildProportions, FollowTheTabulatedRatiosAndStatures) {
   EXPECT_NEAR(seven.leg, (0.459 + 0.469) / 2, 1e-12);
   EXPECT_NEAR(seven.statureMetres, (1.157 + 1.281) / 2, 1e-12);
   EXPECT_DOUBLE_EQ(childProportions(30).leg, 0.476);  // adult
-  EXPECT_THROW(childProportions(1), std::invalid_argument);
+  EXPECT_THROW(childProportions(1), InputError);
   const BodyProportions byHeight = childProportionsForStature(1.281);
   EXPECT_NEAR(byHeight.ageYears, 8, 1e-9);
-  EXPECT_THROW(childProportionsForStature(0.5), std::invalid_argument);
-  EXPECT_EQ(parseRetargetMethod("sync"), RetargetMethod::Sync);
-  EXPECT_THROW(parseRetargetMethod("magic"), std::invalid_argument);
+  EXPECT_THROW(childProportionsForStature(0.5), InputError);
+  EXPECT_EQ(parseChoice<RetargetMethod>("sync", "--method"), RetargetMethod::Sync);
+  EXPECT_THROW(parseChoice<RetargetMethod>("magic", "--method"), InputError);
 }
 
 class RetargetWalk : public ::testing::Test {
@@ -128,7 +129,7 @@ TEST_F(RetargetWalk, OntoOtherSkeletonFiles) {
     EXPECT_LT(r.report.trackingRms, 0.06 * legs);  // landmarks followed within a few centimetres
   }
   EXPECT_THROW(retargetToSkeleton(take.skeleton, take.motion, take.skeleton, {{"nope", "root"}}),
-               std::invalid_argument);
+               InputError);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <random>
 
+#include "trajex/core/error.h"
+
 namespace trajex::core {
 namespace {
 
@@ -103,9 +105,9 @@ TEST(Rotation, GimbalLockKeepsTheFirstAngleAndTheRotation) {
 
 TEST(Rotation, OrderStrings) {
   EXPECT_EQ(EulerOrder::fromString("zxy").toString(), "ZXY");
-  EXPECT_THROW(EulerOrder::fromString("XXY"), std::invalid_argument);
-  EXPECT_THROW(EulerOrder::fromString("XY"), std::invalid_argument);
-  EXPECT_THROW(EulerOrder::fromString("XYW"), std::invalid_argument);
+  EXPECT_THROW(EulerOrder::fromString("XXY"), InputError);
+  EXPECT_THROW(EulerOrder::fromString("XY"), InputError);
+  EXPECT_THROW(EulerOrder::fromString("XYW"), InputError);
 }
 
 }  // namespace

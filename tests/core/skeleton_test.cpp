@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "trajex/core/error.h"
+
 namespace trajex::core {
 namespace {
 
@@ -60,19 +62,18 @@ TEST(Skeleton, AsfDofsAreAppliedInListedOrder) {
 }
 
 TEST(Skeleton, RejectsStructuralErrors) {
-  EXPECT_THROW(Skeleton({}, {}, AngleUnit::Degrees), std::invalid_argument);
+  EXPECT_THROW(Skeleton({}, {}, AngleUnit::Degrees), InputError);
   EXPECT_THROW(Skeleton({joint("a", -1, {}), joint("a", 0, {})}, {}, AngleUnit::Degrees),
-               std::invalid_argument);
+               InputError);
   EXPECT_THROW(Skeleton({joint("a", 1, {}), joint("b", -1, {})}, {}, AngleUnit::Degrees),
-               std::invalid_argument);
+               InputError);
   EXPECT_THROW(
       Skeleton({joint("a", -1, {Channel::Xrotation, Channel::Xrotation})}, {}, AngleUnit::Degrees),
-      std::invalid_argument);
+      InputError);
   Joint bad = joint("a", -1, {});
   bad.offset.x() = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(Skeleton({bad}, {}, AngleUnit::Degrees), std::invalid_argument);
-  EXPECT_THROW(Skeleton({joint("a", -1, {Channel::Length})}, {}, AngleUnit::Degrees),
-               std::invalid_argument);
+  EXPECT_THROW(Skeleton({bad}, {}, AngleUnit::Degrees), InputError);
+  EXPECT_THROW(Skeleton({joint("a", -1, {Channel::Length})}, {}, AngleUnit::Degrees), InputError);
 }
 
 TEST(Skeleton, GuessesLengthUnitsFromTheRestPoseSize) {

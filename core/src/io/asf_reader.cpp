@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "text.h"
+#include "trajex/core/error.h"
 #include "trajex/core/io/asf_amc.h"
 
 namespace trajex::core::io {
@@ -186,7 +187,7 @@ class AsfParser {
     for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     try {
       (void)EulerOrder::fromString(upper);
-    } catch (const std::invalid_argument&) {
+    } catch (const InputError&) {
       fail(l.number, "expected a rotation order of X, Y and Z (e.g. XYZ), found " + quote(token));
     }
     return upper;
@@ -407,7 +408,7 @@ class AsfParser {
         unit = guessLengthUnit(probe.restHeight());
       }
       return Skeleton(std::move(joints), unit, angleUnit_);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       fail(0, e.what());
     }
   }

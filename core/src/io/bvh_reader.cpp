@@ -5,6 +5,7 @@
 #include <unordered_set>
 
 #include "text.h"
+#include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
 
 namespace trajex::core::io {
@@ -323,7 +324,7 @@ Take parseBvh(std::string_view text, const std::string& name) {
     LengthUnit unit = guessLengthUnit(probe.restHeight());
     take.skeleton = Skeleton(std::move(joints), unit, AngleUnit::Degrees);
     take.motion = Motion::fromChannels(take.skeleton, header.frameTime, std::move(values));
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     throw InputError(name, 0, e.what());
   }
   take.format = Format::Bvh;

@@ -1,6 +1,7 @@
 #include <stdexcept>
 
 #include "number_format.h"
+#include "trajex/core/bvh_layout.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
@@ -48,9 +49,9 @@ void writeJoint(std::string& out, const Skeleton& s, const std::vector<std::vect
 std::string formatBvh(const Skeleton& skeleton, const Motion& motion,
                       const BvhWriteOptions& options) {
   if (!skeleton.isBvhCompatible())
-    throw std::invalid_argument("formatBvh needs a BVH-compatible skeleton (use toBvh first)");
+    throw std::logic_error("formatBvh needs a BVH-compatible skeleton (use toBvh first)");
   if (motion.channels().cols() != skeleton.channelCount())
-    throw std::invalid_argument("motion and skeleton have different channel counts");
+    throw std::logic_error("motion and skeleton have different channel counts");
   std::vector<std::vector<int>> children(skeleton.jointCount());
   for (int j = 0; j < skeleton.jointCount(); ++j)
     if (skeleton.parent(j) >= 0) children[skeleton.parent(j)].push_back(j);
@@ -80,36 +81,11 @@ void writeBvh(const std::string& path, const Skeleton& skeleton, const Motion& m
 
 Take toBvh(const Take& take) {
   if (take.skeleton.isBvhCompatible()) return take;
-  const Skeleton& s = take.skeleton;
-  std::vector<Joint> joints;
-  joints.reserve(s.jointCount());
-  for (int j = 0; j < s.jointCount(); ++j) {
-    const Joint& from = s.joint(j);
-    Joint to;
-    to.name = from.name;
-    to.parent = from.parent;
-    to.offset = from.offset;
-    to.endSite = from.endSite;
-    if (from.parent < 0 || s.hasAnimatedTranslation(j))
-      to.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
-    to.channels.insert(to.channels.end(),
-                       {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation});
-    joints.push_back(std::move(to));
-  }
-  Take out;
-  out.skeleton = Skeleton(std::move(joints), s.lengthUnit(), AngleUnit::Degrees);
-  const int frames = take.motion.frameCount();
-  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(s.jointCount()) * frames);
-  std::vector<Eigen::Vector3d> translations(rotations.size());
-  for (int j = 0; j < s.jointCount(); ++j)
-    for (int f = 0; f < frames; ++f) {
-      rotations[static_cast<std::size_t>(j) * frames + f] = take.motion.localRotation(j, f);
-      translations[static_cast<std::size_t>(j) * frames + f] = take.motion.localTranslation(j, f);
-    }
-  out.motion = Motion::fromPose(out.skeleton, take.motion.frameTime(), rotations, translations);
+  SkeletalMotion bvh = toBvhLayout(take.skeleton, take.motion);
+  Take out = take;
+  out.skeleton = std::move(bvh.skeleton);
+  out.motion = std::move(bvh.motion);
   out.format = Format::Bvh;
-  out.motionPath = take.motionPath;
-  out.skeletonPath = take.skeletonPath;
   return out;
 }
 

@@ -11,7 +11,7 @@ std::string formatPositionsCsv(const std::vector<std::string>& jointNames,
                                const Trajectories& positions, double frameTime,
                                const PositionsCsvOptions& options) {
   if (static_cast<int>(jointNames.size()) != positions.jointCount())
-    throw std::invalid_argument("one joint name per trajectory is needed");
+    throw std::logic_error("one joint name per trajectory is needed");
   std::string out = "frame,time,joint,x,y,z\n";
   out.reserve(out.size() +
               static_cast<std::size_t>(positions.frameCount()) * positions.jointCount() * 64);

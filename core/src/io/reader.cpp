@@ -5,19 +5,13 @@
 #include <fstream>
 
 #include "text.h"
+#include "trajex/core/joint_names.h"
 
 namespace trajex::core::io {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string extensionOf(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 std::string head(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -29,6 +23,63 @@ std::string head(const std::string& path) {
 
 }  // namespace
 
+std::string extensionOf(const std::string& path) {
+  return foldCase(fs::path(path).extension().string());
+}
+
+const ReaderRow* readerForExtension(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  for (const ReaderRow& r : kReaders)
+    if (r.extension == ext) return &r;
+  return nullptr;
+}
+
+bool isTakeFile(const std::string& path) {
+  return readerForExtension(path) != nullptr;
+}
+
+std::string takeFilePatterns() {
+  std::string out;
+  for (const ReaderRow& r : kReaders) out.append(out.empty() ? "*" : " *").append(r.extension);
+  return out;
+}
+
+std::string extensionsOf(OutputKind kind) {
+  std::vector<std::string> exts;
+  for (const WriterRow& w : kWriters)
+    if (w.kind == kind) exts.emplace_back(w.extension);
+  return joinChoices(exts);
+}
+
+const WriterRow& writerFor(const std::string& path, OutputKind kind, const std::string& option) {
+  const std::string ext = extensionOf(path);
+  for (const WriterRow& w : kWriters)
+    if (w.kind == kind && w.extension == ext) return w;
+  throw InputError(
+      option, 0,
+      "'" + path + "': trajex writes this output as " + extensionsOf(kind) +
+          (ext.empty() ? std::string(", and the name has no extension") : ", not as " + ext));
+}
+
+bool sniffBvh(std::string_view h) {
+  return looksLikeBvh(h);
+}
+bool sniffAmc(std::string_view h) {
+  return !looksLikeBvh(h) && looksLikeAmc(h);
+}
+
+Take readBvhTake(const std::string& path, const ReadOptions& options) {
+  if (!options.skeletonPath.empty())
+    throw InputError(path, 0, "--skeleton is for AMC files; a BVH file has its own skeleton");
+  return readBvh(path);
+}
+
+Take readAmcTake(const std::string& path, const ReadOptions& options) {
+  const std::string asf =
+      options.skeletonPath.empty() ? findSkeletonFor(path) : options.skeletonPath;
+  return readAsfAmc(asf, path, options.amcFps);
+}
+
 std::string findSkeletonFor(const std::string& amcPath) {
   fs::path folder = fs::path(amcPath).parent_path();
   if (folder.empty()) folder = ".";
@@ -36,8 +87,7 @@ std::string findSkeletonFor(const std::string& amcPath) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     if (!entry.is_regular_file()) continue;
-    std::string ext = extensionOf(entry.path().string());
-    if (ext == ".asf") found.push_back(entry.path().string());
+    if (extensionOf(entry.path().string()) == ".asf") found.push_back(entry.path().string());
   }
   std::sort(found.begin(), found.end());
   if (found.size() == 1) return found.front();
@@ -55,31 +105,26 @@ Take readTake(const std::string& path, const ReadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, 0, "no such file");
   if (fs::is_directory(path, ec))
-    throw InputError(path, 0, "is a folder, expected a BVH or AMC file");
-  const std::string ext = extensionOf(path);
-  bool bvh = ext == ".bvh";
-  bool amc = ext == ".amc";
-  if (ext == ".asf")
+    throw InputError(path, 0, "is a folder, expected a take (" + takeFilePatterns() + ")");
+  if (extensionOf(path) == ".asf")
     throw InputError(path, 0,
                      "an ASF file holds only a skeleton; open its AMC motion file "
                      "(with --skeleton " +
                          path + ")");
-  if (!bvh && !amc) {
+  const ReaderRow* reader = readerForExtension(path);
+  if (!reader) {
     const std::string h = head(path);
-    bvh = looksLikeBvh(h);
-    amc = !bvh && looksLikeAmc(h);
+    for (const ReaderRow& r : kReaders)
+      if (r.sniff(h)) {
+        reader = &r;
+        break;
+      }
   }
-  if (bvh) {
-    if (!options.skeletonPath.empty())
-      throw InputError(path, 0, "--skeleton is for AMC files; a BVH file has its own skeleton");
-    return readBvh(path);
-  }
-  if (amc) {
-    const std::string asf =
-        options.skeletonPath.empty() ? findSkeletonFor(path) : options.skeletonPath;
-    return readAsfAmc(asf, path, options.amcFps);
-  }
-  throw InputError(path, 0, "unknown format: expected a .bvh file or an .amc file with its .asf");
+  if (!reader)
+    throw InputError(
+        path, 0,
+        "unknown format: expected a take (" + takeFilePatterns() + "; an .amc with its .asf)");
+  return reader->read(path, options);
 }
 
 }  // namespace trajex::core::io

@@ -7,6 +7,7 @@
 
 #include <span>
 
+#include "trajex/core/choices.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/trajectories.h"
 
@@ -22,8 +23,22 @@ enum class Boundary {
             // the end sample: filtered clips neither jump nor ring at their ends. The default.
 };
 
-Boundary parseBoundary(std::string_view name);  // hold, mirror, linear, reflect
-const char* boundaryName(Boundary b);
+struct BoundaryRow {
+  Boundary value;
+  std::string_view name;
+  std::string_view help;
+};
+inline constexpr BoundaryRow kBoundaries[] = {
+    {Boundary::Reflect, "reflect", "odd reflection about the end sample (no jump, no ringing)"},
+    {Boundary::Hold, "hold", "the end value repeats"},
+    {Boundary::Mirror, "mirror", "even reflection about the end sample"},
+    {Boundary::Linear, "linear", "the end's straight-line trend continues"},
+};
+template <>
+struct Choices<Boundary> {
+  static constexpr std::string_view what = "boundary";
+  static std::span<const BoundaryRow> rows() { return kBoundaries; }
+};
 
 enum class ConvolutionMethod { Auto, Direct, Fft };
 

@@ -41,7 +41,7 @@ struct Sigma {
   double frames(double fps) const { return unit == SigmaUnit::Frames ? value : value * fps; }
   double seconds(double fps) const { return unit == SigmaUnit::Seconds ? value : value / fps; }
   // "0.5s", "0.5 s", "6f", "6 frames". A bare number is rejected: the unit must be explicit.
-  // Throws std::invalid_argument with a message that says what was expected.
+  // Throws InputError with a message that says what was expected.
   static Sigma parse(std::string_view text);
   std::string toString() const;
 };

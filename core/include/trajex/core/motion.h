@@ -23,7 +23,7 @@ class Motion {
   Motion() = default;
 
   // Decodes raw channel values (angles in the skeleton's angle unit). Throws
-  // std::invalid_argument when the shape does not match the skeleton or frameTime <= 0.
+  // InputError when the shape does not match the skeleton or frameTime <= 0.
   static Motion fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values);
 
   // Builds a motion from local rotations and translations (joint-major, jointCount × frames

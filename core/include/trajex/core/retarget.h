@@ -17,9 +17,12 @@
 // Thigh/shank and upper-arm/forearm splits for children are not published: the child's leg and
 // arm lengths are split in the adult's own proportions.
 
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "trajex/core/choices.h"
 #include "trajex/core/ik.h"
 #include "trajex/core/motion.h"
 #include "trajex/core/skeleton.h"
@@ -34,7 +37,7 @@ struct BodyProportions {
 };
 
 // Proportions of a boy of the given age (2 to 12, interpolated; 18 and above: adult). Throws
-// std::invalid_argument outside 2..99 years.
+// InputError outside 2..99 years.
 BodyProportions childProportions(double ageYears);
 // The age whose median stature is `statureMetres` (CDC 2000, 0.865 m at 2 to 1.768 m at 20).
 BodyProportions childProportionsForStature(double statureMetres);
@@ -46,7 +49,21 @@ BodyPart bodyPartOf(const Skeleton& skeleton, int joint);  // of the bone ending
 const char* bodyPartName(BodyPart p);
 
 enum class RetargetMethod { Naive, Velocity, Sync };
-RetargetMethod parseRetargetMethod(const std::string& name);
+struct RetargetMethodRow {
+  RetargetMethod value;
+  std::string_view name;
+  std::string_view help;
+};
+inline constexpr RetargetMethodRow kRetargetMethods[] = {
+    {RetargetMethod::Sync, "sync", "exaggerate the child's steps so it keeps pace (the default)"},
+    {RetargetMethod::Velocity, "velocity", "scale the travel by the ratio of usual walking speeds"},
+    {RetargetMethod::Naive, "naive", "copy rotations, scale the travel by the leg-length ratio"},
+};
+template <>
+struct Choices<RetargetMethod> {
+  static constexpr std::string_view what = "retargeting method";
+  static std::span<const RetargetMethodRow> rows() { return kRetargetMethods; }
+};
 
 struct RetargetOptions {
   RetargetMethod method = RetargetMethod::Sync;
@@ -81,7 +98,7 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
 // `jointMap` (source joint name -> target joint name) replaces them. The source's mapped joint
 // trajectories, scaled by the ratio of leg lengths about the start point on the ground, are the
 // targets of the IK on the other skeleton, starting from its rest pose.
-// Throws std::invalid_argument listing the landmarks that either skeleton lacks.
+// Throws InputError listing the landmarks that either skeleton lacks.
 struct SkeletonRetargetReport {
   std::vector<std::pair<std::string, std::string>> pairs;  // source joint, target joint
   double scale = 1;                                        // target / source leg length

@@ -91,7 +91,7 @@ struct LengthUnit {
 class Skeleton {
  public:
   Skeleton() = default;
-  // Validates and freezes the joints; throws std::invalid_argument on a structural problem
+  // Validates and freezes the joints; throws InputError on a structural problem
   // (readers turn that into an InputError with a file and line before it gets here).
   Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUnit);
 

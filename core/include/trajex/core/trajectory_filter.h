@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "trajex/core/convolution.h"
+#include "trajex/core/filter_modes.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/skeleton.h"
 #include "trajex/core/trajectories.h"
@@ -22,14 +23,6 @@ Trajectories seedFilter(const Trajectories& positions, const Sigma& sigma, doubl
 // x* = x − A·(x ⊗ G''_σ) (Wang et al. 2006, "The Cartoon Animation Filter"), A in s².
 Trajectories cartoonFilter(const Trajectories& positions, const Sigma& sigma, double amount,
                            double fps, Boundary boundary = Boundary::Reflect);
-
-// The whole-take filter by name, as every command and the scene file choose it: "seed" (no
-// amount) or "cartoon" with amplitude A in s², where NaN means σ² — a +74 % boost at the
-// filter's peak frequency. Throws
-// std::invalid_argument for another mode.
-Trajectories filterTrajectories(const Trajectories& positions, const std::string& mode,
-                                const Sigma& sigma, double amount, double fps,
-                                Boundary boundary = Boundary::Reflect);
 
 // The LoG response j ⊗ G''_σ per joint (length unit per s²), zero-mean so it does not depend on
 // where the take is in space.

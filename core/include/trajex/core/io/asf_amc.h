@@ -20,11 +20,10 @@
 #include <string>
 #include <string_view>
 
+#include "trajex/core/io/formats.h"
 #include "trajex/core/io/take.h"
 
 namespace trajex::core::io {
-
-inline constexpr double kCmuFrameRate = 120.0;
 
 bool looksLikeAsf(std::string_view head);
 bool looksLikeAmc(std::string_view head);

@@ -1,21 +1,17 @@
 #pragma once
 
-// Opens a take in any supported format: BVH, or an AMC motion with its ASF skeleton.
+// Opens a take in any registered format (formats.h): BVH, or an AMC motion with its ASF skeleton.
 
 #include <string>
 
 #include "trajex/core/io/asf_amc.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/core/io/take.h"
 
 namespace trajex::core::io {
 
-struct ReadOptions {
-  std::string skeletonPath;       // the ASF for an AMC; found beside the AMC when empty
-  double amcFps = kCmuFrameRate;  // AMC files store no frame rate
-};
-
-// Picks the reader by extension (.bvh, .amc), falling back to the file's first bytes.
+// Picks the reader by extension, falling back to the file's first bytes.
 // For an AMC without skeletonPath, the single .asf file in the AMC's folder is used; none or
 // several is an InputError that names them.
 Take readTake(const std::string& path, const ReadOptions& options = {});
