@@ -1,7 +1,8 @@
-# trajex::segmentation — cuts takes into clips where the filter response changes; evaluation
-# against labels.
-add_library(trajex_segmentation src/segmentation.cpp src/barbic.cpp src/segment_take.cpp)
+# trajex::segmentation — cuts takes into clips where the filter response changes (methods in one
+# table, segment_take.h), evaluation against labels, and the segment and label files (segments_io).
+add_library(trajex_segmentation src/segmentation.cpp src/barbic.cpp src/segment_take.cpp
+  src/segments_io.cpp)
 add_library(trajex::segmentation ALIAS trajex_segmentation)
 target_include_directories(trajex_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(trajex_segmentation PUBLIC trajex::core)
+target_link_libraries(trajex_segmentation PUBLIC trajex::core PRIVATE nlohmann_json::nlohmann_json)
 trajex_set_warnings(trajex_segmentation)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+#include "trajex/segmentation/segment_take.h"
+
 namespace trajex::segmentation {
 
 Eigen::MatrixXd jointQuaternions(const core::Skeleton& skeleton, const core::Motion& motion) {
@@ -87,8 +90,7 @@ Eigen::VectorXd descendingEigenvalues(const Eigen::MatrixXd& symmetric) {
 }
 
 void requireFeatures(const Eigen::MatrixXd& features) {
-  if (features.cols() == 0)
-    throw std::invalid_argument("the take has no rotating joints to segment on");
+  if (features.cols() == 0) throw core::InputError("the take has no rotating joints to segment on");
 }
 
 // Holds each evaluated value until the next evaluation, for a per-frame curve.
@@ -197,6 +199,22 @@ BaselineResult segmentPpca(const Eigen::MatrixXd& features, double fps,
     start = cut + 1;
   }
   return result;
+}
+
+}  // namespace trajex::segmentation
+
+namespace trajex::segmentation {
+
+SegmentResult segmentByPca(const SegmentInput& in, const SegmentRequest& request) {
+  BaselineResult r =
+      segmentPca(rotationFeatures(in.skeleton, in.motion), in.motion.fps(), request.pca);
+  return {std::move(r.cue), std::move(r.cuts)};
+}
+
+SegmentResult segmentByPpca(const SegmentInput& in, const SegmentRequest& request) {
+  BaselineResult r =
+      segmentPpca(rotationFeatures(in.skeleton, in.motion), in.motion.fps(), request.ppca);
+  return {std::move(r.cue), std::move(r.cuts)};
 }
 
 }  // namespace trajex::segmentation

@@ -2,19 +2,14 @@
 
 namespace trajex::segmentation {
 
-SegmentResult segmentTake(const core::Skeleton& skeleton, const core::Motion& motion,
-                          const core::Trajectories& positions, const SegmentRequest& request) {
-  const double fps = motion.fps();
-  if (request.method == "pca" || request.method == "ppca") {
-    const Eigen::MatrixXd features = rotationFeatures(skeleton, motion);
-    BaselineResult r = request.method == "pca" ? segmentPca(features, fps, request.pca)
-                                               : segmentPpca(features, fps, request.ppca);
-    return {std::move(r.cue), std::move(r.cuts)};
-  }
+namespace {
+
+SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request, CueKind kind) {
+  const double fps = in.motion.fps();
   CueOptions cueOptions = request.cue;
-  cueOptions.kind = parseCueKind(request.method);
+  cueOptions.kind = kind;
   if (!request.vote) {
-    Cue cue = computeCue(skeleton, positions, fps, cueOptions);
+    Cue cue = computeCue(in.skeleton, in.positions, fps, cueOptions);
     std::vector<int> cuts = findCuts(cue, fps, request.cuts);
     return {std::move(cue), std::move(cuts)};
   }
@@ -22,9 +17,26 @@ SegmentResult segmentTake(const core::Skeleton& skeleton, const core::Motion& mo
   for (const core::Sigma& sigma : cueOptions.sigmas) {
     CueOptions one = cueOptions;
     one.sigmas = {sigma};
-    cues.push_back(computeCue(skeleton, positions, fps, one));
+    cues.push_back(computeCue(in.skeleton, in.positions, fps, one));
   }
   return {meanScaledCue(cues), voteCuts(cues, fps, request.cuts, request.voting)};
+}
+
+}  // namespace
+
+SegmentResult segmentByLogCue(const SegmentInput& in, const SegmentRequest& r) {
+  return segmentByCue(in, r, CueKind::Log);
+}
+SegmentResult segmentByBonesCue(const SegmentInput& in, const SegmentRequest& r) {
+  return segmentByCue(in, r, CueKind::Bones);
+}
+SegmentResult segmentByCombinedCue(const SegmentInput& in, const SegmentRequest& r) {
+  return segmentByCue(in, r, CueKind::Combined);
+}
+
+SegmentResult segmentTake(const core::Skeleton& skeleton, const core::Motion& motion,
+                          const core::Trajectories& positions, const SegmentRequest& request) {
+  return core::choiceRow(request.method).run({skeleton, motion, positions}, request);
 }
 
 }  // namespace trajex::segmentation

@@ -2,21 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "trajex/core/error.h"
 #include "trajex/core/trajectory_filter.h"
 
 namespace trajex::segmentation {
-
-CueKind parseCueKind(const std::string& name) {
-  if (name == "log") return CueKind::Log;
-  if (name == "bones") return CueKind::Bones;
-  if (name == "combined") return CueKind::Combined;
-  throw std::invalid_argument("unknown cue '" + name + "'; expected log, bones or combined");
-}
 
 namespace {
 
@@ -62,7 +53,7 @@ std::vector<double> scaledToMax(std::vector<double> v) {
 
 Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
                const CueOptions& options) {
-  if (options.sigmas.empty()) throw std::invalid_argument("give at least one filter width");
+  if (options.sigmas.empty()) throw core::InputError("give at least one filter width");
   const int frames = positions.frameCount();
   const int window = static_cast<int>(std::lround(options.windowS * fps));
   auto features = [&](bool bones) {
@@ -219,106 +210,6 @@ std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, 
   return out;
 }
 
-std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "segment,start_frame,end_frame,start_s,end_s,score\n";
-  for (std::size_t i = 0; i < segments.size(); ++i)
-    out << i << ',' << segments[i].first << ',' << segments[i].last << ','
-        << segments[i].first * frameTime << ',' << segments[i].last * frameTime << ','
-        << segments[i].score << '\n';
-  return out.str();
-}
-
-namespace {
-// A JSON string literal.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      static const char* hex = "0123456789abcdef";
-      out += "\\u00";
-      out += hex[(c >> 4) & 15];
-      out += hex[c & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-}  // namespace
-
-std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
-                               const std::string& file) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "{\n  \"file\": " << quoted(file)
-      << ",\n  \"frames_are_zero_based\": true,\n  \"segments\": [";
-  for (std::size_t i = 0; i < segments.size(); ++i)
-    out << (i ? "," : "") << "\n    {\"segment\": " << i
-        << ", \"start_frame\": " << segments[i].first << ", \"end_frame\": " << segments[i].last
-        << ", \"start_s\": " << segments[i].first * frameTime
-        << ", \"end_s\": " << segments[i].last * frameTime << ", \"score\": " << segments[i].score
-        << "}";
-  out << "\n  ]\n}\n";
-  return out.str();
-}
-
-namespace {
-std::vector<std::vector<std::string>> readCsv(const std::string& path, const std::string& header) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, 0, "cannot open the file");
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  long number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (number == 1) {
-      if (line.rfind(header, 0) != 0)
-        throw core::InputError(path, 1, "expected the header " + header + ",...");
-      continue;
-    }
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
-    fields.push_back(std::to_string(number));  // the line, for errors
-    rows.push_back(std::move(fields));
-  }
-  return rows;
-}
-
-int wholeNumber(const std::string& path, const std::vector<std::string>& row, std::size_t i,
-                const char* what) {
-  const long line = std::stol(row.back());
-  if (i + 1 >= row.size())
-    throw core::InputError(path, line, std::string("expected a ") + what + " column");
-  try {
-    std::size_t used = 0;
-    const int v = std::stoi(row[i], &used);
-    if (used != row[i].size()) throw std::invalid_argument("trailing text");
-    return v;
-  } catch (const std::exception&) {
-    throw core::InputError(path, line,
-                           std::string("expected a whole ") + what + ", found '" + row[i] + "'");
-  }
-}
-}  // namespace
-
-std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
-  const auto rows = readCsv(path, "segment,start_frame,end_frame");
-  std::vector<int> ends;
-  for (const auto& r : rows) ends.push_back(wholeNumber(path, r, 2, "end_frame"));
-  std::sort(ends.begin(), ends.end());
-  if (frames) *frames = ends.empty() ? 0 : ends.back() + 1;
-  if (!ends.empty()) ends.pop_back();  // the last segment ends with the take
-  return ends;
-}
-
 Evaluation evaluateCuts(const std::vector<int>& truth, const std::vector<int>& predicted,
                         int tolerance) {
   Evaluation e;
@@ -353,19 +244,6 @@ Evaluation evaluateCuts(const std::vector<int>& truth, const std::vector<int>& p
   e.recall = truth.empty() ? 0 : static_cast<double>(e.tp) / static_cast<double>(truth.size());
   e.f1 = e.precision + e.recall > 0 ? 2 * e.precision * e.recall / (e.precision + e.recall) : 0;
   return e;
-}
-
-std::vector<int> readTruthCuts(const std::string& path, const std::string& trial, int* frames) {
-  const auto rows = readCsv(path, "trial,segment,label,start_frame,end_frame");
-  std::vector<int> ends;
-  for (const auto& r : rows)
-    if (!r.empty() && r[0] == trial) ends.push_back(wholeNumber(path, r, 4, "end_frame"));
-  if (ends.empty()) throw core::InputError(path, 0, "no segments for trial '" + trial + "'");
-  std::sort(ends.begin(), ends.end());
-  if (frames) *frames = ends.back();
-  std::vector<int> cuts;
-  for (std::size_t i = 0; i + 1 < ends.size(); ++i) cuts.push_back(ends[i] - 1);
-  return cuts;
 }
 
 }  // namespace trajex::segmentation

@@ -9,6 +9,7 @@
 #include "trajex/core/kinematics.h"
 #include "trajex/segmentation/barbic.h"
 #include "trajex/segmentation/segmentation.h"
+#include "trajex/segmentation/segments_io.h"
 
 namespace trajex::segmentation {
 namespace {

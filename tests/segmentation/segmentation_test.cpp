@@ -9,6 +9,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/segmentation/segments_io.h"
 
 namespace trajex::segmentation {
 namespace {

@@ -1,19 +1,24 @@
 #pragma once
 
-// One entry point for every segmentation method, so the command line, the batch runner and the
-// desktop application choose and run them the same way.
+// One entry point for every segmentation method, chosen from one table, so the command line,
+// batch, the desktop application and reports name and run them the same way. Adding a method is
+// a row here and its function in a file of its own.
 
-#include <string>
+#include <span>
+#include <string_view>
 #include <vector>
 
+#include "trajex/core/choices.h"
 #include "trajex/segmentation/barbic.h"
 #include "trajex/segmentation/segmentation.h"
 
 namespace trajex::segmentation {
 
+enum class SegmentMethod { Log, Bones, Combined, Pca, Ppca };
+
 struct SegmentRequest {
-  std::string method = "log";  // log, bones, combined (filter response), pca, ppca (Barbič)
-  CueOptions cue;              // the filter-response methods (cue.kind follows `method`)
+  SegmentMethod method = SegmentMethod::Log;
+  CueOptions cue;  // the filter-response methods (cue.kind follows `method`)
   CutOptions cuts;
   bool vote = false;  // with several cue.sigmas: each width cuts on its own, cuts are voted on
   VoteOptions voting;
@@ -26,7 +31,57 @@ struct SegmentResult {
   std::vector<int> cuts;
 };
 
-// Throws std::invalid_argument for an unknown method.
+struct SegmentInput {
+  const core::Skeleton& skeleton;
+  const core::Motion& motion;
+  const core::Trajectories& positions;  // world joint positions of the motion
+};
+
+using SegmentFunction = SegmentResult (*)(const SegmentInput& input, const SegmentRequest& request);
+
+struct SegmentMethodRow {
+  SegmentMethod value;
+  std::string_view name;
+  std::string_view help;
+  bool readsFilterResponse;  // the --sigma, --window, --min-length, --threshold options apply
+  SegmentFunction run;
+};
+
+// The novelty of the LoG response (the default), of the bone-length change the cartoon filter
+// causes, or of both (segment_take.cpp).
+SegmentResult segmentByLogCue(const SegmentInput& input, const SegmentRequest& request);
+SegmentResult segmentByBonesCue(const SegmentInput& input, const SegmentRequest& request);
+SegmentResult segmentByCombinedCue(const SegmentInput& input, const SegmentRequest& request);
+// Barbič et al. 2004 on the joint rotations (barbic.cpp).
+SegmentResult segmentByPca(const SegmentInput& input, const SegmentRequest& request);
+SegmentResult segmentByPpca(const SegmentInput& input, const SegmentRequest& request);
+
+inline constexpr SegmentMethodRow kSegmentMethods[] = {
+    {SegmentMethod::Log, "log", "novelty of the LoG response (default)", true, segmentByLogCue},
+    {SegmentMethod::Bones, "bones", "novelty of the bone-length change the cartoon filter causes",
+     true, segmentByBonesCue},
+    {SegmentMethod::Combined, "combined", "log and bones averaged", true, segmentByCombinedCue},
+    {SegmentMethod::Pca, "pca", "Barbic et al. 2004, PCA projection error on joint rotations",
+     false, segmentByPca},
+    {SegmentMethod::Ppca, "ppca", "Barbic et al. 2004, PPCA Mahalanobis distance", false,
+     segmentByPpca},
+};
+
+}  // namespace trajex::segmentation
+
+namespace trajex::core {
+template <>
+struct Choices<segmentation::SegmentMethod> {
+  static constexpr std::string_view what = "segmentation method";
+  static std::span<const segmentation::SegmentMethodRow> rows() {
+    return segmentation::kSegmentMethods;
+  }
+};
+}  // namespace trajex::core
+
+namespace trajex::segmentation {
+
+// Runs the request's method.
 SegmentResult segmentTake(const core::Skeleton& skeleton, const core::Motion& motion,
                           const core::Trajectories& positions, const SegmentRequest& request);
 

@@ -24,7 +24,6 @@
 namespace trajex::segmentation {
 
 enum class CueKind { Log, Bones, Combined };
-CueKind parseCueKind(const std::string& name);  // log, bones, combined
 
 // A time series the vis and GUI can plot, one value per frame.
 struct Cue {
@@ -75,13 +74,6 @@ struct Segment {
 };
 std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, const Cue& cue);
 
-// CSV `segment,start_frame,end_frame,start_s,end_s,score` (0-based, inclusive) and JSON.
-std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime);
-std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
-                               const std::string& file);
-// Reads trajex's own segment CSV back as cut frames (the end of every segment but the last).
-std::vector<int> readPredictedCuts(const std::string& csvPath, int* frames = nullptr);
-
 // Boundary precision/recall/F1: each true cut matches at most one predicted cut within the
 // tolerance, nearest pairs first.
 struct Evaluation {
@@ -93,11 +85,5 @@ struct Evaluation {
 };
 Evaluation evaluateCuts(const std::vector<int>& truth, const std::vector<int>& predicted,
                         int toleranceFrames);
-
-// Cuts (0-based) of one trial from a label CSV like cmu86_segments.csv: 1-based inclusive
-// segments; the cut after a segment ending at 1-based frame e is 0-based frame e − 1.
-// `frames` receives the trial's frame count (its last end frame).
-std::vector<int> readTruthCuts(const std::string& csvPath, const std::string& trial,
-                               int* frames = nullptr);
 
 }  // namespace trajex::segmentation

@@ -1,0 +1,26 @@
+#pragma once
+
+// Segment files: trajex's own segments as CSV and JSON (written and read back) and the label
+// files segmentations are scored against. Kept apart from the algorithms, which never touch files.
+
+#include <string>
+#include <vector>
+
+#include "trajex/segmentation/segmentation.h"
+
+namespace trajex::segmentation {
+
+// CSV `segment,start_frame,end_frame,start_s,end_s,score` (0-based, inclusive) and JSON.
+std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime);
+std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
+                               const std::string& file);
+// Reads trajex's own segment CSV back as cut frames (the end of every segment but the last).
+std::vector<int> readPredictedCuts(const std::string& csvPath, int* frames = nullptr);
+
+// Cuts (0-based) of one trial from a label CSV like cmu86_segments.csv: 1-based inclusive
+// segments; the cut after a segment ending at 1-based frame e is 0-based frame e − 1.
+// `frames` receives the trial's frame count (its last end frame).
+std::vector<int> readTruthCuts(const std::string& csvPath, const std::string& trial,
+                               int* frames = nullptr);
+
+}  // namespace trajex::segmentation

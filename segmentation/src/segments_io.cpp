@@ -1,0 +1,106 @@
+// Segment files: trajex's own segments (CSV, JSON) and label files of other tools.
+
+#include "trajex/segmentation/segments_io.h"
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "trajex/core/error.h"
+
+namespace trajex::segmentation {
+
+std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "segment,start_frame,end_frame,start_s,end_s,score\n";
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    out << i << ',' << segments[i].first << ',' << segments[i].last << ','
+        << segments[i].first * frameTime << ',' << segments[i].last * frameTime << ','
+        << segments[i].score << '\n';
+  return out.str();
+}
+
+std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
+                               const std::string& file) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    list.push_back({{"segment", i},
+                    {"start_frame", segments[i].first},
+                    {"end_frame", segments[i].last},
+                    {"start_s", segments[i].first * frameTime},
+                    {"end_s", segments[i].last * frameTime},
+                    {"score", segments[i].score}});
+  const nlohmann::json out = {
+      {"file", file}, {"frames_are_zero_based", true}, {"segments", std::move(list)}};
+  // Bytes that are not UTF-8 (a file name from another system) are replaced, not an error.
+  return out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+namespace {
+std::vector<std::vector<std::string>> readCsv(const std::string& path, const std::string& header) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, 0, "cannot open the file");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  long number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1) {
+      if (line.rfind(header, 0) != 0)
+        throw core::InputError(path, 1, "expected the header " + header + ",...");
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    fields.push_back(std::to_string(number));  // the line, for errors
+    rows.push_back(std::move(fields));
+  }
+  return rows;
+}
+
+int wholeNumber(const std::string& path, const std::vector<std::string>& row, std::size_t i,
+                const char* what) {
+  const long line = std::stol(row.back());
+  if (i + 1 >= row.size())
+    throw core::InputError(path, line, std::string("expected a ") + what + " column");
+  try {
+    std::size_t used = 0;
+    const int v = std::stoi(row[i], &used);
+    if (used != row[i].size()) throw core::InputError("trailing text");
+    return v;
+  } catch (const std::exception&) {
+    throw core::InputError(path, line,
+                           std::string("expected a whole ") + what + ", found '" + row[i] + "'");
+  }
+}
+}  // namespace
+
+std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
+  const auto rows = readCsv(path, "segment,start_frame,end_frame");
+  std::vector<int> ends;
+  for (const auto& r : rows) ends.push_back(wholeNumber(path, r, 2, "end_frame"));
+  std::sort(ends.begin(), ends.end());
+  if (frames) *frames = ends.empty() ? 0 : ends.back() + 1;
+  if (!ends.empty()) ends.pop_back();  // the last segment ends with the take
+  return ends;
+}
+
+std::vector<int> readTruthCuts(const std::string& path, const std::string& trial, int* frames) {
+  const auto rows = readCsv(path, "trial,segment,label,start_frame,end_frame");
+  std::vector<int> ends;
+  for (const auto& r : rows)
+    if (!r.empty() && r[0] == trial) ends.push_back(wholeNumber(path, r, 4, "end_frame"));
+  if (ends.empty()) throw core::InputError(path, 0, "no segments for trial '" + trial + "'");
+  std::sort(ends.begin(), ends.end());
+  if (frames) *frames = ends.back();
+  std::vector<int> cuts;
+  for (std::size_t i = 0; i + 1 < ends.size(); ++i) cuts.push_back(ends[i] - 1);
+  return cuts;
+}
+
+}  // namespace trajex::segmentation
