@@ -35,6 +35,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(segmentation)
+add_subdirectory(ops)
 if(TRAJEX_BUILD_VIS)
   add_subdirectory(vis)
 endif()

@@ -12,11 +12,13 @@ trajex_require(Eigen3_FOUND libeigen3-dev "Eigen 3.4")
 
 find_package(Threads REQUIRED)
 
+# nlohmann-json: reports, scenes and segment files; the operations layer always needs it.
+find_package(nlohmann_json 3 QUIET CONFIG)
+trajex_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
+
 if(TRAJEX_BUILD_CLI OR TRAJEX_BUILD_VIS)
   find_package(CLI11 QUIET CONFIG)
   trajex_require(CLI11_FOUND libcli11-dev "CLI11")
-  find_package(nlohmann_json 3 QUIET CONFIG)
-  trajex_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
   find_package(fmt QUIET CONFIG)
   trajex_require(fmt_FOUND libfmt-dev "fmt")
 endif()

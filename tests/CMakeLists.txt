@@ -36,9 +36,7 @@ trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentat
   segmentation/baseline_test.cpp
   LIBS trajex::segmentation)
 
-if(TARGET trajex_scene)
-  trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::scene)
-endif()
+trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::ops)
 
 if(TRAJEX_BUILD_VIS)
   trajex_add_test(vis_render_tests LABEL render SOURCES vis/render_test.cpp LIBS trajex::vis)

@@ -6,6 +6,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/ops/compose.h"
 
 namespace trajex::scene {
 namespace {
@@ -34,7 +35,7 @@ TEST(Scene, ParsesCharactersWithPathsRelativeToTheScene) {
   EXPECT_EQ(s.characters[1].file, "/data/x.amc");
   EXPECT_EQ(s.characters[1].skeleton, "/tmp/s/x.asf");
   ASSERT_TRUE(s.characters[1].retarget);
-  EXPECT_EQ(s.characters[1].retarget->method, "naive");
+  EXPECT_EQ(s.characters[1].retarget->method, core::RetargetMethod::Naive);
   ASSERT_TRUE(s.characters[1].exaggerate);
   EXPECT_FALSE(s.characters[1].exaggerate->keepFeet);
 }
@@ -68,9 +69,9 @@ TEST(Scene, WrittenScenesReadBackTheSame) {
     }
     ASSERT_TRUE(r.characters[1].retarget && r.characters[1].exaggerate);
     EXPECT_EQ(r.characters[1].retarget->height, 1.2);
-    EXPECT_EQ(r.characters[1].retarget->method, "velocity");
+    EXPECT_EQ(r.characters[1].retarget->method, core::RetargetMethod::Velocity);
     EXPECT_EQ(r.characters[1].retarget->velocityRatio, 0.8);
-    EXPECT_EQ(r.characters[1].exaggerate->mode, "seed");
+    EXPECT_EQ(r.characters[1].exaggerate->mode, core::FilterMode::Seed);
     EXPECT_EQ(r.characters[1].exaggerate->sigma, "6f");
     EXPECT_FALSE(r.characters[1].exaggerate->keepFeet);
     ASSERT_EQ(r.contacts.size(), 1u);
@@ -111,7 +112,7 @@ TEST(Scene, EndPointStretchAndTargetsReadBackAndAreReached) {
   EXPECT_NEAR(r.characters[1].exaggerate->targets[0].second[0], target.x(), 1e-5);
   // Built: the stretched wrist ends twice as far along its chord; the targeted one reaches its
   // target (up to the IK's tracking of an arm that must stay rigid).
-  const auto built = buildScene(s);
+  const auto built = ops::compose(s).characters;
   const core::Trajectories a = core::jointPositions(built[0].take.skeleton, built[0].take.motion);
   const Eigen::Vector3d chord = p0.position(lw, 220) - p0.position(lw, 100);
   const Eigen::Vector3d reached = a.position(lw, 220) - p0.position(lw, 100);
@@ -182,8 +183,9 @@ TEST(Scene, HandInHandClosesTheGap) {
                      walk + R"(", "offset": [11, 0, 0], "retarget": {"to": "child", "age": 6}}],
       "contacts": [{"a": "adult", "joint_a": "LeftWrist", "b": "child", "joint_b": "RightWrist"}]})",
                  "scene.json");
-  std::vector<ContactReport> reports;
-  const std::vector<PlacedCharacter> c = buildScene(s, &reports);
+  const ops::ComposeResult composed = ops::compose(s);
+  const std::vector<ops::ComposedCharacter>& c = composed.characters;
+  const std::vector<ops::ContactReport>& reports = composed.contacts;
   ASSERT_EQ(reports.size(), 1u);
   EXPECT_GT(reports[0].gapBeforeMean, 5.0);  // about 40 cm apart when walking side by side
   EXPECT_LT(reports[0].gapAfterMean, 0.1 * reports[0].gapBeforeMean);
@@ -203,7 +205,7 @@ TEST(Scene, PlacementTurnsShiftsAndDelaysTheCharacter) {
       {"name": "b", "file": ")" +
           walk + R"(", "offset": [10, 0, 0], "heading_deg": 90, "time_offset_s": 0.5}]})",
       "scene.json");
-  const std::vector<PlacedCharacter> c = buildScene(s);
+  const std::vector<ops::ComposedCharacter> c = ops::compose(s).characters;
   ASSERT_EQ(c.size(), 2u);
   const core::Trajectories a = core::jointPositions(c[0].take.skeleton, c[0].take.motion);
   const core::Trajectories b = core::jointPositions(c[1].take.skeleton, c[1].take.motion);

@@ -7,14 +7,10 @@
 #include <set>
 #include <sstream>
 
-#include "trajex/core/endpoint_fit.h"
 #include "trajex/core/error.h"
-#include "trajex/core/ik.h"
 #include "trajex/core/io/atomic_file.h"
-#include "trajex/core/io/bvh.h"
-#include "trajex/core/io/reader.h"
-#include "trajex/core/kinematics.h"
-#include "trajex/core/trajectory_filter.h"
+#include "trajex/core/log_kernel.h"
+#include "trajex/core/rotation.h"
 
 namespace trajex::scene {
 
@@ -55,6 +51,13 @@ class Reader {
     if (!std::isfinite(v) || v < lo || v > hi)
       fail(where + "/" + key, "expected a number from " + format(lo) + " to " + format(hi));
     return v;
+  }
+
+  template <class E>
+  E choice(const json& j, const std::string& key, const std::string& where) const {
+    const std::string name = string(j, key, where, true);
+    if (const auto* row = core::findChoice<E>(name)) return row->value;
+    fail(where + "/" + key, "expected " + core::choiceList<E>());
   }
 
   static std::string format(double v) {
@@ -127,11 +130,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
       rs.age = r.number(t, "age", w, 0, 2, 99);
       rs.height = r.number(t, "height", w, 0, 0.865, 1.768);
       if ((rs.age > 0) == (rs.height > 0)) r.fail(w, "give exactly one of \"age\" and \"height\"");
-      if (t.contains("method")) {
-        rs.method = r.string(t, "method", w, true);
-        if (rs.method != "naive" && rs.method != "velocity" && rs.method != "sync")
-          r.fail(w + "/method", "expected naive, velocity or sync");
-      }
+      if (t.contains("method")) rs.method = r.choice<core::RetargetMethod>(t, "method", w);
       rs.velocityRatio = r.number(t, "velocity_ratio", w, 0, 1e-3, 10);
       spec.retarget = rs;
     }
@@ -147,14 +146,11 @@ Scene parseScene(const std::string& text, const std::string& path) {
       if (e.contains("sigma")) es.sigma = r.string(e, "sigma", w, true);
       try {
         (void)core::Sigma::parse(es.sigma);
-      } catch (const std::invalid_argument& ex) {
-        r.fail(w + "/sigma", ex.what());
+      } catch (const core::InputError& ex) {
+        r.fail(w + "/sigma", ex.message());
       }
-      if (e.contains("mode")) {
-        es.mode = r.string(e, "mode", w, true);
-        if (es.mode != "cartoon" && es.mode != "seed")
-          r.fail(w + "/mode", "expected cartoon or seed");
-      }
+      if (e.contains("mode")) es.mode = r.choice<core::FilterMode>(e, "mode", w);
+
       if (e.contains("keep_feet")) {
         if (!e["keep_feet"].is_boolean()) r.fail(w + "/keep_feet", "expected true or false");
         es.keepFeet = e["keep_feet"].get<bool>();
@@ -192,12 +188,14 @@ Scene parseScene(const std::string& text, const std::string& path) {
           r.fail(w + "/sigma_range", "expected two widths, e.g. [\"0.4f\", \"1.0f\"]");
         es.sigma1 = g[0].get<std::string>();
         es.sigma2 = g[1].get<std::string>();
+        core::SigmaUnit units[2];
         try {
-          if (core::Sigma::parse(es.sigma1).unit != core::Sigma::parse(es.sigma2).unit)
-            r.fail(w + "/sigma_range", "give both widths in the same unit");
-        } catch (const std::invalid_argument& ex) {
-          r.fail(w + "/sigma_range", ex.what());
+          units[0] = core::Sigma::parse(es.sigma1).unit;
+          units[1] = core::Sigma::parse(es.sigma2).unit;
+        } catch (const core::InputError& ex) {
+          r.fail(w + "/sigma_range", ex.message());
         }
+        if (units[0] != units[1]) r.fail(w + "/sigma_range", "give both widths in the same unit");
       }
       if (es.stretch > 0 && !es.targets.empty())
         r.fail(w, "give \"stretch\" or \"targets\", not both");
@@ -237,39 +235,6 @@ Scene parseScene(const std::string& text, const std::string& path) {
   return scene;
 }
 
-core::Trajectories exaggerationTargets(const core::Skeleton& skeleton,
-                                       const core::Trajectories& positions, double fps,
-                                       const ExaggerateSpec& e) {
-  if (!e.movesEndPoints()) {
-    const core::Sigma sigma = core::Sigma::parse(e.sigma);
-    return core::filterTrajectories(positions, e.mode, sigma,
-                                    e.amount > 0 ? e.amount : std::nan(""), fps);
-  }
-  const int frames = positions.frameCount();
-  core::FrameRange range{e.first, e.last < 0 ? frames - 1 : e.last};
-  if (range.first < 0 || range.last >= frames || range.last <= range.first)
-    throw std::invalid_argument("the end-point frames " + std::to_string(range.first) + ":" +
-                                std::to_string(range.last) + " are not inside the take (" +
-                                std::to_string(frames) + " frames)");
-  auto joint = [&](const std::string& name) {
-    const auto j = skeleton.find(name);
-    if (!j) throw std::invalid_argument("no joint '" + name + "' to move");
-    return *j;
-  };
-  core::FitOptions options;
-  options.sigma1 = core::Sigma::parse(e.sigma1);
-  options.sigma2 = core::Sigma::parse(e.sigma2);
-  if (!e.targets.empty()) {
-    std::vector<core::EndPointTarget> targets;
-    for (const auto& [name, p] : e.targets) targets.push_back({joint(name), {p[0], p[1], p[2]}});
-    return core::fitEndPoints(positions, fps, range, targets, options).positions;
-  }
-  std::vector<int> joints;
-  for (const std::string& name : e.joints) joints.push_back(joint(name));
-  const std::vector<core::FrameRange> ranges{range};
-  return core::stretch(positions, fps, ranges, joints, e.stretch, options).positions;
-}
-
 Eigen::Isometry3d placement(const CharacterSpec& spec) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translate(Eigen::Vector3d(spec.offset[0], spec.offset[1], spec.offset[2]));
@@ -294,7 +259,7 @@ std::string formatScene(const Scene& scene, const std::string& path) {
     if (c.headingDeg != 0) j["heading_deg"] = c.headingDeg;
     if (c.timeOffsetS != 0) j["time_offset_s"] = c.timeOffsetS;
     if (c.retarget) {
-      json r = {{"to", c.retarget->to}, {"method", c.retarget->method}};
+      json r = {{"to", c.retarget->to}, {"method", core::choiceName(c.retarget->method)}};
       if (c.retarget->age > 0) r["age"] = c.retarget->age;
       if (c.retarget->height > 0) r["height"] = c.retarget->height;
       if (c.retarget->velocityRatio > 0) r["velocity_ratio"] = c.retarget->velocityRatio;
@@ -302,7 +267,7 @@ std::string formatScene(const Scene& scene, const std::string& path) {
     }
     if (c.exaggerate) {
       json e = {{"sigma", c.exaggerate->sigma},
-                {"mode", c.exaggerate->mode},
+                {"mode", core::choiceName(c.exaggerate->mode)},
                 {"keep_feet", c.exaggerate->keepFeet}};
       if (c.exaggerate->amount > 0) e["amount"] = c.exaggerate->amount;
       if (c.exaggerate->stretch > 0) e["stretch"] = c.exaggerate->stretch;
@@ -343,199 +308,6 @@ Scene readScene(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return parseScene(ss.str(), path);
-}
-
-namespace {
-
-// Heading, offset and time offset baked into the take.
-core::io::Take place(const core::io::Take& take, const CharacterSpec& spec) {
-  const core::Skeleton& s = take.skeleton;
-  const core::Motion& m = take.motion;
-  const int n = s.jointCount();
-  const int shift = static_cast<int>(std::lround(spec.timeOffsetS * m.fps()));
-  const int frames = std::max(1, m.frameCount() + shift);
-  const Eigen::Isometry3d where = placement(spec);
-  const Eigen::Quaterniond heading(where.rotation());
-  const Eigen::Vector3d offset = where.translation();
-  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
-  std::vector<Eigen::Vector3d> translations(rotations.size());
-  for (int f = 0; f < frames; ++f) {
-    // A delayed character holds its first pose; an early one starts part-way into its take.
-    const int from = std::clamp(f - shift, 0, m.frameCount() - 1);
-    for (int j = 0; j < n; ++j) {
-      const std::size_t i = static_cast<std::size_t>(j) * frames + f;
-      rotations[i] = m.localRotation(j, from);
-      translations[i] = m.localTranslation(j, from);
-      if (s.parent(j) < 0) {
-        rotations[i] = heading * rotations[i];
-        translations[i] = heading * translations[i] + offset;
-      }
-    }
-  }
-  core::io::Take out = take;
-  out.motion = core::Motion::fromPose(s, m.frameTime(), rotations, translations);
-  return out;
-}
-
-}  // namespace
-
-namespace {
-
-// Solves every contact: each joint pulled to the midpoint of the pair, blended in and out, then
-// IK on each character that takes part.
-void holdContacts(const Scene& scene, std::vector<PlacedCharacter>& characters,
-                  std::vector<ContactReport>* reports) {
-  if (scene.contacts.empty()) return;
-  auto indexOf = [&](const std::string& name) {
-    for (std::size_t i = 0; i < characters.size(); ++i)
-      if (characters[i].name == name) return static_cast<int>(i);
-    return -1;
-  };
-  std::vector<core::Trajectories> positions;
-  for (const PlacedCharacter& c : characters)
-    positions.push_back(core::jointPositions(c.take.skeleton, c.take.motion));
-  std::vector<core::Trajectories> targets = positions;
-  std::vector<std::vector<double>> weights(characters.size());  // per character: frames × joints
-  for (std::size_t i = 0; i < characters.size(); ++i)
-    weights[i].assign(
-        static_cast<std::size_t>(positions[i].frameCount()) * positions[i].jointCount(), 1.0);
-  std::vector<char> involved(characters.size(), 0);
-  struct Resolved {
-    int a, ja, b, jb, first, last;
-  };
-  std::vector<Resolved> resolved;
-  for (std::size_t k = 0; k < scene.contacts.size(); ++k) {
-    const ContactSpec& c = scene.contacts[k];
-    const std::string where = "/contacts/" + std::to_string(k);
-    const int a = indexOf(c.a), b = indexOf(c.b);
-    const auto ja = characters[a].take.skeleton.find(c.jointA);
-    const auto jb = characters[b].take.skeleton.find(c.jointB);
-    if (!ja)
-      throw core::InputError(scene.path, 0,
-                             where + "/joint_a: '" + c.a + "' has no joint '" + c.jointA + "'");
-    if (!jb)
-      throw core::InputError(scene.path, 0,
-                             where + "/joint_b: '" + c.b + "' has no joint '" + c.jointB + "'");
-    const int frames = std::min(positions[a].frameCount(), positions[b].frameCount());
-    const int last = c.last < 0 ? frames - 1 : std::min(c.last, frames - 1);
-    if (c.first > last)
-      throw core::InputError(scene.path, 0, where + "/frames: outside both characters' frames");
-    const double fps = characters[a].take.motion.fps();
-    const double ramp = std::max(1.0, c.blendS * fps);
-    for (int f = c.first; f <= last; ++f) {
-      const double alpha = std::min({1.0, (f - c.first + 1) / ramp, (last - f + 1) / ramp});
-      const Eigen::Vector3d pa = positions[a].position(*ja, f);
-      const Eigen::Vector3d pb = positions[b].position(*jb, f);
-      const Eigen::Vector3d mid = 0.5 * (pa + pb);
-      targets[a].setPosition(*ja, f, pa + alpha * (mid - pa));
-      targets[b].setPosition(*jb, f, pb + alpha * (mid - pb));
-      weights[a][static_cast<std::size_t>(f) * positions[a].jointCount() + *ja] =
-          1 + alpha * (c.weight - 1);
-      weights[b][static_cast<std::size_t>(f) * positions[b].jointCount() + *jb] =
-          1 + alpha * (c.weight - 1);
-    }
-    involved[a] = involved[b] = 1;
-    resolved.push_back({a, *ja, b, *jb, c.first, last});
-  }
-  for (std::size_t i = 0; i < characters.size(); ++i) {
-    if (!involved[i]) continue;
-    core::IkOptions ik;
-    ik.frameWeights = weights[i];
-    ik.keepFeet = true;
-    core::IkResult solved =
-        core::solveIk(characters[i].take.skeleton, characters[i].take.motion, targets[i], ik);
-    characters[i].take.motion = std::move(solved.motion);
-    characters[i].summary += "; held in contact";
-  }
-  if (!reports) return;
-  for (std::size_t k = 0; k < resolved.size(); ++k) {
-    const Resolved& r = resolved[k];
-    const core::Trajectories pa =
-        core::jointPositions(characters[r.a].take.skeleton, characters[r.a].take.motion);
-    const core::Trajectories pb =
-        core::jointPositions(characters[r.b].take.skeleton, characters[r.b].take.motion);
-    ContactReport rep;
-    rep.description = scene.contacts[k].a + "." + scene.contacts[k].jointA + " - " +
-                      scene.contacts[k].b + "." + scene.contacts[k].jointB;
-    int n = 0;
-    for (int f = r.first; f <= r.last; ++f, ++n) {
-      const double before =
-          (positions[r.a].position(r.ja, f) - positions[r.b].position(r.jb, f)).norm();
-      const double after = (pa.position(r.ja, f) - pb.position(r.jb, f)).norm();
-      rep.gapBeforeMax = std::max(rep.gapBeforeMax, before);
-      rep.gapAfterMax = std::max(rep.gapAfterMax, after);
-      rep.gapBeforeMean += before;
-      rep.gapAfterMean += after;
-    }
-    if (n) {
-      rep.gapBeforeMean /= n;
-      rep.gapAfterMean /= n;
-    }
-    reports->push_back(rep);
-  }
-}
-
-}  // namespace
-
-std::vector<PlacedCharacter> buildScene(const Scene& scene, std::vector<ContactReport>* contacts,
-                                        const std::function<bool(double)>& progress) {
-  std::vector<PlacedCharacter> out;
-  const double n = static_cast<double>(std::max<std::size_t>(1, scene.characters.size()));
-  for (std::size_t i = 0; i < scene.characters.size(); ++i) {
-    if (progress && !progress(static_cast<double>(i) / n)) throw core::IkCancelled();
-    const CharacterSpec& spec = scene.characters[i];
-    core::io::ReadOptions read;
-    read.skeletonPath = spec.skeleton;
-    read.amcFps = spec.fps;
-    core::io::Take take = core::io::toBvh(core::io::readTake(spec.file, read));
-    std::string summary = spec.file;
-    try {
-      if (spec.retarget) {
-        const RetargetSpec& r = *spec.retarget;
-        const core::BodyProportions child =
-            r.age > 0 ? core::childProportions(r.age) : core::childProportionsForStature(r.height);
-        core::RetargetOptions options;
-        options.method = core::parseRetargetMethod(r.method);
-        options.velocityRatio = r.velocityRatio;
-        core::RetargetResult result =
-            core::retargetToProportions(take.skeleton, take.motion, child, options);
-        take.skeleton = std::move(result.skeleton);
-        take.motion = std::move(result.motion);
-        summary += "; retargeted to a child of " + Reader::format(child.statureMetres) + " m (" +
-                   r.method + ")";
-      }
-      if (spec.exaggerate) {
-        const ExaggerateSpec& e = *spec.exaggerate;
-        const double fps = take.motion.fps();
-        const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
-        const core::Trajectories targets = exaggerationTargets(take.skeleton, p, fps, e);
-        core::IkOptions ik;
-        ik.keepFeet = e.keepFeet;
-        if (e.movesEndPoints()) {
-          // The joints whose end points were set matter most: the rest of the body gives way.
-          ik.jointWeights.assign(static_cast<std::size_t>(take.skeleton.jointCount()), 1.0);
-          for (const std::string& name : e.joints)
-            if (const auto j = take.skeleton.find(name)) ik.jointWeights[*j] = 20;
-          for (const auto& target : e.targets)
-            if (const auto j = take.skeleton.find(target.first)) ik.jointWeights[*j] = 20;
-        }
-        if (progress)
-          ik.progress = [&](int done, int total) {
-            return progress((static_cast<double>(i) + static_cast<double>(done) / total) / n);
-          };
-        core::IkResult solved = core::solveIk(take.skeleton, take.motion, targets, ik);
-        take.skeleton = std::move(solved.skeleton);
-        take.motion = std::move(solved.motion);
-        summary += e.movesEndPoints() ? "; end points moved (IK)"
-                                      : "; exaggerated (" + e.mode + ", sigma " + e.sigma + ")";
-      }
-    } catch (const std::invalid_argument& ex) {
-      throw core::InputError(scene.path, 0, "/characters/" + std::to_string(i) + ": " + ex.what());
-    }
-    out.push_back({spec.name, place(take, spec), summary});
-  }
-  holdContacts(scene, out, contacts);
-  return out;
 }
 
 }  // namespace trajex::scene

@@ -1,6 +1,8 @@
 #pragma once
 
-// Scenes with several characters side by side, read from JSON (docs/scene.schema.json):
+// Scene files: several characters side by side, read from JSON (docs/scene.schema.json),
+// validated and written back. Building a scene (retargeting, exaggeration, placement, contacts)
+// is trajex::ops::compose.
 //
 //   {"characters": [
 //     {"name": "adult", "file": "02_01.amc", "skeleton": "02.asf",
@@ -15,14 +17,12 @@
 
 #include <Eigen/Geometry>
 #include <array>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "trajex/core/io/take.h"
+#include "trajex/core/filter_modes.h"
 #include "trajex/core/retarget.h"
-#include "trajex/core/trajectories.h"
 
 namespace trajex::scene {
 
@@ -30,14 +30,14 @@ struct RetargetSpec {
   std::string to = "child";
   double age = 0;     // or
   double height = 0;  // metres
-  std::string method = "sync";
+  core::RetargetMethod method = core::RetargetMethod::Sync;
   double velocityRatio = 0;
 };
 
 struct ExaggerateSpec {
   double amount = 0;  // cartoon amplitude A (s²); 0 = σ²
   std::string sigma = "0.1s";
-  std::string mode = "cartoon";
+  core::FilterMode mode = core::FilterMode::Cartoon;
   bool keepFeet = true;
   // End points instead of the whole-take filter: the joints' end points over frames
   // [first, last] (last −1: the take's end) moved to start + stretch × (end − start), or to
@@ -49,12 +49,6 @@ struct ExaggerateSpec {
   std::string sigma1 = "0.4f", sigma2 = "1.0f";  // the widths the end points interpolate between
   bool movesEndPoints() const { return stretch > 0 || !targets.empty(); }
 };
-
-// The trajectories an exaggeration asks the IK to follow: the filtered take, or the take with
-// its end points moved. Throws std::invalid_argument for an unknown joint or empty range.
-core::Trajectories exaggerationTargets(const core::Skeleton& skeleton,
-                                       const core::Trajectories& positions, double fps,
-                                       const ExaggerateSpec& spec);
 
 struct CharacterSpec {
   std::string name;
@@ -96,26 +90,5 @@ void writeScene(const Scene& scene, const std::string& path);
 // How a placed character stands in the scene: its take turned by the heading about the vertical
 // through the origin, then moved by the offset (a point p of the take is at placement · p).
 Eigen::Isometry3d placement(const CharacterSpec& spec);
-
-// A character ready to show or write: its motion after retargeting/exaggeration, placed in the
-// scene (heading, offset and time offset baked into the root and the frames).
-struct PlacedCharacter {
-  std::string name;
-  core::io::Take take;  // BVH-compatible skeleton
-  std::string summary;  // what was done to it, one line
-};
-
-// How well a contact holds: the distance between the two joints over its frames.
-struct ContactReport {
-  std::string description;
-  double gapBeforeMax = 0, gapBeforeMean = 0;  // placed characters, before the contact IK
-  double gapAfterMax = 0, gapAfterMean = 0;
-};
-
-// `progress`, when given, is called with the fraction done (0..1) between characters and during
-// their IK, possibly from worker threads; returning false stops the build (core::IkCancelled).
-std::vector<PlacedCharacter> buildScene(const Scene& scene,
-                                        std::vector<ContactReport>* contacts = nullptr,
-                                        const std::function<bool(double)>& progress = {});
 
 }  // namespace trajex::scene

@@ -1,0 +1,79 @@
+#pragma once
+
+// Rigid exaggeration: a whole-take filter or an end-point fit, then IK puts the bones back to
+// their lengths. The desktop application, scenes, batch and `trajex exaggerate` all run this.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trajex/core/ik.h"
+#include "trajex/core/io/take.h"
+#include "trajex/ops/filter.h"
+#include "trajex/ops/fit.h"
+
+namespace trajex::ops {
+
+// The IK weight of joints whose end points were set, relative to the rest of the body: they
+// matter most, the body gives way.
+inline constexpr double kMovedJointWeight = 20;
+
+struct ExaggerateRequest {
+  std::optional<FilterRequest> filter;  // a whole-take filter, or
+  std::optional<FitRequest> fit;        // moved end points
+  bool keepFeet = false;
+  bool jointLimits = false;
+  int threads = 0;  // IK threads; 0: TBB's default
+  double movedJointWeight = kMovedJointWeight;
+  // Chunks of IK frames done and their total; returning false cancels (core::IkCancelled).
+  std::function<bool(int done, int total)> progress;
+};
+
+struct EndPointAfterIk {
+  std::string joint;
+  int frame = 0;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  double error = 0;  // file units
+};
+
+struct IkSummary {
+  double boneChangeBeforeIk = 0;  // largest relative bone-length change of the targets
+  core::IkReport ik;
+  double trackingRms = 0;  // over all joints, file units
+  std::vector<EndPointAfterIk> endPoints;
+  bool keepFeet = false;
+};
+
+struct ExaggerateReport {
+  std::string file;
+  std::optional<FilterReport> filter;
+  std::optional<FitReport> fit;
+  IkSummary ik;
+};
+
+struct ExaggerateResult {
+  core::Skeleton skeleton;       // BVH-compatible: the input's for BVH, the CMU layout for ASF
+  core::Motion motion;           // after IK
+  core::Trajectories targets;    // what the IK followed (the filtered or fitted trajectories)
+  core::Trajectories positions;  // after IK
+  ExaggerateReport report;
+};
+
+// `positions` are the take's own (ops::positions).
+ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories& positions,
+                            const ExaggerateRequest& request);
+
+// The trajectories an exaggeration asks the IK to follow, without the IK, and the joints whose
+// end points it moves.
+struct ExaggerationTargets {
+  core::Trajectories targets;
+  std::optional<FilterReport> filter;
+  std::optional<FitResult> fit;
+  std::vector<int> movedJoints;
+};
+ExaggerationTargets exaggerationTargets(const core::io::Take& take,
+                                        const core::Trajectories& positions,
+                                        const ExaggerateRequest& request);
+
+}  // namespace trajex::ops

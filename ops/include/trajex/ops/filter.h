@@ -1,0 +1,40 @@
+#pragma once
+
+// Filtering every joint trajectory of a take (no IK): the seed or cartoon filter, the LoG
+// response and the bone-length change the filter causes.
+
+#include <optional>
+
+#include "trajex/core/filter_modes.h"
+#include "trajex/core/io/take.h"
+#include "trajex/core/trajectory_filter.h"
+
+namespace trajex::ops {
+
+struct FilterRequest {
+  core::FilterMode mode = core::FilterMode::Cartoon;
+  core::FilterParams params;  // σ, amount (NaN: the mode's default), boundary; fps from the take
+  bool response = false;      // also the LoG response j ⊗ G''_σ
+  bool boneLengths = false;   // also the filtered bones' lengths
+};
+
+struct FilterReport {
+  core::FilterMode mode = core::FilterMode::Cartoon;
+  core::Sigma sigma;
+  double sigmaFrames = 0;
+  double amount = 0;  // the cartoon amplitude used (s²); NaN for modes without one
+  core::Boundary boundary = core::Boundary::Reflect;
+  double maxBoneChange = 0;  // largest relative bone-length change before any IK
+};
+
+struct FilterResult {
+  core::Trajectories filtered;
+  std::optional<core::Trajectories> response;
+  std::optional<core::BoneLengthSignals> bones;
+  FilterReport report;
+};
+
+FilterResult filter(const core::io::Take& take, const core::Trajectories& positions,
+                    const FilterRequest& request);
+
+}  // namespace trajex::ops

@@ -1,0 +1,51 @@
+#pragma once
+
+// Moving chosen joints' end points (the exaggeration paper's σ interpolation and rigid
+// rotation): absolute targets over one frame range, or a stretch K of the chord over several.
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "trajex/core/endpoint_fit.h"
+#include "trajex/core/io/take.h"
+#include "trajex/ops/options.h"
+
+namespace trajex::ops {
+
+struct FitRequest {
+  std::vector<NamedTarget> targets;                           // absolute end points, or
+  double stretch = std::numeric_limits<double>::quiet_NaN();  // K × the chord
+  std::vector<std::string> joints;                            // for the stretch; empty: every joint
+  std::vector<core::FrameRange> ranges;                       // empty: the whole take
+  core::FitOptions options;                                   // σ1, σ2, boundary, extrapolation
+  bool given() const { return !targets.empty() || !std::isnan(stretch); }
+};
+
+struct JointFitReport {
+  std::string joint;
+  core::JointFit fit;
+  double lineStray = 0;  // how far the filtered end points stray from a line, over the chord
+};
+struct FitSegmentReport {
+  core::FrameRange range;
+  double bodyWeight = 0;
+  std::vector<JointFitReport> joints;
+};
+struct FitReport {
+  core::FitOptions options;
+  std::vector<FitSegmentReport> segments;
+  double maxEndError = 0;  // file units
+};
+
+struct FitResult {
+  core::Trajectories positions;
+  std::vector<core::SegmentFit> segments;
+  FitReport report;
+};
+
+FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& positions,
+                       const FitRequest& request);
+
+}  // namespace trajex::ops

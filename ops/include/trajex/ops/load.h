@@ -1,0 +1,40 @@
+#pragma once
+
+// Opening takes and guarding outputs: the first and last steps of every operation.
+
+#include <string>
+#include <vector>
+
+#include "trajex/core/io/formats.h"
+#include "trajex/core/io/take.h"
+#include "trajex/core/trajectories.h"
+
+namespace trajex::ops {
+
+struct LoadRequest {
+  std::string file;                      // a take in any registered format
+  std::string skeleton;                  // the ASF of an AMC take; empty: the one beside it
+  double fps = core::io::kCmuFrameRate;  // of AMC takes, which store none
+};
+
+// Throws core::InputError naming the file (and line) or the option.
+core::io::Take load(const LoadRequest& request);
+
+// World positions of every joint on every frame.
+core::Trajectories positions(const core::io::Take& take);
+std::vector<std::string> jointNames(const core::Skeleton& skeleton);
+
+// An output an operation is asked to write: the path, what it holds and the option that named it.
+struct Output {
+  std::string path;
+  core::io::OutputKind kind;
+  std::string option;
+};
+
+// Before anything is computed: every output has an extension a writer of its kind writes, none
+// is one of the inputs, and no two are the same file. InputError naming the option otherwise.
+void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs);
+// The files a take was read from.
+std::vector<std::string> inputsOf(const core::io::Take& take);
+
+}  // namespace trajex::ops

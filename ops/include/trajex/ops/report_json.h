@@ -1,0 +1,29 @@
+#pragma once
+
+// Every report as JSON, in one place: the command line's --report files, batch records, the
+// desktop application and the Python module all write these. Frames are 0-based; lengths are in
+// the take's units unless a key says otherwise.
+
+#include <nlohmann/json.hpp>
+
+#include "trajex/ops/compose.h"
+#include "trajex/ops/exaggerate.h"
+#include "trajex/ops/filter.h"
+#include "trajex/ops/fit.h"
+#include "trajex/ops/retarget.h"
+#include "trajex/ops/segment.h"
+
+namespace trajex::ops {
+
+nlohmann::json toJson(const FilterReport& report);
+nlohmann::json toJson(const FitReport& report);
+nlohmann::json toJson(const ExaggerateReport& report, const core::Skeleton& skeleton);
+nlohmann::json toJson(const RetargetReport& report);
+nlohmann::json toJson(const EvaluateReport& report);
+nlohmann::json toJson(const ContactReport& report);
+
+// Text of a JSON document as trajex writes it: indented, one newline at the end, bytes that are
+// not UTF-8 (names from other systems) replaced rather than an error.
+std::string dump(const nlohmann::json& json);
+
+}  // namespace trajex::ops

@@ -1,0 +1,60 @@
+#include "trajex/ops/segment.h"
+
+#include <cmath>
+
+#include "trajex/core/error.h"
+#include "trajex/segmentation/segments_io.h"
+
+namespace trajex::ops {
+
+SegmentResult segment(const core::io::Take& take, const core::Trajectories& positions,
+                      const segmentation::SegmentRequest& request) {
+  const segmentation::CutOptions& c = request.cuts;
+  if (!std::isfinite(c.minSegmentS) || c.minSegmentS < 0 ||
+      c.minSegmentS > take.motion.duration() + 1)
+    throw core::InputError("--min-length", 0,
+                           "expected a duration from 0 s to the take's length (" +
+                               std::to_string(take.motion.duration()) + " s)");
+  if (!std::isfinite(request.cue.windowS) || request.cue.windowS <= 0)
+    throw core::InputError("--window", 0, "expected a positive number of seconds");
+  if (request.cue.sigmas.empty()) throw core::InputError("--sigma", 0, "give a filter width");
+  segmentation::SegmentResult r;
+  try {
+    r = segmentation::segmentTake(take.skeleton, take.motion, positions, request);
+  } catch (const core::InputError& e) {
+    throw e.within(take.motionPath);
+  }
+  SegmentResult out;
+  out.segments = segmentation::segmentsFromCuts(r.cuts, take.motion.frameCount(), r.cue);
+  out.cue = std::move(r.cue);
+  out.cuts = std::move(r.cuts);
+  return out;
+}
+
+EvaluateReport evaluate(const EvaluateRequest& request, const std::vector<int>& predicted,
+                        int frames, const std::string& predictedSource) {
+  if (!std::isfinite(request.toleranceS) || request.toleranceS < 0)
+    throw core::InputError("--tolerance", 0, "expected a duration of 0 s or more");
+  if (!std::isfinite(request.fps) || request.fps <= 0)
+    throw core::InputError("--fps", 0, "expected a positive frame rate");
+  EvaluateReport out;
+  out.trial = request.trial;
+  out.toleranceS = request.toleranceS;
+  int trueFrames = 0;
+  out.truth = segmentation::readTruthCuts(request.labels, request.trial, &trueFrames);
+  if (frames != trueFrames)
+    throw core::InputError(predictedSource, 0,
+                           "the segments cover " + std::to_string(frames) + " frames but trial " +
+                               request.trial + " has " + std::to_string(trueFrames));
+  out.evaluation = segmentation::evaluateCuts(
+      out.truth, predicted, static_cast<int>(std::lround(request.toleranceS * request.fps)));
+  return out;
+}
+
+EvaluateReport evaluateFile(const EvaluateRequest& request, const std::string& segmentsCsv) {
+  int frames = 0;
+  const std::vector<int> predicted = segmentation::readPredictedCuts(segmentsCsv, &frames);
+  return evaluate(request, predicted, frames, segmentsCsv);
+}
+
+}  // namespace trajex::ops
