@@ -5,8 +5,8 @@ add_library(trajex::batch ALIAS trajex_batch)
 target_include_directories(trajex_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of inputs for --resume
 target_link_libraries(trajex_batch
-  PUBLIC trajex::core
-  PRIVATE trajex::segmentation TBB::tbb OpenSSL::Crypto nlohmann_json::nlohmann_json)
+  PUBLIC trajex::core trajex::segmentation
+  PRIVATE trajex::ops TBB::tbb OpenSSL::Crypto nlohmann_json::nlohmann_json)
 if(TARGET trajex_vis)
   target_link_libraries(trajex_batch PRIVATE trajex::vis)
   target_compile_definitions(trajex_batch PRIVATE TRAJEX_BATCH_HAS_VIS=1)

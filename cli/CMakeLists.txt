@@ -5,7 +5,7 @@ add_executable(trajex
   src/info_command.cpp
   src/positions_command.cpp
   src/convert_command.cpp
-  src/filter_options.cpp
+  src/fit_options.cpp
   src/filter_command.cpp
   src/stretch_command.cpp
   src/exaggerate_command.cpp
@@ -19,5 +19,5 @@ if(TRAJEX_BUILD_VIS)
   target_link_libraries(trajex PRIVATE trajex::vis)
   target_compile_definitions(trajex PRIVATE TRAJEX_HAS_VIS=1)
 endif()
-target_link_libraries(trajex PRIVATE trajex::core trajex::scene trajex::segmentation trajex::batch CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(trajex PRIVATE trajex::ops trajex::batch CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 trajex_set_warnings(trajex)

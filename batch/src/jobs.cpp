@@ -8,6 +8,7 @@
 
 #include "trajex/batch/batch.h"
 #include "trajex/core/error.h"
+#include "trajex/core/io/formats.h"
 
 namespace trajex::batch {
 
@@ -15,14 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
 bool isTake(const fs::path& p) {
-  const std::string ext = lower(p.extension().string());
-  return ext == ".bvh" || ext == ".amc";
+  return core::io::isTakeFile(p.string());
 }
 
 // Output paths drop the extension (walk.bvh → walk.csv); two takes that would then collide
@@ -33,7 +28,7 @@ void disambiguate(std::vector<Job>& jobs) {
   for (Job& j : jobs)
     if (seen[j.relative] > 1) {
       // (append, not operator+: GCC 12 warns falsely on concatenated temporaries)
-      const std::string ext = lower(fs::path(j.input).extension().string());
+      const std::string ext = core::io::extensionOf(j.input);
       j.relative.append("_").append(ext, 1, std::string::npos);
     }
 }
@@ -80,9 +75,10 @@ std::vector<Job> readManifest(const std::string& path) {
           path, number,
           "expected `TAKE [SKELETON.asf]`, found " + std::to_string(tokens.size()) + " fields");
     if (!isTake(tokens[0]))
-      throw core::InputError(path, number,
-                             "expected a .bvh or .amc take, found '" + tokens[0] + "'");
-    if (tokens.size() == 2 && lower(fs::path(tokens[1]).extension().string()) != ".asf")
+      throw core::InputError(
+          path, number,
+          "expected a take (" + core::io::takeFilePatterns() + "), found '" + tokens[0] + "'");
+    if (tokens.size() == 2 && core::io::extensionOf(tokens[1]) != ".asf")
       throw core::InputError(path, number, "expected an .asf skeleton, found '" + tokens[1] + "'");
     auto resolve = [&](const std::string& t) {
       const fs::path p(t);

@@ -17,16 +17,14 @@
 
 #include "trajex/batch/batch.h"
 #include "trajex/core/error.h"
-#include "trajex/core/ik.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/positions_csv.h"
-#include "trajex/core/io/reader.h"
-#include "trajex/core/kinematics.h"
-#include "trajex/core/log_kernel.h"
-#include "trajex/core/retarget.h"
-#include "trajex/core/trajectory_filter.h"
-#include "trajex/segmentation/segment_take.h"
+#include "trajex/ops/exaggerate.h"
+#include "trajex/ops/load.h"
+#include "trajex/ops/retarget.h"
+#include "trajex/ops/segment.h"
+#include "trajex/segmentation/segments_io.h"
 #ifdef TRAJEX_BATCH_HAS_VIS
 #include "trajex/vis/offscreen.h"
 #include "trajex/vis/scene_view.h"
@@ -37,46 +35,23 @@ namespace trajex::batch {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Each operation's name on the command line, in the records and in the summary.
-constexpr std::pair<Op, const char*> kOpNames[] = {{Op::Positions, "positions"},
-                                                   {Op::Exaggerate, "exaggerate"},
-                                                   {Op::Retarget, "retarget"},
-                                                   {Op::Segment, "segment"},
-                                                   {Op::Render, "render"}};
-
-Op parseOp(const std::string& name) {
-  std::string expected;
-  const std::size_t count = std::size(kOpNames);
-  for (std::size_t i = 0; i < count; ++i) {
-    if (name == kOpNames[i].second) return kOpNames[i].first;
-    expected.append(i == 0 ? "" : i + 1 == count ? " or " : ", ").append(kOpNames[i].second);
-  }
-  throw std::invalid_argument("unknown operation '" + name + "'; expected " + expected);
-}
-
-const char* opName(Op op) {
-  for (const auto& [o, n] : kOpNames)
-    if (o == op) return n;
-  return "?";
-}
-
 std::string canonicalOptions(const OpOptions& o) {
   std::ostringstream s;
   s.precision(17);
-  s << "op=" << opName(o.op) << " fps=" << o.fps;
+  s << "op=" << core::choiceName(o.op) << " fps=" << o.fps;
   switch (o.op) {
     case Op::Positions:
       break;
     case Op::Exaggerate:
-      s << " sigma=" << o.sigma
+      s << " sigma=" << o.sigma.toString()
         << " amount=" << (std::isnan(o.amount) ? std::string("sigma^2") : std::to_string(o.amount))
         << " keep_feet=" << o.keepFeet;
       break;
     case Op::Retarget:
-      s << " age=" << o.age << " height=" << o.height << " method=" << o.method;
+      s << " age=" << o.age << " height=" << o.height << " method=" << core::choiceName(o.method);
       break;
     case Op::Segment:
-      s << " method=" << o.segmentMethod << " labels=" << o.labels
+      s << " method=" << core::choiceName(o.segmentMethod) << " labels=" << o.labels
         << " tolerance_s=" << o.toleranceS;
       break;
     case Op::Render:
@@ -88,19 +63,34 @@ std::string canonicalOptions(const OpOptions& o) {
 
 std::vector<std::string> outputPaths(const Job& job, const OpOptions& options,
                                      const std::string& outDir) {
-  const std::string stem = (fs::path(outDir) / job.relative).string();
-  switch (options.op) {
-    case Op::Positions:
-      return {stem + ".csv"};
+  return {(fs::path(outDir) / job.relative).string() +
+          std::string(core::choiceRow(options.op).extension)};
+}
+
+void validateOptions(const OpOptions& o) {
+  if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1e5)
+    throw core::InputError("--fps", 0, "expected a frame rate above 0 and at most 100000");
+  switch (o.op) {
     case Op::Exaggerate:
+      if (!std::isnan(o.amount) && (!std::isfinite(o.amount) || o.amount < 0 || o.amount > 100))
+        throw core::InputError("--amount", 0, "expected a number from 0 to 100 (s^2)");
+      break;
     case Op::Retarget:
-      return {stem + ".bvh"};
-    case Op::Segment:
-      return {stem + ".segments.csv"};
+      (void)ops::childProportions(o.height > 0 ? 0 : o.age, o.height);
+      break;
     case Op::Render:
-      return {stem + ".png"};
+#ifdef TRAJEX_BATCH_HAS_VIS
+      try {
+        (void)vis::parseSize(o.size);
+      } catch (const core::InputError& e) {
+        throw e.within("--size");
+      }
+#endif
+      break;
+    case Op::Positions:
+    case Op::Segment:
+      break;
   }
-  return {};
 }
 
 std::string recordPath(const Job& job, const std::string& outDir) {
@@ -164,12 +154,6 @@ double seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::vector<std::string> names(const core::Skeleton& s) {
-  std::vector<std::string> out;
-  for (int j = 0; j < s.jointCount(); ++j) out.push_back(s.name(j));
-  return out;
-}
-
 #ifdef TRAJEX_BATCH_HAS_VIS
 std::mutex renderMutex;  // one GL context at a time: X11/GLX across threads is not safe here
 #endif
@@ -179,66 +163,62 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
                                                     const OpOptions& o,
                                                     const std::vector<std::string>& outputs) {
   const double fps = take.motion.fps();
-  const core::Trajectories positions = core::jointPositions(take.skeleton, take.motion);
+  const core::Trajectories positions = ops::positions(take);
   std::vector<std::pair<std::string, double>> figures;
   switch (o.op) {
     case Op::Positions:
-      core::io::writePositionsCsv(outputs[0], names(take.skeleton), positions,
+      core::io::writePositionsCsv(outputs[0], ops::jointNames(take.skeleton), positions,
                                   take.motion.frameTime());
       figures.emplace_back("joints", take.skeleton.jointCount());
       break;
     case Op::Exaggerate: {
-      const core::Sigma sigma = core::Sigma::parse(o.sigma);
-      const core::Trajectories targets =
-          core::filterTrajectories(positions, "cartoon", sigma, o.amount, fps);
-      core::IkOptions ik;
-      ik.keepFeet = o.keepFeet;
-      ik.threads = o.ikThreads;
-      const core::IkResult solved = core::solveIk(take.skeleton, take.motion, targets, ik);
-      core::io::writeBvh(outputs[0], solved.skeleton, solved.motion);
-      double rms = 0;
-      for (double r : solved.report.trackingRms) rms += r * r;
-      rms = std::sqrt(
-          rms / static_cast<double>(std::max<std::size_t>(1, solved.report.trackingRms.size())));
-      figures = {{"bone_change_before_ik",
-                  core::boneLengths(take.skeleton, positions, targets).maxRelative()},
-                 {"bone_error_after_ik", solved.report.boneLengthError},
-                 {"tracking_rms", rms},
-                 {"foot_skate_after", solved.report.footSkateResult}};
+      ops::ExaggerateRequest request;
+      ops::FilterRequest filter;
+      filter.mode = core::FilterMode::Cartoon;
+      filter.params.sigma = o.sigma;
+      filter.params.amount = o.amount;
+      request.filter = filter;
+      request.keepFeet = o.keepFeet;
+      request.threads = o.ikThreads;
+      const ops::ExaggerateResult r = ops::exaggerate(take, positions, request);
+      core::io::writeBvh(outputs[0], r.skeleton, r.motion);
+      figures = {{"bone_change_before_ik", r.report.ik.boneChangeBeforeIk},
+                 {"bone_error_after_ik", r.report.ik.ik.boneLengthError},
+                 {"tracking_rms", r.report.ik.trackingRms},
+                 {"foot_skate_after", r.report.ik.ik.footSkateResult}};
       break;
     }
     case Op::Retarget: {
-      const core::BodyProportions child =
-          o.height > 0 ? core::childProportionsForStature(o.height) : core::childProportions(o.age);
-      core::RetargetOptions options;
-      options.method = core::parseRetargetMethod(o.method);
-      const core::RetargetResult r =
-          core::retargetToProportions(take.skeleton, take.motion, child, options);
+      ops::RetargetRequest request;
+      request.age = o.height > 0 ? 0 : o.age;
+      request.height = o.height;
+      request.method = o.method;
+      const ops::RetargetResult r = ops::retarget(take, request);
       core::io::writeBvh(outputs[0], r.skeleton, r.motion);
-      figures = {{"child_stature_m", r.report.targetStature},
-                 {"foot_skate", r.report.footSkate},
-                 {"progress_gap_end", r.report.progressGapEnd},
-                 {"bone_error_after_ik", r.report.boneLengthError}};
+      const core::RetargetReport& c = r.report.child;
+      figures = {{"child_stature_m", c.targetStature},
+                 {"foot_skate", c.footSkate},
+                 {"progress_gap_end", c.progressGapEnd},
+                 {"bone_error_after_ik", c.boneLengthError}};
       break;
     }
     case Op::Segment: {
       segmentation::SegmentRequest request;
       request.method = o.segmentMethod;
-      const segmentation::SegmentResult r =
-          segmentation::segmentTake(take.skeleton, take.motion, positions, request);
-      const segmentation::Cue& cue = r.cue;
-      const std::vector<int>& cuts = r.cuts;
-      const auto segments = segmentation::segmentsFromCuts(cuts, take.motion.frameCount(), cue);
+      const ops::SegmentResult r = ops::segment(take, positions, request);
       core::io::writeFileAtomically(
-          outputs[0], segmentation::formatSegmentsCsv(segments, take.motion.frameTime()));
-      figures.emplace_back("segments", static_cast<double>(segments.size()));
+          outputs[0], segmentation::formatSegmentsCsv(r.segments, take.motion.frameTime()));
+      figures.emplace_back("segments", static_cast<double>(r.segments.size()));
       if (!o.labels.empty()) {
-        const std::string trial = fs::path(job.input).stem().string();
+        ops::EvaluateRequest evaluate;
+        evaluate.labels = o.labels;
+        evaluate.trial = fs::path(job.input).stem().string();
+        evaluate.toleranceS = o.toleranceS;
+        evaluate.fps = fps;
         try {
-          const std::vector<int> truth = segmentation::readTruthCuts(o.labels, trial);
-          const auto e = segmentation::evaluateCuts(
-              truth, cuts, static_cast<int>(std::lround(o.toleranceS * fps)));
-          figures.emplace_back("f1", e.f1);
+          figures.emplace_back(
+              "f1",
+              ops::evaluate(evaluate, r.cuts, take.motion.frameCount(), job.input).evaluation.f1);
         } catch (const core::InputError&) {
           // Not a labelled trial: no F1 for it.
         }
@@ -253,17 +233,15 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       std::lock_guard lock(renderMutex);
       vis::OffscreenWindow window(width, height);
       vis::SceneView view;
-      vis::CharacterInput c;
-      c.parents.assign(take.skeleton.parents().begin(), take.skeleton.parents().end());
-      c.positions = positions;
-      view.addCharacter(std::move(c));
+      view.addCharacter(vis::characterInput("", take.skeleton, positions));
       window.show(view.renderer());
       view.setFrame(frame);
       view.frameCamera(frame, frame, window.aspect());
       vis::writePng(outputs[0], window.capture());
       figures.emplace_back("frame", frame);
 #else
-      throw std::invalid_argument("this trajex was built without rendering (TRAJEX_BUILD_VIS=OFF)");
+      throw core::InputError("--op", 0,
+                             "this trajex was built without rendering (TRAJEX_BUILD_VIS=OFF)");
 #endif
       break;
     }
@@ -299,10 +277,7 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
         }
       }
     }
-    core::io::ReadOptions read;
-    read.skeletonPath = job.skeleton;
-    read.amcFps = options.fps;
-    const core::io::Take take = core::io::readTake(job.input, read);
+    const core::io::Take take = ops::load({job.input, job.skeleton, options.fps});
     result.frames = take.motion.frameCount();
     result.durationS = take.motion.duration();
     fs::create_directories(fs::path(outputs[0]).parent_path());
@@ -381,7 +356,7 @@ void writeSummary(const std::string& outDir, const OpOptions& options,
                     {"elapsed_s", r.elapsedS},
                     {"figures", figures}});
   }
-  const json summary = {{"op", opName(options.op)},
+  const json summary = {{"op", core::choiceName(options.op)},
                         {"options", canonicalOptions(options)},
                         {"takes", results.size()},
                         {"failed", failed},

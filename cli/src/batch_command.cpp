@@ -7,6 +7,7 @@
 #include "common.h"
 #include "trajex/batch/batch.h"
 #include "trajex/core/error.h"
+#include "trajex/ops/options.h"
 #ifdef TRAJEX_HAS_MPI
 #include "trajex/batch/mpi_runner.h"
 #endif
@@ -22,6 +23,9 @@ struct BatchArgs {
   int jobs = 0;
   bool resume = false;
   batch::OpOptions options;
+  std::string sigma = "0.1s";
+  std::string method = "sync";
+  std::string segmentMethod = "log";
   bool noKeepFeet = false;
 };
 }  // namespace
@@ -35,9 +39,7 @@ Action addBatchCommand(CLI::App& app) {
   auto* manifest = cmd->add_option("--manifest", a->manifest,
                                    "Manifest: one `TAKE [SKELETON.asf]` per line, relative to it");
   input->excludes(manifest);
-  cmd->add_option("--op", a->op, "positions, exaggerate, retarget, segment or render")
-      ->required()
-      ->check(CLI::IsMember({"positions", "exaggerate", "retarget", "segment", "render"}));
+  addChoiceOption<batch::Op>(*cmd, "--op", a->op, "The operation:")->required();
   cmd->add_option("-o,--output", a->output, "Output folder; outputs mirror the input tree")
       ->required();
   cmd->add_option("--jobs", a->jobs,
@@ -48,19 +50,17 @@ Action addBatchCommand(CLI::App& app) {
   cmd->add_option("--fps", a->options.fps, "Frame rate of AMC takes")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--sigma", a->options.sigma, "exaggerate: cartoon filter width")
-      ->capture_default_str();
+  cmd->add_option("--sigma", a->sigma, "exaggerate: cartoon filter width")->capture_default_str();
   cmd->add_option("--amount", a->options.amount,
                   "exaggerate: cartoon amplitude A in s² (default σ²)");
   cmd->add_flag("--no-keep-feet", a->noKeepFeet, "exaggerate: let the IK move planted feet");
   cmd->add_option("--age", a->options.age, "retarget: the child's age in years")
       ->capture_default_str();
   cmd->add_option("--height", a->options.height, "retarget: the child's height in metres instead");
-  cmd->add_option("--method", a->options.method, "retarget: naive, velocity or sync")
-      ->check(CLI::IsMember({"naive", "velocity", "sync"}))
+  addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->method, "retarget:")
       ->capture_default_str();
-  cmd->add_option("--segment-method", a->options.segmentMethod, "segment: log, bones or combined")
-      ->check(CLI::IsMember({"log", "bones", "combined"}))
+  addChoiceOption<segmentation::SegmentMethod>(*cmd, "--segment-method", a->segmentMethod,
+                                               "segment:")
       ->capture_default_str();
   cmd->add_option("--labels", a->options.labels,
                   "segment: label CSV (cmu86_segments.csv); F1 for takes named like its trials")
@@ -73,8 +73,13 @@ Action addBatchCommand(CLI::App& app) {
   return [a] {
     if (a->input.empty() == a->manifest.empty())
       throw core::InputError("batch", 0, "give the takes with --input DIR or --manifest FILE");
-    a->options.op = batch::parseOp(a->op);
+    a->options.op = core::parseChoice<batch::Op>(a->op, "--op");
+    a->options.sigma = ops::parseSigma(a->sigma, "--sigma");
+    a->options.method = core::parseChoice<core::RetargetMethod>(a->method, "--method");
+    a->options.segmentMethod =
+        core::parseChoice<segmentation::SegmentMethod>(a->segmentMethod, "--segment-method");
     a->options.keepFeet = !a->noKeepFeet;
+    batch::validateOptions(a->options);
     const std::vector<batch::Job> jobs =
         a->input.empty() ? batch::readManifest(a->manifest) : batch::discoverJobs(a->input);
     if (jobs.empty()) throw core::InputError(a->input, 0, "no .bvh or .amc takes in the folder");

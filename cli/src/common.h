@@ -1,29 +1,37 @@
 #pragma once
 
-// Pieces every trajex subcommand shares: loading a take from the usual options, output checks
-// and exit codes.
+// Pieces every trajex subcommand shares: the take options, choices read from their name tables,
+// and exit codes. Subcommands parse options into ops requests, call the operation and format
+// its result; nothing else.
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
-#include "trajex/core/io/reader.h"
+#include "trajex/core/choices.h"
+#include "trajex/ops/load.h"
 
 namespace trajex::cli {
 
-// Exit codes: 0 success, 1 an unexpected failure, 2 bad input (file, option, target).
+// Exit codes: 0 success, 1 a failure trajex did not expect (a bug) or a comparison that failed,
+// 2 anything the user can fix: a bad file, option, field or value.
 inline constexpr int kExitInputError = 2;
 
-struct TakeOptions {
-  std::string file;
-  std::string skeleton;
-  double fps = core::io::kCmuFrameRate;
-};
-
 // Adds FILE, --skeleton and --fps to a subcommand.
-void addTakeOptions(CLI::App& command, TakeOptions& options);
-core::io::Take loadTake(const TakeOptions& options);
+void addTakeOptions(CLI::App& command, ops::LoadRequest& take);
 
-// Throws InputError when `output` is one of the input files (writes never clobber the input).
-void checkOutputIsNotInput(const std::string& output, const core::io::Take& take);
+// An option whose value is one of the names in E's table; the help lists them with their help.
+template <class E>
+CLI::Option* addChoiceOption(CLI::App& command, const std::string& name, std::string& value,
+                             const std::string& help) {
+  return command.add_option(name, value, help + "\n" + core::choiceHelp<E>("    "))
+      ->check(CLI::IsMember(core::choiceNames<E>()));
+}
+
+// An output path with the option that names it, for ops::checkOutputs.
+inline ops::Output output(const std::string& path, core::io::OutputKind kind,
+                          const std::string& option) {
+  return {path, kind, option};
+}
 
 }  // namespace trajex::cli

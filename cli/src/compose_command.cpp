@@ -9,7 +9,7 @@
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/kinematics.h"
-#include "trajex/scene/scene.h"
+#include "trajex/ops/compose.h"
 
 namespace trajex::cli {
 
@@ -24,13 +24,12 @@ Action addComposeCommand(CLI::App& app) {
       ->required();
   return [scenePath, outDir] {
     const scene::Scene s = scene::readScene(*scenePath);
-    std::vector<scene::ContactReport> contacts;
-    const std::vector<scene::PlacedCharacter> characters = scene::buildScene(s, &contacts);
+    const ops::ComposeResult result = ops::compose(s);
     std::error_code ec;
     std::filesystem::create_directories(*outDir, ec);
     if (ec) throw core::InputError(*outDir, 0, "cannot create the folder: " + ec.message());
     std::string csv = "character,frame,time,joint,x,y,z\n";
-    for (const scene::PlacedCharacter& c : characters) {
+    for (const ops::ComposedCharacter& c : result.characters) {
       const std::string bvh = (std::filesystem::path(*outDir) / (c.name + ".bvh")).string();
       core::io::writeBvh(bvh, c.take.skeleton, c.take.motion);
       const core::Trajectories p = core::jointPositions(c.take.skeleton, c.take.motion);
@@ -45,10 +44,10 @@ Action addComposeCommand(CLI::App& app) {
     }
     const std::string positions = (std::filesystem::path(*outDir) / "positions.csv").string();
     core::io::writeFileAtomically(positions, csv);
-    for (const scene::ContactReport& c : contacts)
+    for (const ops::ContactReport& c : result.contacts)
       fmt::print("contact {}: gap {:.3g} mean, {:.3g} max (before: {:.3g} mean, {:.3g} max)\n",
                  c.description, c.gapAfterMean, c.gapAfterMax, c.gapBeforeMean, c.gapBeforeMax);
-    fmt::print("wrote {} ({} characters)\n", positions, characters.size());
+    fmt::print("wrote {} ({} characters)\n", positions, result.characters.size());
     return 0;
   };
 }

@@ -8,13 +8,13 @@ namespace trajex::cli {
 
 Action addConvertCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("convert", "Write a take (BVH or ASF/AMC) as BVH");
-  auto options = std::make_shared<TakeOptions>();
+  auto options = std::make_shared<ops::LoadRequest>();
   auto output = std::make_shared<std::string>();
   addTakeOptions(*cmd, *options);
   cmd->add_option("-o,--output", *output, "BVH file to write")->required();
   return [options, output] {
-    const core::io::Take take = loadTake(*options);
-    checkOutputIsNotInput(*output, take);
+    const core::io::Take take = ops::load(*options);
+    ops::checkOutputs({{*output, core::io::OutputKind::Take, "--output"}}, ops::inputsOf(take));
     const core::io::Take bvh = core::io::toBvh(take);
     core::io::writeBvh(*output, bvh.skeleton, bvh.motion);
     fmt::print("wrote {} ({} joints, {} channels, {} frames)\n", *output, bvh.skeleton.jointCount(),

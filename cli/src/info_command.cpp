@@ -4,6 +4,9 @@
 
 #include "commands.h"
 #include "common.h"
+#include "trajex/core/error.h"
+#include "trajex/core/io/formats.h"
+#include "trajex/ops/report_json.h"
 
 namespace trajex::cli {
 
@@ -39,7 +42,7 @@ nlohmann::json infoJson(const core::io::Take& take) {
   return {
       {"file", take.motionPath},
       {"skeleton_file", take.skeletonPath},
-      {"format", take.format == core::io::Format::Bvh ? "bvh" : "asf/amc"},
+      {"format", core::choiceName(take.format)},
       {"joints", s.jointCount()},
       {"end_sites", s.endSiteCount()},
       {"frames", take.motion.frameCount()},
@@ -62,7 +65,8 @@ void printText(const core::io::Take& take) {
   const core::Motion& m = take.motion;
   fmt::print("file:      {}\n", take.motionPath);
   if (take.format == core::io::Format::AsfAmc) fmt::print("skeleton:  {}\n", take.skeletonPath);
-  fmt::print("format:    {}\n", take.format == core::io::Format::Bvh ? "BVH" : "ASF/AMC");
+  fmt::print("format:    {} ({})\n", core::choiceName(take.format),
+             core::choiceRow(take.format).help);
   fmt::print("joints:    {} ({} end sites)\n", s.jointCount(), s.endSiteCount());
   fmt::print("frames:    {} (0-based: 0..{})\n", m.frameCount(), m.frameCount() - 1);
   fmt::print("fps:       {:.4g} (frame time {:.7g} s)\n", m.fps(), m.frameTime());
@@ -80,17 +84,48 @@ void printText(const core::io::Take& take) {
   }
 }
 
+// The format registry: what trajex reads and writes.
+void printFormats() {
+  fmt::print("readers (chosen by extension, else by the file's first bytes):\n");
+  for (const core::io::ReaderRow& r : core::io::kReaders)
+    fmt::print("  {:<14} {:<6} {}\n", r.name, r.extension, r.help);
+  fmt::print("writers (chosen by the output's extension):\n");
+  for (const core::io::WriterRow& w : core::io::kWriters)
+    fmt::print("  {:<14} {:<6} {}\n", w.name, w.extension, w.help);
+}
+
+nlohmann::json formatsJson() {
+  nlohmann::json readers = nlohmann::json::array(), writers = nlohmann::json::array();
+  for (const core::io::ReaderRow& r : core::io::kReaders)
+    readers.push_back({{"name", r.name}, {"extension", r.extension}, {"description", r.help}});
+  for (const core::io::WriterRow& w : core::io::kWriters)
+    writers.push_back({{"name", w.name}, {"extension", w.extension}, {"description", w.help}});
+  return {{"readers", readers}, {"writers", writers}};
+}
+
 }  // namespace
 
 Action addInfoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "info", "Joints, frames, frame rate, duration, channels and units of a take");
-  auto options = std::make_shared<TakeOptions>();
+  auto options = std::make_shared<ops::LoadRequest>();
   auto json = std::make_shared<bool>(false);
+  auto formats = std::make_shared<bool>(false);
   addTakeOptions(*cmd, *options);
+  // FILE is not needed to list the formats.
+  cmd->get_option("FILE")->required(false);
+  cmd->add_flag("--formats", *formats, "List the formats trajex reads and writes");
   cmd->add_flag("--json", *json, "Print JSON instead of text");
-  return [options, json] {
-    const core::io::Take take = loadTake(*options);
+  return [options, json, formats] {
+    if (*formats) {
+      if (*json)
+        fmt::print("{}", ops::dump(formatsJson()));
+      else
+        printFormats();
+      return 0;
+    }
+    if (options->file.empty()) throw core::InputError("info", 0, "give a take FILE (or --formats)");
+    const core::io::Take take = ops::load(*options);
     if (*json)
       fmt::print("{}\n", infoJson(take).dump(2));
     else

@@ -2,14 +2,11 @@
 
 #include "commands.h"
 #include "common.h"
-#include "filter_options.h"
+#include "fit_options.h"
 #include "render_input.h"
 #include "trajex/core/error.h"
-#include "trajex/core/ik.h"
-#include "trajex/core/io/bvh.h"
-#include "trajex/core/kinematics.h"
-#include "trajex/core/trajectory_filter.h"
-#include "trajex/segmentation/segmentation.h"
+#include "trajex/ops/options.h"
+#include "trajex/ops/show.h"
 #include "trajex/vis/chart_view.h"
 #include "trajex/vis/display.h"
 #include "trajex/vis/offscreen.h"
@@ -19,41 +16,16 @@ namespace trajex::cli {
 
 namespace {
 struct PlotArgs {
-  TakeOptions take;
+  ops::LoadRequest take;
   std::string kind;
   std::string joints;
-  std::string mode;
-  std::string sigma = "0.1s";
-  double amount = std::numeric_limits<double>::quiet_NaN();
-  std::string boundary = "reflect";
+  FilterArgs filter;
   bool noIk = false;
   std::string segments;
   std::string size = "1280x720";
   double scale = 1;
   std::string output;
 };
-
-// The after-IK bone signals in the columns of `before` (bones matched by their child joint's
-// name: the IK skeleton of an ASF take is laid out as its BVH export).
-core::BoneLengthSignals alignBones(const core::BoneLengthSignals& before,
-                                   const core::Skeleton& beforeSkeleton,
-                                   const core::BoneLengthSignals& after,
-                                   const core::Skeleton& afterSkeleton) {
-  core::BoneLengthSignals out;
-  out.bones = before.bones;
-  out.length = Eigen::MatrixXd::Zero(before.length.rows(), before.length.cols());
-  out.relative = out.length;
-  for (std::size_t b = 0; b < before.bones.size(); ++b) {
-    const auto j = afterSkeleton.find(beforeSkeleton.name(before.bones[b]));
-    if (!j) continue;
-    const auto it = std::find(after.bones.begin(), after.bones.end(), *j);
-    if (it == after.bones.end()) continue;
-    const Eigen::Index c = it - after.bones.begin();
-    out.length.col(static_cast<Eigen::Index>(b)) = after.length.col(c);
-    out.relative.col(static_cast<Eigen::Index>(b)) = after.relative.col(c);
-  }
-  return out;
-}
 }  // namespace
 
 Action addPlotCommand(CLI::App& app) {
@@ -62,20 +34,12 @@ Action addPlotCommand(CLI::App& app) {
                                  "segments of a take to a PNG");
   auto a = std::make_shared<PlotArgs>();
   addTakeOptions(*cmd, a->take);
-  cmd->add_option("--kind", a->kind, "trajectory, response, bone-length or segments")
-      ->required()
-      ->check(CLI::IsMember({"trajectory", "response", "bone-length", "segments"}));
+  addChoiceOption<ops::PlotKind>(*cmd, "--kind", a->kind, "What to plot:")->required();
   cmd->add_option("--joints", a->joints,
                   "Joints to plot, comma-separated (default: hands and feet; bone-length: the "
                   "five bones that change most)");
-  cmd->add_option("--mode", a->mode,
-                  "Filter: seed or cartoon (trajectory: default none; "
-                  "bone-length: default cartoon)")
-      ->check(CLI::IsMember({"seed", "cartoon"}));
-  cmd->add_option("--sigma", a->sigma, "Filter width with its unit")->capture_default_str();
-  cmd->add_option("--amount", a->amount, "Cartoon amplitude A in s² (default σ²)");
-  cmd->add_option("--boundary", a->boundary, "reflect, hold, mirror or linear")
-      ->capture_default_str();
+  addFilterOptions(*cmd, a->filter,
+                   "Filter (trajectory: default none; bone-length: default cartoon):");
   cmd->add_flag("--no-ik", a->noIk, "bone-length: leave out the after-IK curves");
   cmd->add_option("--segments", a->segments,
                   "segments: a segments CSV from trajex segment (default: segment now)");
@@ -86,74 +50,41 @@ Action addPlotCommand(CLI::App& app) {
   cmd->add_option("-o,--output", a->output, "PNG to write")->required();
   return [a] {
     const auto [width, height] = parseSizeOption(a->size);
-    const core::io::Take take = loadTake(a->take);
-    checkOutputIsNotInput(a->output, take);
-    const double fps = take.motion.fps();
-    const core::Sigma sigma = parseSigmaOption("--sigma", a->sigma);
-    const core::Boundary boundary = parseBoundaryOption(a->boundary);
-    const core::Trajectories positions = core::jointPositions(take.skeleton, take.motion);
-    auto filtered = [&](const std::string& mode) {
-      return core::filterTrajectories(positions, mode, sigma, a->amount, fps, boundary);
-    };
-    std::vector<int> joints;
-    for (const std::string& name :
-         a->joints.empty() ? (a->kind == "bone-length" ? std::vector<std::string>{}
-                                                       : defaultTrajectoryJoints(take.skeleton))
-                           : splitNames(a->joints))
-      joints.push_back(findJoint(take.skeleton, name));
+    ops::PlotRequest request;
+    request.kind = core::parseChoice<ops::PlotKind>(a->kind, "--kind");
+    request.joints = ops::splitList(a->joints);
+    // The trajectory plot compares with a filter only when one is named; the others always
+    // read the filter's width (and, for bone lengths, its mode).
+    if (request.kind != ops::PlotKind::Trajectory || !a->filter.mode.empty())
+      request.filter = filterRequest(a->filter);
+    request.ik = !a->noIk;
+    request.segmentsFile = a->segments;
+    const core::io::Take take = ops::load(a->take);
+    std::vector<std::string> inputs = ops::inputsOf(take);
+    inputs.push_back(a->segments);
+    ops::checkOutputs({output(a->output, core::io::OutputKind::Image, "--output")}, inputs);
+    const ops::PlotData d = ops::plotData(take, request);
     vis::PlotContext context;
-    context.jointNames = jointNames(take.skeleton);
-    context.frameTime = take.motion.frameTime();
-    context.unit = vis::lengthUnitLabel(take.skeleton.lengthUnit().metresPerUnit);
+    context.jointNames = d.jointNames;
+    context.frameTime = d.frameTime;
+    context.unit = vis::lengthUnitLabel(d.metresPerUnit);
+    context.title = d.title;
     try {
       vis::OffscreenWindow window(width, height);
       vis::ChartView view(a->scale);
-      if (a->kind == "trajectory") {
-        std::optional<core::Trajectories> f;
-        if (!a->mode.empty()) f = filtered(a->mode);
-        context.title = a->mode.empty() ? "Joint trajectories"
-                                        : fmt::format("Joint trajectories, {} filter, sigma {}",
-                                                      a->mode, sigma.toString());
-        vis::plotTrajectories(view, context, positions, f, joints);
-      } else if (a->kind == "response") {
-        context.title = fmt::format("LoG response, sigma {}", sigma.toString());
-        vis::plotResponses(view, context, core::logResponse(positions, sigma, fps, boundary),
-                           joints);
-      } else if (a->kind == "bone-length") {
-        const std::string mode = a->mode.empty() ? "cartoon" : a->mode;
-        const core::Trajectories f = filtered(mode);
-        const core::BoneLengthSignals before = core::boneLengths(take.skeleton, positions, f);
-        std::optional<core::BoneLengthSignals> after;
-        if (!a->noIk) {
-          const core::IkResult solved = core::solveIk(take.skeleton, take.motion, f);
-          const core::io::Take bvh = core::io::toBvh(take);
-          const core::Trajectories reference = core::jointPositions(bvh.skeleton, bvh.motion);
-          after = alignBones(before, take.skeleton,
-                             core::boneLengths(solved.skeleton, reference, solved.positions),
-                             solved.skeleton);
-        }
-        context.title =
-            fmt::format("Bone-length change, {} filter, sigma {}{}", mode, sigma.toString(),
-                        after ? ": before IK and after (dashed)" : "");
-        vis::plotBoneLengths(view, context, before, after, joints);
-      } else {
-        segmentation::Cue cue =
-            segmentation::computeCue(take.skeleton, positions, fps, segmentation::CueOptions{});
-        std::vector<int> cuts;
-        if (a->segments.empty()) {
-          cuts = segmentation::findCuts(cue, fps);
-        } else {
-          int frames = 0;
-          cuts = segmentation::readPredictedCuts(a->segments, &frames);
-          if (frames != take.motion.frameCount())
-            throw core::InputError(a->segments, 0,
-                                   fmt::format("the segments cover {} frames but the take has {}",
-                                               frames, take.motion.frameCount()));
-        }
-        const auto segments = segmentation::segmentsFromCuts(cuts, take.motion.frameCount(), cue);
-        context.title =
-            fmt::format("Segmentation cue ({}), {} segments", cue.name, segments.size());
-        vis::plotSegments(view, context, cue, segments);
+      switch (d.kind) {
+        case ops::PlotKind::Trajectory:
+          vis::plotTrajectories(view, context, d.positions, d.filtered, d.joints);
+          break;
+        case ops::PlotKind::Response:
+          vis::plotResponses(view, context, d.response, d.joints);
+          break;
+        case ops::PlotKind::BoneLength:
+          vis::plotBoneLengths(view, context, *d.bonesBefore, d.bonesAfter, d.joints);
+          break;
+        case ops::PlotKind::Segments:
+          vis::plotSegments(view, context, d.cue, d.segments);
+          break;
       }
       window.show(view.renderer());
       window.render();
@@ -162,8 +93,6 @@ Action addPlotCommand(CLI::App& app) {
       fmt::print("wrote {} ({}x{}, {})\n", a->output, width, height, a->kind);
       return 0;
     } catch (const vis::NoDisplayError& e) {
-      throw core::InputError("plot", 0, e.what());
-    } catch (const std::invalid_argument& e) {
       throw core::InputError("plot", 0, e.what());
     }
   };

@@ -4,9 +4,9 @@
 
 #include "commands.h"
 #include "common.h"
-#include "filter_options.h"
 #include "render_input.h"
 #include "trajex/core/error.h"
+#include "trajex/ops/options.h"
 #include "trajex/vis/display.h"
 #include "trajex/vis/offscreen.h"
 #include "trajex/vis/scene_view.h"
@@ -25,9 +25,6 @@ struct RenderArgs {
   std::string output;
 };
 
-bool endsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
 }  // namespace
 
 Action addRenderCommand(CLI::App& app) {
@@ -54,7 +51,7 @@ Action addRenderCommand(CLI::App& app) {
   return [a] {
     const auto [width, height] = parseSizeOption(a->size);
     bool trajectories = false, ghosts = false, labels = false;
-    for (const std::string& item : splitNames(a->show)) {
+    for (const std::string& item : ops::splitList(a->show)) {
       if (item == "trajectories")
         trajectories = true;
       else if (item == "ghosts")
@@ -65,16 +62,25 @@ Action addRenderCommand(CLI::App& app) {
         throw core::InputError(
             "--show", 0, "unknown item '" + item + "'; expected trajectories, ghosts or labels");
     }
-    const RenderInput input = loadRenderInput(a->input);
-    for (const std::string& path : input.inputPaths)
-      if (std::filesystem::exists(a->output) && std::filesystem::equivalent(a->output, path))
-        throw core::InputError(a->output, 0, "refusing to overwrite an input file");
+    const bool range = !a->frames.empty();
+    const bool video = range && core::io::extensionOf(a->output) == ".ogv";
+    // One frame is a PNG; a range is a video or a folder of PNGs.
+    std::vector<ops::Output> outputs;
+    if (!range || video)
+      outputs.push_back(output(a->output,
+                               video ? core::io::OutputKind::Video : core::io::OutputKind::Image,
+                               "--output"));
+    const ops::ShowRequest request = showRequest(a->input);
+    // The output's format is checked before anything is computed; its inputs once known.
+    ops::checkOutputs(outputs, {a->input.take.file, a->input.take.skeleton});
+    const ops::ShowInput input = ops::showInput(request);
+    ops::checkOutputs(outputs, input.inputPaths);
     const int frameCount = input.frameCount();
     int first = 0, last = 0;
-    const bool range = !a->frames.empty();
     if (range) {
-      const auto ranges = parseFrameRanges(a->frames, frameCount);
+      const auto ranges = ops::parseFrameRanges(a->frames, "--frames");
       if (ranges.size() != 1) throw core::InputError("--frames", 0, "give one range a:b");
+      ops::checkFrameRanges(ranges, frameCount, "--frames");
       first = ranges[0].first;
       last = ranges[0].last;
     } else if (a->time >= 0) {
@@ -88,9 +94,6 @@ Action addRenderCommand(CLI::App& app) {
       throw core::InputError(
           range ? "--frames" : (a->time >= 0 ? "--time" : "--frame"), 0,
           fmt::format("the take has {} frames (0 to {})", frameCount, frameCount - 1));
-    const bool video = range && endsWith(a->output, ".ogv");
-    if (!range && !endsWith(a->output, ".png"))
-      throw core::InputError(a->output, 0, "expected a .png output for one frame");
 
     try {
       vis::OffscreenWindow window(width, height);
@@ -110,9 +113,8 @@ Action addRenderCommand(CLI::App& app) {
         // of its frame times.
         const double videoFps = a->videoFps > 0 ? a->videoFps : 1 / input.frameTime;
         vis::VideoWriter writer(a->output, videoFps);
-        const double span = (last - first) * input.frameTime;
-        for (int k = 0; k / videoFps <= span + 1e-9; ++k) {
-          view.setFrame(first + static_cast<int>(std::lround(k / videoFps / input.frameTime)));
+        for (int f : ops::videoFrames(first, last, input.frameTime, videoFps)) {
+          view.setFrame(f);
           writer.add(window.capture());
         }
         writer.finish();

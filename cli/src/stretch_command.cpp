@@ -1,20 +1,17 @@
 #include <fmt/core.h>
 
-#include <nlohmann/json.hpp>
-
 #include "commands.h"
 #include "common.h"
-#include "filter_options.h"
-#include "trajex/core/error.h"
+#include "fit_options.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/positions_csv.h"
-#include "trajex/core/kinematics.h"
+#include "trajex/ops/report_json.h"
 
 namespace trajex::cli {
 
 namespace {
 struct StretchArgs {
-  TakeOptions take;
+  ops::LoadRequest take;
   FitArgs fit;
   std::string output;
   std::string report;
@@ -32,30 +29,23 @@ Action addStretchCommand(CLI::App& app) {
   cmd->add_option("--report", a->report,
                   "JSON report: method, σ weight, rotation and end-point error per joint");
   return [a] {
-    const core::io::Take take = loadTake(a->take);
-    checkOutputIsNotInput(a->output, take);
-    if (!a->report.empty()) checkOutputIsNotInput(a->report, take);
-    if (!a->fit.given())
-      throw core::InputError(
-          "stretch", 0, "give end points with --target JOINT=x,y,z or a factor with --stretch K");
-    const core::Trajectories positions = core::jointPositions(take.skeleton, take.motion);
-    core::FitOptions options;
-    const core::FitResult result = runFit(take, positions, a->fit, options);
-    double worst = 0;
-    for (const auto& s : result.segments)
-      for (const auto& j : s.joints) worst = std::max(worst, j.endError);
-    const nlohmann::json report = {
-        {"file", take.motionPath},
-        {"frames_are_zero_based", true},
-        {"sigma_range", {options.sigma1.toString(), options.sigma2.toString()}},
-        {"boundary", core::boundaryName(options.boundary)},
-        {"segments", fitReport(take, positions, result, options)},
-        {"max_end_point_error", worst}};
-    core::io::writePositionsCsv(a->output, jointNames(take.skeleton), result.positions,
+    const ops::FitRequest request = fitRequest(a->fit);
+    const core::io::Take take = ops::load(a->take);
+    std::vector<std::string> inputs = ops::inputsOf(take);
+    inputs.push_back(a->fit.targetsJson);
+    ops::checkOutputs({output(a->output, core::io::OutputKind::Trajectories, "--output"),
+                       output(a->report, core::io::OutputKind::Report, "--report")},
+                      inputs);
+    const ops::FitResult result = ops::fitEndPoints(take, ops::positions(take), request);
+    nlohmann::json report = ops::toJson(result.report);
+    report.erase("mode");
+    report["file"] = take.motionPath;
+    report["frames_are_zero_based"] = true;
+    core::io::writePositionsCsv(a->output, ops::jointNames(take.skeleton), result.positions,
                                 take.motion.frameTime());
-    if (!a->report.empty()) core::io::writeFileAtomically(a->report, report.dump(2) + "\n");
+    if (!a->report.empty()) core::io::writeFileAtomically(a->report, ops::dump(report));
     fmt::print("wrote {} ({} segment(s), largest end-point error {:.3g})\n", a->output,
-               result.segments.size(), worst);
+               result.segments.size(), result.report.maxEndError);
     return 0;
   };
 }

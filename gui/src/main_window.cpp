@@ -42,6 +42,7 @@
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/vis/chart_view.h"
 #include "trajex/vis/offscreen.h"
@@ -180,8 +181,10 @@ void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
   file->addAction("&Open take…", QKeySequence::Open, this, [this] {
     if (!confirmDiscard()) return;
-    const QString path = QFileDialog::getOpenFileName(this, "Open a take", QString(),
-                                                      "Takes (*.bvh *.amc);;All files (*)");
+    const QString path = QFileDialog::getOpenFileName(
+        this, "Open a take", QString(),
+        QString("Takes (%1);;All files (*)")
+            .arg(QString::fromStdString(core::io::takeFilePatterns())));
     if (!path.isEmpty()) openFile(path);
   });
   recentMenu_ = file->addMenu("Open &recent");

@@ -28,6 +28,7 @@
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/segmentation/segment_take.h"
+#include "trajex/segmentation/segments_io.h"
 #include "undo_commands.h"
 
 namespace trajex::gui {
@@ -38,8 +39,9 @@ QWidget* MainWindow::buildExaggerationPanel() {
   auto* panel = new QWidget(this);
   auto* form = new QFormLayout(panel);
   modeBox_ = new QComboBox(panel);
-  modeBox_->addItem("cartoon", "cartoon");
-  modeBox_->addItem("seed (inverted LoG)", "seed");
+  for (const core::FilterModeRow& row : core::kFilterModes)
+    modeBox_->addItem(QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size())),
+                      QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size())));
   modeBox_->setToolTip(
       "cartoon: x − A·(x ⊗ G''σ) (Wang et al. 2006); seed: j ⊗ −LoGσ, moved to "
       "start where the joint starts");
@@ -129,9 +131,14 @@ void MainWindow::setExaggeration(const QString& mode, double sigmaS, double amou
   if (session_.scene().characters.empty()) return;
   scene::Scene after = session_.scene();
   scene::ExaggerateSpec e;
-  e.mode = mode.toStdString();
+  try {
+    e.mode = core::parseChoice<core::FilterMode>(mode.toStdString(), "filter");
+  } catch (const core::InputError& ex) {
+    fail("Cannot exaggerate", QString::fromStdString(ex.what()));
+    return;
+  }
   e.sigma = QString::number(sigmaS, 'g', 6).toStdString() + "s";
-  e.amount = mode == "seed" ? 0 : amount;
+  e.amount = core::choiceRow(e.mode).takesAmount ? amount : 0;
   e.keepFeet = keepFeet;
   after.characters[0].exaggerate = e;
   sigmaBox_->blockSignals(true);
@@ -198,7 +205,9 @@ QWidget* MainWindow::buildCharactersPanel() {
   ageBox_->setSuffix(" years");
   childForm->addRow("Child age", ageBox_);
   retargetMethodBox_ = new QComboBox(panel);
-  retargetMethodBox_->addItems({"sync", "velocity", "naive"});
+  for (const core::RetargetMethodRow& row : core::kRetargetMethods)
+    retargetMethodBox_->addItem(
+        QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size())));
   retargetMethodBox_->setToolTip(
       "naive: scaled; velocity: travel scaled by the speed ratio "
       "(Froude); sync: steps stretched to keep pace");
@@ -234,8 +243,9 @@ QWidget* MainWindow::buildCharactersPanel() {
     timeOffset_->setValue(cs[row].timeOffsetS);
   });
   connect(addTakeButton, &QPushButton::clicked, this, [this] {
-    const QString path =
-        QFileDialog::getOpenFileName(this, "Add a take", QString(), "Takes (*.bvh *.amc)");
+    const QString path = QFileDialog::getOpenFileName(
+        this, "Add a take", QString(),
+        QString("Takes (%1)").arg(QString::fromStdString(core::io::takeFilePatterns())));
     if (!path.isEmpty()) addTake(path);
   });
   connect(removeButton, &QPushButton::clicked, this,
@@ -268,7 +278,12 @@ void MainWindow::addChild(double age, const QString& method) {
   child.name = uniqueName(after, "child");
   scene::RetargetSpec r;
   r.age = age;
-  r.method = method.toStdString();
+  try {
+    r.method = core::parseChoice<core::RetargetMethod>(method.toStdString(), "method");
+  } catch (const core::InputError& ex) {
+    fail("Cannot add a child", QString::fromStdString(ex.what()));
+    return;
+  }
   child.retarget = r;
   // Beside the first character, about 0.8 m to its side.
   const Build* b = session_.build();
@@ -340,7 +355,9 @@ QWidget* MainWindow::buildSegmentationPanel() {
   auto* layout = new QVBoxLayout(panel);
   auto* form = new QFormLayout();
   segmentMethodBox_ = new QComboBox(panel);
-  segmentMethodBox_->addItems({"log", "bones", "combined", "pca", "ppca"});
+  for (const segmentation::SegmentMethodRow& row : segmentation::kSegmentMethods)
+    segmentMethodBox_->addItem(
+        QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size())));
   segmentMethodBox_->setToolTip(
       "log: LoG response novelty (default); bones: bone-length change; "
       "pca/ppca: Barbič et al. 2004 on joint rotations");
@@ -430,7 +447,7 @@ void MainWindow::runSegmentation(const QString& method, double minLengthS, doubl
   if (!b) return;
   try {
     segmentation::SegmentRequest request;
-    request.method = method.toStdString();
+    request.method = core::parseChoice<segmentation::SegmentMethod>(method.toStdString(), "method");
     request.cuts.minSegmentS = minLengthS;
     request.cuts.threshold = threshold;
     segmentation::SegmentResult r = segmentation::segmentTake(

@@ -10,8 +10,8 @@
 #include "trajex/core/error.h"
 #include "trajex/core/ik.h"
 #include "trajex/core/io/bvh.h"
-#include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/ops/compose.h"
 
 namespace trajex::gui {
 
@@ -26,30 +26,30 @@ std::shared_ptr<const Build> buildScene(const scene::Scene& scene,
   timer.start();
   auto out = std::make_shared<Build>();
   if (scene.characters.empty()) return out;
-  const scene::CharacterSpec& first = scene.characters.front();
-  core::io::ReadOptions read;
-  read.skeletonPath = first.skeleton;
-  read.amcFps = first.fps;
-  out->primary = core::io::toBvh(core::io::readTake(first.file, read));
-  out->primaryPositions = core::jointPositions(out->primary.skeleton, out->primary.motion);
-  if (first.exaggerate) {
-    out->filterTargets = scene::exaggerationTargets(out->primary.skeleton, out->primaryPositions,
-                                                    out->primary.motion.fps(), *first.exaggerate);
-    out->bonesBeforeIk =
-        core::boneLengths(out->primary.skeleton, out->primaryPositions, *out->filterTargets);
-  }
-  const auto placed = scene::buildScene(scene, nullptr, [&](double f) {
+  ops::ComposeResult composed = ops::compose(scene, [&](double f) {
     report(f);
     return !*cancel;
   });
-  for (const auto& p : placed)
+  // The first character before its exaggeration (as ops::compose read it, not read again):
+  // the plots compare with it and the view draws it see-through over the result.
+  ops::ComposedCharacter& first = composed.characters.front();
+  out->primary = first.source;
+  out->primaryPositions = first.sourcePositions;
+  out->filterTargets = first.targets;
+  if (out->filterTargets)
+    out->bonesBeforeIk =
+        core::boneLengths(out->primary.skeleton, out->primaryPositions, *out->filterTargets);
+  for (auto& p : composed.characters)
     out->characters.push_back(
         {p.name, p.take, core::jointPositions(p.take.skeleton, p.take.motion), p.summary});
   if (out->filterTargets && !out->characters.empty() &&
       out->characters[0].positions.frameCount() == out->primaryPositions.frameCount() &&
-      out->characters[0].positions.jointCount() == out->primaryPositions.jointCount())
+      out->characters[0].positions.jointCount() == out->primaryPositions.jointCount()) {
+    // The result is placed; compare bone lengths on the same frames unplaced (lengths do not
+    // change under placement, but the frames must line up).
     out->bonesAfterIk = core::boneLengths(out->primary.skeleton, out->primaryPositions,
                                           out->characters[0].positions);
+  }
   out->seconds = static_cast<double>(timer.nsecsElapsed()) / 1e9;
   return out;
 }

@@ -297,7 +297,7 @@ TEST(Display, NoServerIsAClearError) {
 TEST(Offscreen, SizesAreChecked) {
   EXPECT_EQ(parseSize("1280x720"), std::make_pair(1280, 720));
   for (const char* bad : {"1280", "x720", "1280x", "12x720", "1280x720x3", "axb", "99999x10"})
-    EXPECT_THROW(parseSize(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(parseSize(bad), core::InputError) << bad;
 }
 
 }  // namespace

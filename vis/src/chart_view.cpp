@@ -22,6 +22,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::vis {
 
 Rgb seriesColor(int index) {
@@ -94,7 +96,7 @@ struct ChartView::Impl {
 };
 
 ChartView::ChartView(double scale) : impl_(std::make_unique<Impl>()) {
-  if (!(scale > 0)) throw std::invalid_argument("the chart scale must be positive");
+  if (!(scale > 0)) throw core::InputError("the chart scale must be positive");
   impl_->scale = scale;
   impl_->renderer->SetBackground(1, 1, 1);
   impl_->actor->GetScene()->AddItem(impl_->chart);
@@ -142,7 +144,7 @@ void ChartView::setLegendVisible(bool shown) {
 
 void ChartView::addLine(const std::string& label, std::span<const double> x,
                         std::span<const double> y, const Rgb& color, double width, bool dashed) {
-  if (x.size() != y.size()) throw std::invalid_argument("a line needs as many x as y values");
+  if (x.size() != y.size()) throw core::InputError("a line needs as many x as y values");
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
     impl_->x0 = std::min(impl_->x0, x[i]);

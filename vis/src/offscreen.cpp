@@ -33,7 +33,7 @@ struct OffscreenWindow::Impl {
 
 OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique<Impl>()) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw std::invalid_argument("image size must be between 16x16 and 8192x8192");
+    throw core::InputError("image size must be between 16x16 and 8192x8192");
   requireDisplay("trajex render ...");
   impl_->width = width;
   impl_->height = height;
@@ -81,17 +81,17 @@ vtkSmartPointer<vtkImageData> OffscreenWindow::capture() {
 std::pair<int, int> parseSize(const std::string& text) {
   const auto x = text.find('x');
   try {
-    if (x == std::string::npos) throw std::invalid_argument("no x");
+    if (x == std::string::npos) throw core::InputError("no x");
     std::size_t used = 0;
     const int w = std::stoi(text.substr(0, x), &used);
-    if (used != x) throw std::invalid_argument("width");
+    if (used != x) throw core::InputError("width");
     const std::string rest = text.substr(x + 1);
     const int h = std::stoi(rest, &used);
-    if (used != rest.size()) throw std::invalid_argument("height");
-    if (w < 16 || h < 16 || w > 8192 || h > 8192) throw std::invalid_argument("range");
+    if (used != rest.size()) throw core::InputError("height");
+    if (w < 16 || h < 16 || w > 8192 || h > 8192) throw core::InputError("range");
     return {w, h};
   } catch (const std::exception&) {
-    throw std::invalid_argument(
+    throw core::InputError(
         "expected a size WIDTHxHEIGHT between 16x16 and 8192x8192, e.g. "
         "1280x720, found '" +
         text + "'");
@@ -178,7 +178,7 @@ struct VideoWriter::Impl {
 };
 
 VideoWriter::VideoWriter(const std::string& path, double fps) : impl_(std::make_unique<Impl>()) {
-  if (!(fps > 0)) throw std::invalid_argument("the video frame rate must be positive");
+  if (!(fps > 0)) throw core::InputError("the video frame rate must be positive");
   impl_->path = path;
   impl_->temporary = path + ".partial.ogv";
   impl_->fps = fps;
@@ -206,7 +206,7 @@ void VideoWriter::add(vtkImageData* frame) {
 }
 
 void VideoWriter::finish() {
-  if (impl_->frames == 0) throw std::invalid_argument("a video needs at least one frame");
+  if (impl_->frames == 0) throw core::InputError("a video needs at least one frame");
   impl_->stop();
   if (impl_->failed) throw core::InputError(impl_->path, 0, "the video encoder failed");
   std::error_code ec;

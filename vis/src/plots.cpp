@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::vis {
 
 namespace {
@@ -28,9 +30,9 @@ std::string jointName(const PlotContext& c, int j) {
 }
 
 void checkJoints(const std::vector<int>& joints, int count) {
-  if (joints.empty()) throw std::invalid_argument("choose at least one joint to plot");
+  if (joints.empty()) throw core::InputError("choose at least one joint to plot");
   for (int j : joints)
-    if (j < 0 || j >= count) throw std::invalid_argument("joint index out of range");
+    if (j < 0 || j >= count) throw core::InputError("joint index out of range");
 }
 
 }  // namespace
@@ -103,11 +105,11 @@ void plotBoneLengths(ChartView& view, const PlotContext& c, const core::BoneLeng
     for (int child : bones) {
       const auto it = std::find(before.bones.begin(), before.bones.end(), child);
       if (it == before.bones.end())
-        throw std::invalid_argument("joint '" + jointName(c, child) + "' ends no bone");
+        throw core::InputError("joint '" + jointName(c, child) + "' ends no bone");
       columns.push_back(it - before.bones.begin());
     }
   }
-  if (columns.empty()) throw std::invalid_argument("the skeleton has no bones to plot");
+  if (columns.empty()) throw core::InputError("the skeleton has no bones to plot");
   const std::vector<double> t = times(static_cast<int>(before.relative.rows()), c.frameTime);
   int series = 0;
   for (Eigen::Index b : columns) {

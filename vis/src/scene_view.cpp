@@ -24,7 +24,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
+
 namespace trajex::vis {
+
+CharacterInput characterInput(const std::string& name, const core::Skeleton& skeleton,
+                              const core::Trajectories& positions, bool reference) {
+  CharacterInput c;
+  c.name = name;
+  c.parents.assign(skeleton.parents().begin(), skeleton.parents().end());
+  for (int j = 0; j < skeleton.jointCount(); ++j) c.jointNames.push_back(skeleton.name(j));
+  c.positions = positions;
+  c.reference = reference;
+  return c;
+}
 
 namespace {
 
@@ -216,7 +229,7 @@ vtkRenderer* SceneView::renderer() const {
 
 int SceneView::addCharacter(CharacterInput input) {
   if (static_cast<int>(input.parents.size()) != input.positions.jointCount())
-    throw std::invalid_argument("a character needs one parent per joint");
+    throw core::InputError("a character needs one parent per joint");
   Character c;
   const int index = static_cast<int>(impl_->characters.size());
   c.color = input.reference ? kOriginalTrajectory : characterColor(index);

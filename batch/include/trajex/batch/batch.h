@@ -12,9 +12,16 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
+
+#include "trajex/core/choices.h"
+#include "trajex/core/log_kernel.h"
+#include "trajex/core/retarget.h"
+#include "trajex/segmentation/segment_take.h"
 
 namespace trajex::batch {
 
@@ -32,23 +39,34 @@ std::vector<Job> discoverJobs(const std::string& dir);
 std::vector<Job> readManifest(const std::string& path);
 
 enum class Op { Positions, Exaggerate, Retarget, Segment, Render };
-Op parseOp(const std::string& name);
-const char* opName(Op op);
+struct OpRow {
+  Op value;
+  std::string_view name;
+  std::string_view help;
+  std::string_view extension;  // of its output beside each take's record
+};
+inline constexpr OpRow kOps[] = {
+    {Op::Positions, "positions", "world joint positions as CSV", ".csv"},
+    {Op::Exaggerate, "exaggerate", "cartoon filter, then IK (BVH)", ".bvh"},
+    {Op::Retarget, "retarget", "retarget to a child (BVH)", ".bvh"},
+    {Op::Segment, "segment", "cut into segments (CSV)", ".segments.csv"},
+    {Op::Render, "render", "one frame as a PNG", ".png"},
+};
 
 // The options of every operation; each uses its own.
 struct OpOptions {
   Op op = Op::Positions;
   double fps = 120;  // of AMC takes
   // exaggerate
-  std::string sigma = "0.1s";
+  core::Sigma sigma{0.1, core::SigmaUnit::Seconds};
   double amount = std::numeric_limits<double>::quiet_NaN();  // default σ²
   bool keepFeet = true;
   int ikThreads = 1;
   // retarget
   double age = 6, height = 0;
-  std::string method = "sync";
+  core::RetargetMethod method = core::RetargetMethod::Sync;
   // segment
-  std::string segmentMethod = "log";
+  segmentation::SegmentMethod segmentMethod = segmentation::SegmentMethod::Log;
   std::string labels;  // label CSV like cmu86_segments.csv: F1 for takes named as its trials
   double toleranceS = 1.0;
   // render
@@ -109,4 +127,15 @@ class Progress {
 std::vector<TakeResult> runLocal(const std::vector<Job>& jobs, const OpOptions& options,
                                  const std::string& outDir, bool resume, int threads);
 
+// Every option checked once, before any take runs: an InputError naming the option.
+void validateOptions(const OpOptions& options);
+
 }  // namespace trajex::batch
+
+namespace trajex::core {
+template <>
+struct Choices<batch::Op> {
+  static constexpr std::string_view what = "batch operation";
+  static std::span<const batch::OpRow> rows() { return batch::kOps; }
+};
+}  // namespace trajex::core

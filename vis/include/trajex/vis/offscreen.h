@@ -37,7 +37,7 @@ class OffscreenWindow {
   std::unique_ptr<Impl> impl_;
 };
 
-// "1280x720" → width, height; throws std::invalid_argument naming the expected form.
+// "1280x720" → width, height; throws core::InputError naming the expected form.
 std::pair<int, int> parseSize(const std::string& text);
 
 // Writes a PNG through a temporary file renamed into place.

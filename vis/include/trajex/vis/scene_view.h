@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "trajex/core/skeleton.h"
 #include "trajex/core/trajectories.h"
 #include "trajex/vis/palette.h"
 
@@ -29,6 +30,11 @@ struct CharacterInput {
   // instead of in the character's own colour.
   bool reference = false;
 };
+
+// A skeleton's motion as a character to draw (the one place a Skeleton and its trajectories
+// become a CharacterInput).
+CharacterInput characterInput(const std::string& name, const core::Skeleton& skeleton,
+                              const core::Trajectories& positions, bool reference = false);
 
 enum class TrajectoryStyle { Original, Modified };
 
