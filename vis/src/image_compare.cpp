@@ -2,14 +2,32 @@
 
 #include <vtkImageData.h>
 #include <vtkImageDifference.h>
+#include <vtkImageExtractComponents.h>
 #include <vtkNew.h>
 
 #include <stdexcept>
 
 namespace trajex::vis {
 
-ImageComparison compareImages(vtkImageData* actual, vtkImageData* baseline) {
+namespace {
+// vtkImageDifference takes RGB only (an RGBA input makes it report an error of 1000): a baseline
+// saved with an alpha channel, by an image editor say, is compared by its colour.
+vtkSmartPointer<vtkImageData> rgb(vtkImageData* image) {
+  vtkSmartPointer<vtkImageData> out = image;
+  if (image->GetNumberOfScalarComponents() <= 3) return out;
+  vtkNew<vtkImageExtractComponents> extract;
+  extract->SetInputData(image);
+  extract->SetComponents(0, 1, 2);
+  extract->Update();
+  out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(extract->GetOutput());
+  return out;
+}
+}  // namespace
+
+ImageComparison compareImages(vtkImageData* actualImage, vtkImageData* baselineImage) {
   ImageComparison result;
+  const vtkSmartPointer<vtkImageData> actual = rgb(actualImage), baseline = rgb(baselineImage);
   int a[3], b[3];
   actual->GetDimensions(a);
   baseline->GetDimensions(b);

@@ -10,6 +10,15 @@
 
 namespace trajex::vis {
 
+// vtkImageDifference's thresholded error allowed between a render and its baseline, in the C++
+// render tests and in `trajex render|plot --compare`. Mesa's llvmpipe renders the same pixels run
+// after run; the tolerance covers driver updates that move an edge by a pixel, while another
+// frame of the walk lies far above it.
+inline constexpr double kRenderTolerance = 1.0;
+// Grey variance below which a render counts as blank (a cleared window, a camera looking at
+// nothing); the baselines lie between 600 (one skeleton over the grid) and 4300.
+inline constexpr double kBlankGreyVariance = 20.0;
+
 struct ImageComparison {
   bool sameSize = false;
   // vtkImageDifference's thresholded error: the summed per-pixel colour difference beyond its
