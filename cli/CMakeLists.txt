@@ -15,7 +15,7 @@ add_executable(trajex
   src/batch_command.cpp
 )
 if(TRAJEX_BUILD_VIS)
-  target_sources(trajex PRIVATE src/render_input.cpp src/render_command.cpp src/plot_command.cpp)
+  target_sources(trajex PRIVATE src/image_output.cpp src/render_input.cpp src/render_command.cpp src/plot_command.cpp)
   target_link_libraries(trajex PRIVATE trajex::vis)
   target_compile_definitions(trajex PRIVATE TRAJEX_HAS_VIS=1)
 endif()

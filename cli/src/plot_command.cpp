@@ -3,6 +3,7 @@
 #include "commands.h"
 #include "common.h"
 #include "filter_options.h"
+#include "image_output.h"
 #include "render_input.h"
 #include "trajex/core/error.h"
 #include "trajex/core/ik.h"
@@ -31,6 +32,7 @@ struct PlotArgs {
   std::string size = "1280x720";
   double scale = 1;
   std::string output;
+  CompareOptions compare;
 };
 
 // The after-IK bone signals in the columns of `before` (bones matched by their child joint's
@@ -83,7 +85,7 @@ Action addPlotCommand(CLI::App& app) {
   cmd->add_option("--scale", a->scale, "Font and line scale: 1 for 100 %, 2 for 200 %")
       ->check(CLI::Range(0.5, 4.0))
       ->capture_default_str();
-  cmd->add_option("-o,--output", a->output, "PNG to write")->required();
+  addImageOutputOptions(*cmd, a->output, a->compare, "PNG to write");
   return [a] {
     const auto [width, height] = parseSizeOption(a->size);
     const core::io::Take take = loadTake(a->take);
@@ -158,9 +160,9 @@ Action addPlotCommand(CLI::App& app) {
       window.show(view.renderer());
       window.render();
       view.placeLabels();
-      vis::writePng(a->output, window.capture());
-      fmt::print("wrote {} ({}x{}, {})\n", a->output, width, height, a->kind);
-      return 0;
+      return writeImageOutput(a->output, a->compare, window.capture(),
+                              {take.motionPath, take.skeletonPath},
+                              fmt::format("{}x{}, {}", width, height, a->kind));
     } catch (const vis::NoDisplayError& e) {
       throw core::InputError("plot", 0, e.what());
     } catch (const std::invalid_argument& e) {

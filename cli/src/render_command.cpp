@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "common.h"
 #include "filter_options.h"
+#include "image_output.h"
 #include "render_input.h"
 #include "trajex/core/error.h"
 #include "trajex/vis/display.h"
@@ -23,6 +24,7 @@ struct RenderArgs {
   std::string size = "1280x720";
   std::string show;
   std::string output;
+  CompareOptions compare;
 };
 
 bool endsWith(const std::string& s, const std::string& tail) {
@@ -48,9 +50,8 @@ Action addRenderCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--size", a->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--show", a->show, "Comma-separated: trajectories, ghosts, labels");
-  cmd->add_option("-o,--output", a->output,
-                  "PNG for one frame; .ogv video or a folder of PNGs for --frames")
-      ->required();
+  addImageOutputOptions(*cmd, a->output, a->compare,
+                        "PNG for one frame; .ogv video or a folder of PNGs for --frames");
   return [a] {
     const auto [width, height] = parseSizeOption(a->size);
     bool trajectories = false, ghosts = false, labels = false;
@@ -88,8 +89,11 @@ Action addRenderCommand(CLI::App& app) {
       throw core::InputError(
           range ? "--frames" : (a->time >= 0 ? "--time" : "--frame"), 0,
           fmt::format("the take has {} frames (0 to {})", frameCount, frameCount - 1));
+    if (range && !a->compare.baseline.empty())
+      throw core::InputError("--compare", 0,
+                             "compares one image, not --frames: give --frame or --time");
     const bool video = range && endsWith(a->output, ".ogv");
-    if (!range && !endsWith(a->output, ".png"))
+    if (!range && !a->output.empty() && !endsWith(a->output, ".png"))
       throw core::InputError(a->output, 0, "expected a .png output for one frame");
 
     try {
@@ -101,9 +105,8 @@ Action addRenderCommand(CLI::App& app) {
       view.frameCamera(first, last, window.aspect());
       if (!range) {
         view.setFrame(first);
-        vis::writePng(a->output, window.capture());
-        fmt::print("wrote {} ({}x{}, frame {})\n", a->output, width, height, first);
-        return 0;
+        return writeImageOutput(a->output, a->compare, window.capture(), input.inputPaths,
+                                fmt::format("{}x{}, frame {}", width, height, first));
       }
       if (video) {
         // The video plays in real time: at its own rate it shows the take's frame nearest each

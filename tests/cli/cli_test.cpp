@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -553,6 +554,94 @@ TEST_F(Cli, RenderFramesImagesAndVideo) {
   }
   r = run("render " + walk + " -o " + none.string());
   EXPECT_NE(r.err.find("choose --frame N, --time T or --frames a:b"), std::string::npos) << r.err;
+}
+
+// --compare makes a render test one command line: exit 0 within the tolerance, 1 with the image
+// and its difference written, 2 when there is no baseline to compare with.
+TEST_F(Cli, RenderAndPlotCompareWithABaseline) {
+  TRAJEX_REQUIRE_DISPLAY();
+  unsetenv("TRAJEX_UPDATE_BASELINES");  // this test says when baselines are rewritten
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  const std::string frame40 = "render " + walk + " --frame 40 --size 320x180";
+  const fs::path baseline = dir / "baseline.png", out = dir / "out.png",
+                 diff = dir / "out.diff.png";
+  ASSERT_EQ(run(frame40 + " -o " + baseline.string()).code, 0);
+
+  // The same render matches, and -o is still written.
+  Result r = run(frame40 + " --compare " + baseline.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("matches baseline " + baseline.string()), std::string::npos) << r.out;
+  EXPECT_EQ(pngSize(out), std::make_pair(320, 180));
+  EXPECT_FALSE(fs::exists(diff));
+  // Without -o a match writes nothing.
+  fs::remove(out);
+  EXPECT_EQ(run(frame40 + " --compare " + baseline.string()).code, 0);
+  EXPECT_FALSE(fs::exists(out));
+
+  // Another frame differs: exit 1, the image and the difference written, one line naming the
+  // baseline, the error, the tolerance and both files.
+  const std::string frame70 = "render " + walk + " --frame 70 --size 320x180";
+  r = run(frame70 + " --compare " + baseline.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(pngSize(out), std::make_pair(320, 180));
+  EXPECT_EQ(pngSize(diff), std::make_pair(320, 180));
+  for (const std::string& part :
+       {"differs from baseline " + baseline.string(), std::string("image error "),
+        std::string("above tolerance 1;"), "actual " + out.string(), "difference " + diff.string()})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A looser tolerance accepts it, and the difference image of the failed run goes.
+  r = run(frame70 + " --compare " + baseline.string() + " --tolerance 100000 -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(diff));
+  // Another size: exit 1, both sizes named.
+  r = run("render " + walk + " --frame 40 --size 320x200 --compare " + baseline.string() + " -o " +
+          out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("the image is 320x200 but the baseline 320x180"), std::string::npos)
+      << r.err;
+
+  // No baseline: a user error, nothing written.
+  const fs::path missing = dir / "missing.png";
+  fs::remove(out);
+  r = run(frame40 + " --compare " + missing.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no such baseline"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(missing));
+  // Unless TRAJEX_UPDATE_BASELINES=1: then it is written, and so is a baseline that differs.
+  setenv("TRAJEX_UPDATE_BASELINES", "1", 1);
+  r = run(frame40 + " --compare " + missing.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("updated baseline " + missing.string()), std::string::npos) << r.out;
+  r = run(frame70 + " --compare " + missing.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  unsetenv("TRAJEX_UPDATE_BASELINES");
+  EXPECT_EQ(run(frame70 + " --compare " + missing.string()).code, 0);
+  EXPECT_EQ(run(frame40 + " --compare " + missing.string() + " -o " + out.string()).code, 1);
+
+  // Bad uses: exit 2.
+  const fs::path notPng = write("not.png", "not a PNG");
+  r = run(frame40 + " --compare " + notPng.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not a PNG"), std::string::npos) << r.err;
+  r = run("render " + walk + " --frames 0:9 --size 320x180 --compare " + baseline.string() +
+          " -o " + (dir / "v.ogv").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--compare"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "v.ogv"));
+  EXPECT_EQ(run(frame40 + " --compare " + baseline.string() + " -o " + baseline.string()).code, 2);
+  EXPECT_EQ(run(frame40 + " --tolerance 2 -o " + out.string()).code, 2);
+  EXPECT_EQ(run(frame40).code, 2);  // neither -o nor --compare
+
+  // plot compares the same way.
+  const std::string plot = "plot " + walk + " --size 320x180 --kind ";
+  const fs::path plotBaseline = dir / "response.png";
+  ASSERT_EQ(run(plot + "response -o " + plotBaseline.string()).code, 0);
+  EXPECT_EQ(run(plot + "response --compare " + plotBaseline.string()).code, 0);
+  r = run(plot + "trajectory --compare " + plotBaseline.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_TRUE(fs::exists(diff));
 }
 
 TEST_F(Cli, RenderWithoutADisplaySaysHowToRunIt) {
