@@ -42,8 +42,6 @@ endif()
 
 if(TRAJEX_BUILD_VIS)
   trajex_add_test(vis_render_tests LABEL render SOURCES vis/render_test.cpp LIBS trajex::vis)
-  target_compile_definitions(vis_render_tests PRIVATE
-    TRAJEX_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_output")
   pkg_check_modules(THEORADEC REQUIRED IMPORTED_TARGET theoradec ogg)
   trajex_add_test(vis_theora_tests LABEL unit SOURCES vis/theora_test.cpp
     LIBS trajex::vis PkgConfig::THEORADEC VTK::CommonCore VTK::CommonDataModel)
@@ -85,6 +83,58 @@ if(TRAJEX_BUILD_CLI)
     target_compile_definitions(batch_tests PRIVATE TRAJEX_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()
   add_dependencies(batch_tests trajex)
+endif()
+
+if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
+  # trajex_render_test(NAME [BASELINE OTHER] [MISMATCH] ARGS...) adds the CTest test render.NAME:
+  #   trajex ARGS... --compare data/baselines/NAME.png -o <build>/tests/render_output/NAME.png
+  # which passes when the image is within the render tolerance of the baseline and otherwise
+  # leaves render_output/NAME.png and NAME.diff.png to look at. ctest hands its environment on,
+  # so `TRAJEX_UPDATE_BASELINES=1 ctest -L render` rewrites the baselines that are missing or
+  # differ. BASELINE compares with another test's baseline; MISMATCH expects the image to differ
+  # from it (the comparison line, with both images written) and never updates it.
+  set(TRAJEX_RENDER_OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/render_output)
+  file(MAKE_DIRECTORY ${TRAJEX_RENDER_OUTPUT_DIR})
+  function(trajex_render_test name)
+    cmake_parse_arguments(T "MISMATCH" "BASELINE" "" ${ARGN})
+    if(NOT T_BASELINE)
+      set(T_BASELINE ${name})
+    endif()
+    add_test(NAME render.${name}
+      COMMAND trajex ${T_UNPARSED_ARGUMENTS}
+              --compare ${PROJECT_SOURCE_DIR}/data/baselines/${T_BASELINE}.png
+              -o ${TRAJEX_RENDER_OUTPUT_DIR}/${name}.png)
+    set_tests_properties(render.${name} PROPERTIES LABELS render)
+    # Offscreen rendering needs an X server (scripts/test runs ctest under xvfb-run). Without one
+    # the test is skipped, as the C++ render tests are, except under CI, where it fails.
+    if(NOT DEFINED ENV{CI})
+      set_tests_properties(render.${name} PROPERTIES
+        SKIP_REGULAR_EXPRESSION "no X display|cannot open the X display")
+    endif()
+    if(T_MISMATCH)
+      set_tests_properties(render.${name} PROPERTIES
+        PASS_REGULAR_EXPRESSION "differs from baseline .* above tolerance .*\\.diff\\.png"
+        ENVIRONMENT_MODIFICATION "TRAJEX_UPDATE_BASELINES=unset:")
+    endif()
+  endfunction()
+
+  set(DEMO ${PROJECT_SOURCE_DIR}/data/demo/walk.bvh)
+  set(SCENES ${PROJECT_SOURCE_DIR}/data/scenes)
+  trajex_render_test(one_skeleton render ${DEMO} --frame 120 --size 640x360)
+  trajex_render_test(two_characters render ${SCENES}/walk_with_child.json --frame 60 --size 640x360)
+  trajex_render_test(trajectories_ghosts render ${DEMO} --stretch 2 --stretch-frames 0:239
+    --joints LeftWrist,RightAnkle --ik --show trajectories,ghosts --frame 120 --size 640x360)
+  trajex_render_test(plot_trajectory plot ${DEMO} --kind trajectory --joints LeftWrist
+    --mode cartoon --amount 0.03 --size 640x360)
+  trajex_render_test(plot_response plot ${DEMO} --kind response --joints LeftWrist,RightAnkle
+    --size 640x360)
+  # Wider: the title names the filter and the IK.
+  trajex_render_test(plot_bone_length plot ${DEMO} --kind bone-length --amount 0.03 --size 800x450)
+  trajex_render_test(plot_segments_2x plot ${DEMO} --kind segments --scale 2 --size 640x360
+    --segments ${CMAKE_CURRENT_SOURCE_DIR}/data/walk_three_segments.csv)
+  # The walk 30 frames later is far from the baseline: the comparison can fail.
+  trajex_render_test(one_skeleton_other_frame BASELINE one_skeleton MISMATCH
+    render ${DEMO} --frame 150 --size 640x360)
 endif()
 
 add_subdirectory(fuzz)

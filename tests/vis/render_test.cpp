@@ -1,13 +1,11 @@
-// Image regression tests of trajex::vis: each renders offscreen at a fixed size with the
-// automatic camera, checks the image is not blank and that known features are where they should
-// be, and compares it with a baseline PNG in data/baselines. On a mismatch the actual image and
-// the difference image are written next to the test's output and their paths are in the failure.
-// TRAJEX_UPDATE_BASELINES=1 rewrites the baselines instead (look at every one before committing).
+// Render tests of trajex::vis: each renders offscreen at a fixed size with the automatic camera
+// and checks the image is not blank and that known features (joints, ghosts, bands) have their
+// colours where they project. The comparisons with the baseline PNGs in data/baselines are one
+// line each in tests/CMakeLists.txt (trajex_render_test, through `trajex render|plot --compare`).
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <filesystem>
 
 #include "test_data.h"
 #include "trajex/core/io/reader.h"
@@ -24,12 +22,6 @@
 namespace trajex::vis {
 namespace {
 
-namespace fs = std::filesystem;
-
-// vtkImageDifference's thresholded error allowed between a render and its baseline. Mesa's
-// llvmpipe renders the same pixels run after run; the tolerance covers driver updates that move
-// an edge by a pixel, and a different frame of the walk (tested below) lies far above it.
-constexpr double kRenderTolerance = 1.0;
 constexpr int kWidth = 640, kHeight = 360;
 
 class Render : public ::testing::Test {
@@ -56,31 +48,8 @@ class Render : public ::testing::Test {
   }
   int joint(const char* name) const { return walk.skeleton.find(name).value(); }
 
-  // Compares with data/baselines/<name>.png; writes <name>.actual.png and <name>.diff.png on a
-  // mismatch.
-  void expectMatchesBaseline(vtkImageData* image, const std::string& name) {
-    EXPECT_GT(greyVariance(image), 20.0) << "the image is blank";
-    const fs::path baseline = fs::path(TRAJEX_PROJECT_DATA_DIR) / "baselines" / (name + ".png");
-    const fs::path out = fs::path(TRAJEX_TEST_OUTPUT_DIR);
-    fs::create_directories(out);
-    if (std::getenv("TRAJEX_UPDATE_BASELINES")) {
-      writePng(baseline.string(), image);
-      return;
-    }
-    ASSERT_TRUE(fs::exists(baseline)) << "no baseline " << baseline;
-    const ImageComparison c = compareImages(image, readPng(baseline.string()));
-    if (!c.sameSize || c.error > kRenderTolerance) {
-      const fs::path actual = out / (name + ".actual.png");
-      writePng(actual.string(), image);
-      std::string diff = "(sizes differ)";
-      if (c.difference) {
-        diff = (out / (name + ".diff.png")).string();
-        writePng(diff, c.difference);
-      }
-      ADD_FAILURE() << name << ": image error " << c.error << " above " << kRenderTolerance
-                    << "; actual " << actual << ", difference " << diff << ", baseline "
-                    << baseline;
-    }
+  static void expectNotBlank(vtkImageData* image) {
+    EXPECT_GT(greyVariance(image), kBlankGreyVariance) << "the image is blank";
   }
 
   // The pixel's colour is the character's: its strongest channel is the colour's.
@@ -125,16 +94,36 @@ TEST_F(Render, OneSkeleton) {
   // The character fills the frame: its head is in the upper part, its feet in the lower.
   EXPECT_GT(view.toPixel(view.jointPosition(0, joint("Head"))).y(), 0.75 * kHeight);
   EXPECT_LT(view.toPixel(view.jointPosition(0, joint("LeftAnkle"))).y(), 0.25 * kHeight);
-  expectMatchesBaseline(image, "one_skeleton");
+  expectNotBlank(image);
 
-  // A different posture is far from the baseline: the comparison can fail.
+  // The same frame renders within the tolerance (llvmpipe draws the same pixels every time), and
+  // a different posture far above it: the baseline comparisons can pass and can fail.
+  EXPECT_LE(compareImages(window.capture(), image).error, kRenderTolerance);
   view.setFrame(150);
-  const ImageComparison moved =
-      compareImages(window.capture(),
-                    readPng(std::string(TRAJEX_PROJECT_DATA_DIR) + "/baselines/one_skeleton.png"));
-  if (!std::getenv("TRAJEX_UPDATE_BASELINES")) {
-    EXPECT_GT(moved.error, 5 * kRenderTolerance);
-  }
+  EXPECT_GT(compareImages(window.capture(), image).error, 5 * kRenderTolerance);
+}
+
+TEST_F(Render, AnRgbaBaselineIsComparedByItsColour) {
+  OffscreenWindow window(160, 90);
+  SceneView view;
+  view.addCharacter(character(positions));
+  window.show(view.renderer());
+  view.frameCamera(120, 120, window.aspect());
+  view.setFrame(120);
+  auto image = window.capture();
+  // The same pixels with an opaque alpha channel, as an image editor may save a baseline.
+  auto rgba = vtkSmartPointer<vtkImageData>::New();
+  rgba->SetDimensions(160, 90, 1);
+  rgba->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const auto p = pixel(image, x, y);
+      for (int c = 0; c < 3; ++c) rgba->SetScalarComponentFromDouble(x, y, 0, c, p[c]);
+      rgba->SetScalarComponentFromDouble(x, y, 0, 3, 255);
+    }
+  const ImageComparison c = compareImages(image, rgba);
+  EXPECT_TRUE(c.sameSize);
+  EXPECT_EQ(c.error, 0);
 }
 
 TEST_F(Render, CameraFramedForARangeShowsItsLastFrames) {
@@ -171,7 +160,7 @@ TEST_F(Render, TwoCharactersSideBySide) {
   for (int c = 0; c < 2; ++c)
     expectColourAt(image, view.toPixel(view.jointPosition(c, joint("Head"))), characterColor(c),
                    "head of character " + std::to_string(c));
-  expectMatchesBaseline(image, "two_characters");
+  expectNotBlank(image);
 }
 
 TEST_F(Render, TrajectoriesAndGhosts) {
@@ -200,7 +189,7 @@ TEST_F(Render, TrajectoriesAndGhosts) {
                  "end ghost head");
   expectColourAt(image, view.toPixel(view.jointPosition(0, joint("Head"))), characterColor(0),
                  "character head");
-  expectMatchesBaseline(image, "trajectories_ghosts");
+  expectNotBlank(image);
 }
 
 class Plot : public Render {
@@ -238,7 +227,7 @@ TEST_F(Plot, Trajectory) {
   expectPlotted(view, image, f * walk.motion.frameTime(),
                 filtered.position(joint("LeftWrist"), f).y(), seriesColor(1),
                 "LeftWrist y filtered");
-  expectMatchesBaseline(image, "plot_trajectory");
+  expectNotBlank(image);
 }
 
 TEST_F(Plot, Response) {
@@ -246,7 +235,7 @@ TEST_F(Plot, Response) {
   const core::Trajectories response =
       core::logResponse(positions, {0.1, core::SigmaUnit::Seconds}, walk.motion.fps());
   plotResponses(view, context(), response, {joint("LeftWrist"), joint("RightAnkle")});
-  expectMatchesBaseline(draw(view), "plot_response");
+  expectNotBlank(draw(view));
 }
 
 TEST_F(Plot, BoneLength) {
@@ -257,7 +246,7 @@ TEST_F(Plot, BoneLength) {
   core::BoneLengthSignals after = before;
   after.relative *= 0.1;  // a stand-in for the IK result: the test is of the drawing
   plotBoneLengths(view, context(), before, after, {});
-  expectMatchesBaseline(draw(view), "plot_bone_length");
+  expectNotBlank(draw(view));
 }
 
 TEST_F(Plot, SegmentsAtDoubleScale) {
@@ -276,7 +265,7 @@ TEST_F(Plot, SegmentsAtDoubleScale) {
         return Eigen::Vector2d(x, y);
       }(),
       {0.55, 0.75, 0.95}, "first band", 20);  // light: blended at 35 % over white
-  expectMatchesBaseline(image, "plot_segments_2x");
+  expectNotBlank(image);
 }
 
 TEST(Display, NoServerIsAClearError) {
