@@ -685,3 +685,101 @@ TEST_F(Cli, PlotEveryKind) {
 
 }  // namespace
 #endif  // TRAJEX_HAS_VIS
+
+// Every command fed the mistakes a user makes: each is a clear error on stderr naming the
+// option, field or file, exit code 2 (never 1, which is for trajex's own failures) and no output
+// left behind.
+TEST_F(Cli, EveryUserMistakeExitsTwo) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  const std::string o = (dir / "out").string();
+  const fs::path scene = write("bad_scene.json", R"({"characters": [{"file": "walk.bvh",
+      "exaggerate": {"mode": "blur"}}]})");
+  const fs::path labels = write("labels.csv",
+                                "trial,segment,label,start_frame,end_frame\n"
+                                "walk,1,walking,1,960\n");
+  const fs::path segments = write("segments.csv", "segment,start_frame,end_frame\n0,0,959\n");
+  struct Case {
+    std::string args;
+    std::string names;  // what the message must name
+  };
+  std::vector<Case> cases = {
+      {"info " + o + ".bvh", "no such file"},
+      {"info", "FILE"},
+      {"info " + walk + " --skeleton x.asf", "--skeleton"},
+      {"positions " + walk + " -o " + o + ".npy", "--output"},
+      {"positions " + walk + " --units furlongs -o " + o + ".csv", "--units"},
+      {"convert " + walk + " -o " + o + ".glb", "--output"},
+      {"convert " + walk + " -o " + walk, "refusing to overwrite an input file"},
+      {"filter " + walk + " --mode blur --sigma 0.1s -o " + o + ".csv", "--mode"},
+      {"filter " + walk + " --mode seed --sigma 0.1 -o " + o + ".csv", "--sigma"},
+      {"filter " + walk + " --mode seed --sigma 0f -o " + o + ".csv", "--sigma"},
+      {"filter " + walk + " --mode seed --sigma 1e300s -o " + o + ".csv", "--sigma"},
+      {"filter " + walk + " --mode seed --sigma 1f --amount 1 -o " + o + ".csv", "--amount"},
+      {"filter " + walk + " --mode cartoon --sigma 1f --boundary wrap -o " + o + ".csv",
+       "--boundary"},
+      {"filter " + walk + " --mode cartoon --sigma 1f -o " + o + ".csv --response " + o + ".csv",
+       "--response"},
+      {"stretch " + walk + " --stretch 2 --joints nose -o " + o + ".csv", "--joints"},
+      {"stretch " + walk + " --stretch 2 --frames 10:5 -o " + o + ".csv", "--frames"},
+      {"stretch " + walk + " --stretch 2 --frames 0:99999 -o " + o + ".csv", "--frames"},
+      {"stretch " + walk + " --stretch 2 --frames a:b -o " + o + ".csv", "--frames"},
+      {"stretch " + walk + " --target LeftWrist=1,2 -o " + o + ".csv", "--target"},
+      {"stretch " + walk + " --target nose=1,2,3 -o " + o + ".csv", "--target"},
+      {"stretch " + walk + " --stretch 2 --sigma-range 0.4f -o " + o + ".csv", "--sigma-range"},
+      {"stretch " + walk + " --stretch 2 --sigma-range 0.4f,1s -o " + o + ".csv", "--sigma-range"},
+      {"stretch " + walk + " --stretch 2 -o " + o + ".csv --report " + o + ".txt", "--report"},
+      {"stretch " + walk + " -o " + o + ".csv", "--stretch"},
+      {"exaggerate " + walk + " -o " + o + ".bvh", "choose one"},
+      {"exaggerate " + walk + " --mode seed --amount 0.01 -o " + o + ".bvh", "--amount"},
+      {"exaggerate " + walk + " --amount 0.01 -o " + o + ".csv", "--output"},
+      {"exaggerate " + walk + " --amount 0.01 -o " + o + ".bvh --report " + o + ".bvh", "--report"},
+      {"exaggerate " + walk + " --amount 0.01 --stretch 2 -o " + o + ".bvh", "choose one"},
+      {"retarget " + walk + " --to child -o " + o + ".bvh", "--age or --height"},
+      {"retarget " + walk + " --to child --age 1 -o " + o + ".bvh", "--age"},
+      {"retarget " + walk + " --to child --height 3 -o " + o + ".bvh", "--height"},
+      {"retarget " + walk + " --to other.txt -o " + o + ".bvh", "--to"},
+      {"retarget " + walk + " --to child --age 6 --method magic -o " + o + ".bvh", "--method"},
+      {"compose " + o + ".json -o " + o, "cannot open the scene file"},
+      {"compose " + scene.string() + " -o " + o, "/characters/0/exaggerate/mode"},
+      {"segment " + walk + " --method magic -o " + o + ".csv", "--method"},
+      {"segment " + walk + " --min-length 3 -o " + o + ".csv", "--min-length"},
+      {"segment " + walk + " --min-length 1e8s -o " + o + ".csv", "--min-length"},
+      {"segment " + walk + " --sigma 2 -o " + o + ".csv", "--sigma"},
+      {"segment " + walk + " -o " + o + ".csv --cue " + o + ".csv", "--cue"},
+      {"segment " + walk + " -o " + o + ".json", "--output"},
+      {"segment-eval --truth " + o + ".csv --trial walk --pred " + segments.string(), "out.csv"},
+      {"segment-eval --truth " + labels.string() + " --trial walk --pred " + segments.string() +
+           " --tolerance 1",
+       "--tolerance"},
+      {"segment-eval --truth " + labels.string() + " --trial nobody --pred " + segments.string(),
+       "nobody"},
+      {"batch --op magic --input " + dir.string() + " -o " + o, "--op"},
+      {"batch --op positions --input " + o + "_missing -o " + o, "expected a folder"},
+      {"batch --op exaggerate --sigma 0f --input " + dir.string() + " -o " + o, "--sigma"},
+      {"batch --op retarget --age 200 --input " + dir.string() + " -o " + o, "--age"},
+      {"batch --op exaggerate --amount inf --input " + dir.string() + " -o " + o, "--amount"},
+  };
+#ifdef TRAJEX_HAS_VIS
+  for (const Case& c : std::vector<Case>{
+           {"render " + walk + " --frame 99999 -o " + o + ".png", "--frame"},
+           {"render " + walk + " --frame 1 --size 0x0 -o " + o + ".png", "--size"},
+           {"render " + walk + " --frame 1 -o " + o + ".jpg", "--output"},
+           {"render " + walk + " --frame 1 --show magic -o " + o + ".png", "--show"},
+           {"render " + walk + " --frame 1 --mode seed --stretch 2 --stretch-frames 0:10 -o " + o +
+                ".png",
+            "--stretch"},
+           {"plot " + walk + " --kind magic -o " + o + ".png", "--kind"},
+           {"plot " + walk + " --kind trajectory --joints nose -o " + o + ".png", "--joints"},
+           {"plot " + walk + " --kind response -o " + o + ".jpg", "--output"},
+       })
+    cases.push_back(c);
+#endif
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << c.args << "\n" << r.err;
+    for (const char* ext : {".bvh", ".csv", ".npy", ".glb", ".png", ".jpg", ".txt", ".json"})
+      EXPECT_FALSE(fs::exists(o + ext)) << c.args << " left " << o << ext;
+  }
+}
