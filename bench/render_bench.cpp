@@ -59,7 +59,7 @@ void BM_RenderFrame1280x720(benchmark::State& state) {
   for (int i = 0; i < 10; ++i) window.capture();  // warm-up: shaders, buffers
   for (auto _ : state) {
     scene.view.setFrame(frame++ % scene.view.frameCount());
-    benchmark::DoNotOptimize(window.capture().Get());
+    benchmark::DoNotOptimize(window.capture().get());
   }
 }
 // Five runs of 100 frames; the median is reported with the mean.

@@ -8,6 +8,7 @@ add_library(trajex_vis
   src/chart_view.cpp
   src/plots.cpp
   src/offscreen.cpp
+  src/image.cpp
   src/image_compare.cpp
   src/theora_encoder.cpp
 )

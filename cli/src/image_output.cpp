@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 #include <vtkImageData.h>
+#include <vtkSmartPointer.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -47,8 +48,8 @@ void refuseToOverwrite(const std::string& output, const std::vector<std::string>
       throw core::InputError(output, 0, "refusing to overwrite an input file");
 }
 
-vtkSmartPointer<vtkImageData> readBaseline(const std::string& path) {
-  vtkSmartPointer<vtkImageData> image = vis::readPng(path);
+vis::Image readBaseline(const std::string& path) {
+  vis::Image image = vis::readPng(path);
   int d[3];
   image->GetDimensions(d);
   if (d[0] <= 0 || d[1] <= 0 || image->GetNumberOfScalarComponents() < 3)
@@ -110,7 +111,7 @@ int writeImageOutput(const std::string& output, const CompareOptions& compare, v
   vis::ImageComparison c;
   std::string problem;
   try {
-    const vtkSmartPointer<vtkImageData> expected = readBaseline(baseline);
+    const vis::Image expected = readBaseline(baseline);
     c = vis::compareImages(image, expected);
     if (!c.sameSize)
       problem = fmt::format("the image is {} but the baseline {}", sizeOf(image), sizeOf(expected));

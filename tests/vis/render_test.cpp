@@ -4,6 +4,8 @@
 // line each in tests/CMakeLists.txt (trajex_render_test, through `trajex render|plot --compare`).
 
 #include <gtest/gtest.h>
+#include <vtkImageData.h>
+#include <vtkSmartPointer.h>
 
 #include <cstdlib>
 
@@ -194,7 +196,7 @@ TEST_F(Render, TrajectoriesAndGhosts) {
 
 class Plot : public Render {
  protected:
-  vtkSmartPointer<vtkImageData> draw(ChartView& view) {
+  Image draw(ChartView& view) {
     OffscreenWindow window(kWidth, kHeight);
     window.show(view.renderer());
     window.render();

@@ -4,6 +4,7 @@
 #include <vtkImageDifference.h>
 #include <vtkImageExtractComponents.h>
 #include <vtkNew.h>
+#include <vtkSmartPointer.h>
 
 #include <stdexcept>
 
@@ -38,8 +39,9 @@ ImageComparison compareImages(vtkImageData* actualImage, vtkImageData* baselineI
   difference->SetImageData(baseline);
   difference->Update();
   result.error = difference->GetThresholdedError();
-  result.difference = vtkSmartPointer<vtkImageData>::New();
-  result.difference->DeepCopy(difference->GetOutput());
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->DeepCopy(difference->GetOutput());
+  result.difference = Image(copy);
   return result;
 }
 

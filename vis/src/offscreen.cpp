@@ -66,7 +66,7 @@ void OffscreenWindow::render() {
   impl_->window->Render();
 }
 
-vtkSmartPointer<vtkImageData> OffscreenWindow::capture() {
+Image OffscreenWindow::capture() {
   impl_->window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(impl_->window);
@@ -75,7 +75,7 @@ vtkSmartPointer<vtkImageData> OffscreenWindow::capture() {
   grab->ShouldRerenderOff();
   grab->Update();
   // The filter's output outlives the filter: no copy.
-  return vtkSmartPointer<vtkImageData>(grab->GetOutput());
+  return Image(grab->GetOutput());
 }
 
 std::pair<int, int> parseSize(const std::string& text) {
@@ -111,7 +111,7 @@ void writePng(const std::string& path, vtkImageData* image) {
                              static_cast<std::size_t>(bytes->GetNumberOfValues())));
 }
 
-vtkSmartPointer<vtkImageData> readPng(const std::string& path) {
+Image readPng(const std::string& path) {
   if (!std::filesystem::exists(path)) throw core::InputError(path, 0, "no such image");
   vtkNew<vtkPNGReader> reader;
   if (!reader->CanReadFile(path.c_str())) throw core::InputError(path, 0, "not a PNG image");
@@ -119,7 +119,7 @@ vtkSmartPointer<vtkImageData> readPng(const std::string& path) {
   reader->Update();
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->DeepCopy(reader->GetOutput());
-  return image;
+  return Image(image);
 }
 
 // Frames are encoded on a worker thread while the next one renders; they reach it as deep copies

@@ -2,11 +2,10 @@
 
 // Comparing renders with baseline images, and the checks render tests make of an image.
 
-#include <vtkImageData.h>
-#include <vtkSmartPointer.h>
-
 #include <array>
 #include <string>
+
+#include "trajex/vis/image.h"
 
 namespace trajex::vis {
 
@@ -25,7 +24,7 @@ struct ImageComparison {
   // small per-channel threshold, after its search of neighbouring pixels, divided by the pixel
   // count (0 for identical images).
   double error = 0;
-  vtkSmartPointer<vtkImageData> difference;
+  Image difference;
 };
 ImageComparison compareImages(vtkImageData* actual, vtkImageData* baseline);
 

@@ -3,11 +3,10 @@
 // Rendering views to images without a window on screen, and writing them: PNG (atomically, as
 // every trajex output), PNG sequences and Ogg Theora video.
 
-#include <vtkImageData.h>
-#include <vtkSmartPointer.h>
-
 #include <memory>
 #include <string>
+
+#include "trajex/vis/image.h"
 
 class vtkRenderer;
 class vtkRenderWindow;
@@ -30,7 +29,7 @@ class OffscreenWindow {
   void show(vtkRenderer* renderer);
   void render();
   // Renders and reads the frame back (RGB, 8 bits, origin at the bottom left as VTK has it).
-  vtkSmartPointer<vtkImageData> capture();
+  Image capture();
 
  private:
   struct Impl;
@@ -42,7 +41,7 @@ std::pair<int, int> parseSize(const std::string& text);
 
 // Writes a PNG through a temporary file renamed into place.
 void writePng(const std::string& path, vtkImageData* image);
-vtkSmartPointer<vtkImageData> readPng(const std::string& path);
+Image readPng(const std::string& path);
 
 // An Ogg Theora video written frame by frame to a temporary file, renamed into place by
 // finish(); destroyed unfinished, it leaves nothing behind.
