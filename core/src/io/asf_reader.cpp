@@ -6,6 +6,7 @@
 
 #include "text.h"
 #include "trajex/core/error.h"
+#include "trajex/core/joint_names.h"
 #include "trajex/core/io/asf_amc.h"
 
 namespace trajex::core::io {
@@ -46,11 +47,6 @@ std::vector<Line> tokenize(std::string_view text) {
   return lines;
 }
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 struct Bone {
   std::string name;
@@ -74,7 +70,7 @@ class AsfParser {
     if (lines_.empty()) fail(0, "the file is empty; expected an ASF skeleton");
     while (i_ < lines_.size()) {
       const Line& l = lines_[i_];
-      const std::string keyword = lower(l.tokens[0]);
+      const std::string keyword = foldCase(l.tokens[0]);
       ++i_;
       if (keyword == ":version" || keyword == ":name") {
         continue;
@@ -127,14 +123,14 @@ class AsfParser {
   void parseUnits() {
     while (!atSectionEnd()) {
       const Line& l = lines_[i_++];
-      const std::string key = lower(l.tokens[0]);
+      const std::string key = foldCase(l.tokens[0]);
       if (l.tokens.size() < 2) fail(l.number, "expected a value after " + quote(l.tokens[0]));
       if (key == "length") {
         lengthMultiplier_ = number(l, 1, "a length multiplier");
         if (!(lengthMultiplier_ > 0)) fail(l.number, "the length multiplier must be positive");
         haveLength_ = true;
       } else if (key == "angle") {
-        const std::string v = lower(l.tokens[1]);
+        const std::string v = foldCase(l.tokens[1]);
         if (v == "deg" || v == "degree" || v == "degrees")
           angleUnit_ = AngleUnit::Degrees;
         else if (v == "rad" || v == "radian" || v == "radians")
@@ -154,11 +150,11 @@ class AsfParser {
     rootLine_ = sectionLine;
     while (!atSectionEnd()) {
       const Line& l = lines_[i_++];
-      const std::string key = lower(l.tokens[0]);
+      const std::string key = foldCase(l.tokens[0]);
       if (key == "order") {
         rootOrder_.clear();
         for (std::size_t t = 1; t < l.tokens.size(); ++t) {
-          const std::string d = lower(l.tokens[t]);
+          const std::string d = foldCase(l.tokens[t]);
           auto ch = dofChannel(d);
           if (!ch || *ch == Channel::Length)
             fail(l.number, "expected TX, TY, TZ, RX, RY or RZ in the root order, found " +
@@ -207,14 +203,14 @@ class AsfParser {
   void parseBones() {
     while (!atSectionEnd()) {
       const Line& l = lines_[i_++];
-      if (lower(l.tokens[0]) != "begin")
+      if (foldCase(l.tokens[0]) != "begin")
         fail(l.number, "expected 'begin' of a bone in :bonedata, found " + quote(l.tokens[0]));
       Bone bone;
       bone.line = l.number;
       bool closed = false;
       while (i_ < lines_.size()) {
         const Line& b = lines_[i_++];
-        const std::string key = lower(b.tokens[0]);
+        const std::string key = foldCase(b.tokens[0]);
         if (key == "end") {
           closed = true;
           break;
@@ -242,7 +238,7 @@ class AsfParser {
           bone.axisOrder = orderFrom(b, b.tokens[4]);
         } else if (key == "dof") {
           for (std::size_t t = 1; t < b.tokens.size(); ++t) {
-            auto ch = dofChannel(lower(b.tokens[t]));
+            auto ch = dofChannel(foldCase(b.tokens[t]));
             if (!ch)
               fail(b.number,
                    "unknown dof " + quote(b.tokens[t]) + "; expected rx, ry, rz, tx, ty, tz or l");
@@ -265,7 +261,7 @@ class AsfParser {
       if (!bone.limits.empty() && bone.limits.size() != bone.dofs.size())
         fail(bone.line, "bone " + quote(bone.name) + " has " + std::to_string(bone.dofs.size()) +
                             " dofs but " + std::to_string(bone.limits.size()) + " limits");
-      if (lower(bone.name) == "root" || boneIndex_.count(bone.name))
+      if (foldCase(bone.name) == "root" || boneIndex_.count(bone.name))
         fail(bone.line, "bone name " + quote(bone.name) + " is used twice");
       boneIndex_[bone.name] = static_cast<int>(bones_.size());
       bones_.push_back(std::move(bone));
@@ -303,13 +299,13 @@ class AsfParser {
 
   void parseHierarchy(long sectionLine) {
     haveHierarchy_ = true;
-    if (atSectionEnd() || lower(lines_[i_].tokens[0]) != "begin")
+    if (atSectionEnd() || foldCase(lines_[i_].tokens[0]) != "begin")
       fail(sectionLine, "expected 'begin' after :hierarchy");
     ++i_;
     bool closed = false;
     while (i_ < lines_.size()) {
       const Line& l = lines_[i_++];
-      if (lower(l.tokens[0]) == "end") {
+      if (foldCase(l.tokens[0]) == "end") {
         closed = true;
         break;
       }
