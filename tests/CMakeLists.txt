@@ -21,7 +21,7 @@ function(trajex_add_test name)
 endfunction()
 
 trajex_add_test(core_unit_tests LABEL unit
-  SOURCES core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp core/filter_test.cpp core/ik_test.cpp
+  SOURCES core/choices_test.cpp core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp core/filter_test.cpp core/ik_test.cpp
   LIBS trajex::core)
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp

@@ -783,3 +783,48 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
       EXPECT_FALSE(fs::exists(o + ext)) << c.args << " left " << o << ext;
   }
 }
+
+// Every number of two texts, which must have the same words, as far apart as `tolerance` allows
+// (relative to the number's size, at least 1).
+void expectSameNumbers(const std::string& a, const std::string& b, double tolerance) {
+  std::istringstream sa(a), sb(b);
+  std::string ta, tb;
+  int differences = 0;
+  while (sa >> ta) {
+    ASSERT_TRUE(static_cast<bool>(sb >> tb)) << "second text is shorter";
+    char* end = nullptr;
+    const double va = std::strtod(ta.c_str(), &end);
+    if (*end != '\0' || ta.empty()) {
+      ASSERT_EQ(ta, tb);
+      continue;
+    }
+    const double vb = std::strtod(tb.c_str(), nullptr);
+    differences += std::abs(va - vb) > tolerance * std::max(1.0, std::abs(va));
+  }
+  EXPECT_FALSE(static_cast<bool>(sb >> tb)) << "second text is longer";
+  EXPECT_EQ(differences, 0);
+}
+
+// One pipeline: the same exaggeration asked of `exaggerate`, a batch and a scene writes the same
+// motion: byte for byte from the first two; the scene places its character (here with no offset
+// or turn), which rounds the last digit of some channels.
+TEST_F(Cli, ExaggerateComposeAndBatchRunTheSameOperation) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  fs::create_directories(dir / "in");
+  fs::copy_file(walk, dir / "in" / "walk.bvh");
+  Result r = run("exaggerate " + walk + " --amount 0.02 --sigma 0.1s --keep-feet --threads 1 -o " +
+                 (dir / "cli.bvh").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path scene = write("scene.json", R"({"characters": [{"name": "walk", "file": ")" +
+                                                 walk + R"(", "exaggerate": {"amount": 0.02,
+      "sigma": "0.1s", "keep_feet": true}}]})");
+  r = run("compose " + scene.string() + " -o " + (dir / "scene").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("batch --op exaggerate --amount 0.02 --sigma 0.1s --input " + (dir / "in").string() +
+          " -o " + (dir / "batch").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string cli = slurp(dir / "cli.bvh");
+  ASSERT_FALSE(cli.empty());
+  EXPECT_EQ(slurp(dir / "batch" / "walk.bvh"), cli);
+  expectSameNumbers(slurp(dir / "scene" / "walk.bvh"), cli, 1e-12);
+}

@@ -25,6 +25,14 @@ namespace trajex::core {
 template <class E>
 struct Choices;
 
+// The row of a choice that needs nothing more than its name and help.
+template <class E>
+struct ChoiceRow {
+  E value;
+  std::string_view name;
+  std::string_view help;
+};
+
 // "a, b or c"
 inline std::string joinChoices(const std::vector<std::string>& names,
                                std::string_view last = " or ") {

@@ -23,11 +23,7 @@ enum class Boundary {
             // the end sample: filtered clips neither jump nor ring at their ends. The default.
 };
 
-struct BoundaryRow {
-  Boundary value;
-  std::string_view name;
-  std::string_view help;
-};
+using BoundaryRow = ChoiceRow<Boundary>;
 inline constexpr BoundaryRow kBoundaries[] = {
     {Boundary::Reflect, "reflect", "odd reflection about the end sample (no jump, no ringing)"},
     {Boundary::Hold, "hold", "the end value repeats"},

@@ -49,11 +49,7 @@ BodyPart bodyPartOf(const Skeleton& skeleton, int joint);  // of the bone ending
 const char* bodyPartName(BodyPart p);
 
 enum class RetargetMethod { Naive, Velocity, Sync };
-struct RetargetMethodRow {
-  RetargetMethod value;
-  std::string_view name;
-  std::string_view help;
-};
+using RetargetMethodRow = ChoiceRow<RetargetMethod>;
 inline constexpr RetargetMethodRow kRetargetMethods[] = {
     {RetargetMethod::Sync, "sync", "exaggerate the child's steps so it keeps pace (the default)"},
     {RetargetMethod::Velocity, "velocity", "scale the travel by the ratio of usual walking speeds"},

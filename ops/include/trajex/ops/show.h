@@ -58,11 +58,7 @@ ShowInput showInput(const ShowRequest& request);
 std::vector<int> videoFrames(int first, int last, double frameTime, double videoFps);
 
 enum class PlotKind { Trajectory, Response, BoneLength, Segments };
-struct PlotKindRow {
-  PlotKind value;
-  std::string_view name;
-  std::string_view help;
-};
+using PlotKindRow = core::ChoiceRow<PlotKind>;
 inline constexpr PlotKindRow kPlotKinds[] = {
     {PlotKind::Trajectory, "trajectory", "x, y, z of joints over time (filtered solid)"},
     {PlotKind::Response, "response", "|LoG response| per joint and summed"},
