@@ -23,6 +23,7 @@ include(CTest) # provides BUILD_TESTING
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TrajexDependencies)
 include(TrajexWarnings)
+include(TrajexInstall)
 
 if(TRAJEX_BUILD_FUZZ)
   # Coverage instrumentation everywhere, so libFuzzer sees inside the readers.

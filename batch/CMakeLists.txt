@@ -2,7 +2,6 @@
 # across machines with MPI when OpenMPI is found.
 add_library(trajex_batch src/jobs.cpp src/run.cpp)
 add_library(trajex::batch ALIAS trajex_batch)
-target_include_directories(trajex_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of inputs for --resume
 target_link_libraries(trajex_batch
   PUBLIC trajex::core
@@ -20,3 +19,4 @@ if(TRAJEX_MPI AND MPI_C_FOUND)
   target_compile_definitions(trajex_batch PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 trajex_set_warnings(trajex_batch)
+trajex_install_library(trajex_batch)

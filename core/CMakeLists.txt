@@ -21,7 +21,6 @@ add_library(trajex_core
   src/io/positions_csv.cpp
 )
 add_library(trajex::core ALIAS trajex_core)
-target_include_directories(trajex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # TBB runs long takes' IK in parallel chunks of frames.
 target_link_libraries(trajex_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # Eigen's FFT module runs on FFTW when it is there (several times faster than the built-in
@@ -42,7 +41,34 @@ if(TRAJEX_FFTW)
 endif()
 target_compile_features(trajex_core PUBLIC cxx_std_20)
 trajex_set_warnings(trajex_core)
+trajex_install_library(trajex_core)
 
 if(TRAJEX_BUILD_CLI OR TRAJEX_BUILD_VIS)
   add_subdirectory(scene)
 endif()
+
+# trajex.pc for pkg-config users of the core library. Paths are relative to the .pc file, so the
+# package works from whatever prefix `cmake --install --prefix` put it under.
+set(TRAJEX_PC_REQUIRES "eigen3 tbb")
+set(TRAJEX_PC_LIBS "")
+if(TRAJEX_FFTW)
+  string(APPEND TRAJEX_PC_REQUIRES " fftw3")
+  set(TRAJEX_PC_LIBS "-lfftw3_threads -pthread")
+endif()
+if(TRAJEX_SANITIZE)
+  string(APPEND TRAJEX_PC_LIBS " -fsanitize=address,undefined")
+endif()
+set(pc_dir ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(IS_ABSOLUTE ${pc_dir})
+  set(TRAJEX_PC_PREFIX ${CMAKE_INSTALL_PREFIX})
+  set(TRAJEX_PC_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR})
+  set(TRAJEX_PC_INCLUDEDIR ${CMAKE_INSTALL_FULL_INCLUDEDIR})
+else()
+  file(RELATIVE_PATH up /prefix/${pc_dir} /prefix)
+  string(REGEX REPLACE "/$" "" up "${up}")
+  set(TRAJEX_PC_PREFIX "\${pcfiledir}/${up}")
+  set(TRAJEX_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  set(TRAJEX_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/trajex.pc.in ${PROJECT_BINARY_DIR}/package/trajex.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/package/trajex.pc DESTINATION ${pc_dir})

@@ -2,6 +2,6 @@
 # trajex::core so that the core stays Eigen-only.
 add_library(trajex_scene src/scene.cpp)
 add_library(trajex::scene ALIAS trajex_scene)
-target_include_directories(trajex_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trajex_scene PUBLIC trajex::core PRIVATE nlohmann_json::nlohmann_json)
 trajex_set_warnings(trajex_scene)
+trajex_install_library(trajex_scene)
