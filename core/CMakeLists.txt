@@ -21,6 +21,8 @@ add_library(trajex_core
   src/io/positions_csv.cpp
 )
 add_library(trajex::core ALIAS trajex_core)
+# trajex/core/version.h: the version from project(), for --version and the package files.
+configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/trajex/core/version.h @ONLY)
 # TBB runs long takes' IK in parallel chunks of frames.
 target_link_libraries(trajex_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # Eigen's FFT module runs on FFTW when it is there (several times faster than the built-in

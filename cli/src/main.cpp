@@ -4,17 +4,21 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "commands.h"
 #include "common.h"
 #include "trajex/core/error.h"
+#include "trajex/core/version.h"
 
 int main(int argc, char** argv) {
   using namespace trajex::cli;
-  CLI::App app{"trajex: load, analyse and stylise motion-capture takes (BVH, ASF/AMC)"};
+  // Named, so that usage lines (and the man page made from --help) say "trajex" whatever path
+  // it was started by.
+  CLI::App app{"trajex: load, analyse and stylise motion-capture takes (BVH, ASF/AMC)", "trajex"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "trajex 0.1.0");
+  app.set_version_flag("--version", std::string("trajex ") + trajex::kVersion);
   std::vector<std::pair<CLI::App*, Action>> actions;
   auto add = [&](Action (*adder)(CLI::App&)) {
     const std::size_t before = app.get_subcommands({}).size();

@@ -8,6 +8,7 @@
 
 #include "main_window.h"
 #include "surface_format.h"
+#include "trajex/core/version.h"
 
 int main(int argc, char** argv) {
   // VTK's OpenGL2 backend needs a 3.2 core profile context; it must be the default before the
@@ -16,9 +17,11 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("trajex");
   QApplication::setApplicationName("trajex");
+  QApplication::setApplicationVersion(trajex::kVersion);
   QCommandLineParser parser;
   parser.setApplicationDescription("trajex: motion-capture analysis and stylisation");
   parser.addHelpOption();
+  parser.addVersionOption();
   const QCommandLineOption widgetViews(
       "widget-views",
       "Draw the 3D view and the plots as OpenGL widgets instead of native windows "
