@@ -22,3 +22,15 @@ endif()
 target_link_libraries(trajex PRIVATE trajex::core trajex::scene trajex::segmentation trajex::batch CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 trajex_set_warnings(trajex)
 install(TARGETS trajex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The man page is made from the built program's --help (help2man), so it lists the options the
+# program has.
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/trajex.1
+  COMMAND ${CMAKE_COMMAND} -DHELP2MAN=${HELP2MAN_EXECUTABLE} -DTRAJEX=$<TARGET_FILE:trajex>
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/trajex.1 -P ${CMAKE_CURRENT_SOURCE_DIR}/man/make_man_page.cmake
+  DEPENDS trajex ${CMAKE_CURRENT_SOURCE_DIR}/man/make_man_page.cmake
+  COMMENT "Making the trajex man page with help2man"
+  VERBATIM)
+add_custom_target(trajex_man_page ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/trajex.1)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trajex.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

@@ -21,6 +21,12 @@ if(TRAJEX_BUILD_CLI OR TRAJEX_BUILD_VIS)
   trajex_require(fmt_FOUND libfmt-dev "fmt")
 endif()
 
+if(TRAJEX_BUILD_CLI)
+  # Makes the man page from trajex --help at build time.
+  find_program(HELP2MAN_EXECUTABLE help2man)
+  trajex_require(HELP2MAN_EXECUTABLE help2man "help2man (makes the trajex man page)")
+endif()
+
 find_package(TBB QUIET CONFIG)
 trajex_require(TBB_FOUND libtbb-dev "oneTBB")
 
