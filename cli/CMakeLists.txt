@@ -34,3 +34,7 @@ add_custom_command(
   VERBATIM)
 add_custom_target(trajex_man_page ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/trajex.1)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trajex.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+
+# Reads the subcommands and options from trajex --help when completing, so it needs no
+# generating.
+install(FILES completion/trajex.bash DESTINATION ${TRAJEX_BASH_COMPLETION_DIR} RENAME trajex)
