@@ -88,3 +88,4 @@ if(TRAJEX_BUILD_CLI)
 endif()
 
 add_subdirectory(fuzz)
+add_subdirectory(install)
