@@ -19,3 +19,4 @@ target_include_directories(trajex_ops PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(trajex_ops
   PUBLIC trajex::core trajex::scene trajex::segmentation nlohmann_json::nlohmann_json)
 trajex_set_warnings(trajex_ops)
+trajex_install_library(trajex_ops)

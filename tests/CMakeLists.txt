@@ -136,3 +136,4 @@ if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
 endif()
 
 add_subdirectory(fuzz)
+add_subdirectory(install)
