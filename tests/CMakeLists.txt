@@ -24,7 +24,7 @@ trajex_add_test(core_unit_tests LABEL unit
   SOURCES core/choices_test.cpp core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp core/filter_test.cpp core/ik_test.cpp
   LIBS trajex::core)
 trajex_add_test(core_io_tests LABEL io
-  SOURCES core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
+  SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
   LIBS trajex::core)
 # The number parser is internal to the readers; its test reads the private header.
 target_include_directories(core_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

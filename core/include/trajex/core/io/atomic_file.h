@@ -1,9 +1,17 @@
 #pragma once
 
-// Output files appear whole or not at all: content goes to a temporary file in the same
-// folder, which is renamed over the destination on commit() and removed otherwise.
+// Output files appear whole or not at all, and only what trajex may replace is replaced:
+// - a path that does not exist yet, or names a regular file: the content goes to an exclusive
+//   temporary file with an unpredictable name in the same folder (created with O_EXCL, so a link
+//   planted under that name is never followed), is flushed to disk, and is renamed over the
+//   destination on commit(); destroyed uncommitted, or interrupted by SIGINT, SIGTERM or SIGHUP,
+//   it leaves nothing behind;
+// - a character device (/dev/null, /dev/stdout, a terminal): written through in place;
+// - anything else (a folder, a FIFO, a socket, a block device, a symbolic link): refused with an
+//   InputError, before anything is written.
 
-#include <fstream>
+#include <memory>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -11,19 +19,17 @@ namespace trajex::core::io {
 
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string path);  // throws InputError when the folder is not writable
+  explicit AtomicFile(std::string path);  // throws InputError (see above)
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile();  // removes the temporary file unless committed
 
-  std::ofstream& stream() { return out_; }
-  void commit();  // flushes, closes and renames; throws InputError on failure
+  std::ostream& stream();
+  void commit();  // flushes, syncs, closes and renames; throws InputError on failure
 
  private:
-  std::string path_;
-  std::string temp_;
-  std::ofstream out_;
-  bool committed_ = false;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 void writeFileAtomically(const std::string& path, std::string_view content);
