@@ -56,12 +56,17 @@ bool sameTarget(const std::string& a, const std::string& b) {
   const fs::path pb = fs::weakly_canonical(fs::absolute(b, ec), ec);
   return pa == pb;
 }
+// /dev/null, /dev/stdout, a terminal: written through whatever the name (AtomicFile).
+bool isCharacterDevice(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
+}
 }  // namespace
 
 void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Output& o = outputs[i];
-    if (o.path.empty()) continue;
+    if (o.path.empty() || isCharacterDevice(o.path)) continue;
     (void)core::io::writerFor(o.path, o.kind, o.option);
     for (const std::string& input : inputs)
       if (!input.empty() && sameTarget(o.path, input))
@@ -69,7 +74,8 @@ void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::str
             o.option, 0,
             "'" + o.path + "' is the input " + input + "; refusing to overwrite an input file");
     for (std::size_t k = 0; k < i; ++k)
-      if (!outputs[k].path.empty() && sameTarget(o.path, outputs[k].path))
+      if (!outputs[k].path.empty() && !isCharacterDevice(outputs[k].path) &&
+          sameTarget(o.path, outputs[k].path))
         throw core::InputError(o.option, 0,
                                "'" + o.path + "' is also the output of " + outputs[k].option +
                                    "; give each output its own file");

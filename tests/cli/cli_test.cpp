@@ -1,6 +1,7 @@
 // End-to-end tests of the trajex command line: exit codes, outputs and error messages.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -827,4 +828,32 @@ TEST_F(Cli, ExaggerateComposeAndBatchRunTheSameOperation) {
   ASSERT_FALSE(cli.empty());
   EXPECT_EQ(slurp(dir / "batch" / "walk.bvh"), cli);
   expectSameNumbers(slurp(dir / "scene" / "walk.bvh"), cli, 1e-12);
+}
+
+// Only regular files are replaced: a character device is written through, anything else
+// non-regular refused (exit 2) and left as it was.
+TEST_F(Cli, OutputsReplaceOnlyRegularFiles) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  Result r = run("convert " + walk + " -o /dev/null");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  r = run("positions " + walk + " -o /dev/null");
+  EXPECT_EQ(r.code, 0) << r.err;
+  const fs::path fifo = dir / "out.bvh";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  r = run("convert " + walk + " -o " + fifo.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is a FIFO; trajex replaces only regular files"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  const fs::path target = write("target.csv", "keep");
+  const fs::path link = dir / "link.csv";
+  fs::create_symlink(target, link);
+  r = run("positions " + walk + " -o " + link.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(slurp(target), "keep");
+  // Nothing else in the folder: no temporary file left by the refused writes.
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    entries += e.path().filename().string().find(".trajex-") != std::string::npos;
+  EXPECT_EQ(entries, 0);
 }

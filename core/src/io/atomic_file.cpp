@@ -176,7 +176,10 @@ AtomicFile::AtomicFile(std::string path) : impl_(std::make_unique<Impl>()) {
     installHandlers();
     fs::path target(m.path);
     const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::string pattern = (folder / ("." + target.filename().string() + ".trajex-XXXXXX")).string();
+    // (append, not operator+: GCC 12 warns falsely on concatenated temporaries)
+    std::string name(".");
+    name.append(target.filename().string()).append(".trajex-XXXXXX");
+    std::string pattern = (folder / name).string();
     // mkostemp creates the file with O_CREAT | O_EXCL and a random name; it never follows a link.
     m.fd = ::mkostemp(pattern.data(), O_CLOEXEC);
     if (m.fd < 0) throw InputError(m.path, 0, "cannot write the file: " + reason(errno));
