@@ -1,14 +1,19 @@
 // trajex-gui speed under Xvfb (scripts/bench starts one). Goals: playback of two characters at
-// ≥ 60 frames per second in a 1280x720 3D view (frames shown over 10 s of playback), and a
-// 3.6 MB AMC take (CMU 86_01) from "open" to its first frame on screen in under 0.5 s.
+// ≥ 60 frames per second in a 1280x720 3D view (frames shown over 10 s of playback), a
+// 3.6 MB AMC take (CMU 86_01) from "open" to its first frame on screen in under 0.5 s, and no
+// edit of that take holding the UI thread for more than 50 ms.
 
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QEventLoop>
 #include <QTest>
+#include <QTimer>
 #include <QUndoStack>
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 
 #include "main_window.h"
 #include "surface_format.h"
@@ -152,6 +157,108 @@ void BM_Open86_01ToFirstFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Open86_01ToFirstFrame)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+
+// The UI thread's longest stall: the largest gap between the ticks of a 1 ms timer on it (a tick
+// that cannot run on time means the event loop was busy: no input, no paint). Measured from
+// reset() on, the time since the last tick included.
+class StallWatch {
+ public:
+  StallWatch() {
+    clock_.start();
+    timer_.setTimerType(Qt::PreciseTimer);
+    timer_.setInterval(1);
+    QObject::connect(&timer_, &QTimer::timeout, [this] { tick(); });
+    timer_.start();
+  }
+  void reset() {
+    last_ = clock_.nsecsElapsed();
+    longest_ = 0;
+  }
+  double longestMs() const {
+    return static_cast<double>(std::max(longest_, clock_.nsecsElapsed() - last_)) / 1e6;
+  }
+
+ private:
+  void tick() {
+    const qint64 now = clock_.nsecsElapsed();
+    longest_ = std::max(longest_, now - last_);
+    last_ = now;
+  }
+  QElapsedTimer clock_;
+  QTimer timer_;
+  qint64 last_ = 0, longest_ = 0;
+};
+
+// Runs the event loop (not a polling loop: the watch's ticks and the window's events are all
+// that run) until `done` holds, checked every 5 ms, then `linger` ms more so that whatever the
+// result's arrival schedules (paints, deferred layout) is measured too. Returns the ms until
+// `done` held, or -1 after `timeoutMs`.
+double runUntil(const std::function<bool()>& done, int linger = 300, int timeoutMs = 120000) {
+  QElapsedTimer clock;
+  clock.start();
+  QEventLoop loop;
+  double reached = -1;
+  QTimer check;
+  check.setInterval(5);
+  QObject::connect(&check, &QTimer::timeout, [&] {
+    if (reached < 0 && done()) {
+      reached = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+      QTimer::singleShot(linger, &loop, &QEventLoop::quit);
+    } else if (reached < 0 && clock.elapsed() > timeoutMs) {
+      loop.quit();
+    }
+  });
+  check.start();
+  loop.exec();
+  return reached;
+}
+
+// Every edit a user makes on CMU 86_01 (4,579 frames), in the main window on screen: the
+// longest time the UI thread was unavailable from the edit until its result was drawn (the
+// session idle and the 3D view painted since), per edit, in ms (goal: under 50), and how long
+// the result took to arrive.
+void BM_EditStalls86_01(benchmark::State& state) {
+  const std::string amc = dataDir() + "/asf-amc/86/86_01.amc";
+  if (!std::filesystem::exists(amc)) {
+    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
+    return;
+  }
+  for (auto _ : state) {
+    gui::MainWindow window;
+    if (!showMainWindow(window, {1600, 1000}, state)) return;
+    QTest::qWait(200);
+    StallWatch watch;
+    double worst = 0;
+    // `rebuilds`: the edit changes the scene, so its result is on screen once the 3D view has
+    // painted again; segment edits are done when the session is idle.
+    auto edit = [&](const std::string& name, bool rebuilds, const std::function<void()>& f) {
+      runUntil([] { return true; }, 200);  // what earlier edits left behind, unmeasured
+      const int painted = window.view3d().framesPainted();
+      watch.reset();
+      f();
+      const double ms = runUntil([&] {
+        return !window.session().busy() && (!rebuilds || window.view3d().framesPainted() > painted);
+      });
+      const double stall = watch.longestMs();
+      worst = std::max(worst, stall);
+      state.counters["stall_ms_" + name] = stall;
+      state.counters["result_ms_" + name] = ms;
+    };
+    edit("open", true, [&] { window.openFile(QString::fromStdString(amc)); });
+    edit("segment", false, [&] { window.runSegmentation("log", 3, 0.4); });
+    edit("rename", false, [&] { window.renameSegment(0, "walk"); });
+    edit("merge", false, [&] { window.mergeSegmentWithNext(0); });
+    edit("exaggerate", true, [&] { window.setExaggeration("cartoon", 0.1, 0, true); });
+    edit("stretch", true, [&] { window.setStretch({"rwrist"}, 1000, 1400, 2); });
+    edit("add_child", true, [&] { window.addChild(6, "sync"); });
+    edit("place", true, [&] { window.placeCharacter(1, 0, -30, 20, 0.5); });
+    edit("undo", true, [&] { window.undoStack().undo(); });
+    edit("redo", true, [&] { window.undoStack().redo(); });
+    state.counters["stall_ms_max"] = worst;
+    window.undoStack().setClean();
+  }
+}
+BENCHMARK(BM_EditStalls86_01)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
