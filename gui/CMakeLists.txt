@@ -1,14 +1,26 @@
 # trajex-gui — the Qt6 desktop application; the only place Qt is linked. VTK is embedded through
 # a small adapter of its own, src/vtk_bridge.cpp, shown on a QOpenGLWidget (src/vtk_view.cpp) or
 # a native QWindow (src/vtk_window.cpp); Debian's VTK::GUISupportQt is Qt5-built.
+# The window is assembled from parts over one document: src/scene_edits.cpp (no Qt: what edits
+# and views compute), src/session.cpp and src/document.cpp (no widgets: the scene, its builds
+# and jobs on worker threads, the undo history), and one file per panel or view.
 add_library(trajex_gui STATIC
   src/vtk_bridge.cpp
   src/vtk_view.cpp
   src/vtk_window.cpp
   src/vtk_view_widget.cpp
+  src/scene_edits.cpp
   src/session.cpp
+  src/document.cpp
+  src/playback.cpp
+  src/scene_viewport.cpp
+  src/plots.cpp
+  src/joint_tree.cpp
+  src/timeline.cpp
+  src/exaggeration_panel.cpp
+  src/characters_panel.cpp
+  src/segments_panel.cpp
   src/main_window.cpp
-  src/panels.cpp
 )
 set_target_properties(trajex_gui PROPERTIES AUTOMOC ON)
 target_include_directories(trajex_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

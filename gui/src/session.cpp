@@ -7,6 +7,7 @@
 #include <QPointer>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "scene_edits.h"
 #include "trajex/core/error.h"
 #include "trajex/core/ik.h"
 #include "trajex/core/io/bvh.h"
@@ -54,6 +55,18 @@ std::shared_ptr<const Build> buildScene(const scene::Scene& scene,
   return out;
 }
 
+// What the views need from a build beyond the build itself, made on the worker too so the UI
+// thread only draws: the original placed like the exaggerated character.
+std::shared_ptr<const Build> prepareForViews(std::shared_ptr<const Build> built,
+                                             const scene::Scene& scene) {
+  // Freshly made by buildScene and not shared yet.
+  auto out = std::const_pointer_cast<Build>(std::move(built));
+  if (out->filterTargets && !out->characters.empty() && !scene.characters.empty() &&
+      out->characters[0].positions.frameCount() == out->primaryPositions.frameCount())
+    out->primaryPlaced = edits::placed(scene.characters[0], out->primaryPositions);
+  return out;
+}
+
 }  // namespace
 
 Session::Session(QObject* parent) : QObject(parent) {
@@ -88,6 +101,12 @@ Session::Session(QObject* parent) : QObject(parent) {
 Session::~Session() {
   if (cancel_) *cancel_ = true;
   watcher_.waitForFinished();
+  for (auto& f : running_) f.waitForFinished();
+}
+
+void Session::startDocument() {
+  ++document_;
+  std::erase_if(running_, [](const QFuture<void>& f) { return f.isFinished(); });
 }
 
 void Session::setScene(const scene::Scene& scene) {
@@ -107,20 +126,22 @@ void Session::start() {
   auto cancel = cancel_;
   QPointer<Session> self(this);
   watcher_.setFuture(QtConcurrent::run([scene, cancel, self] {
-    return buildScene(scene, cancel, [self](double f) {
-      if (self)
-        QMetaObject::invokeMethod(
-            self.data(),
-            [self, f] {
-              if (self) emit self->buildProgress(f);
-            },
-            Qt::QueuedConnection);
-    });
+    return prepareForViews(buildScene(scene, cancel,
+                                      [self](double f) {
+                                        if (self)
+                                          QMetaObject::invokeMethod(
+                                              self.data(),
+                                              [self, f] {
+                                                if (self) emit self->buildProgress(f);
+                                              },
+                                              Qt::QueuedConnection);
+                                      }),
+                           scene);
   }));
 }
 
 bool Session::busy() const {
-  return watcher_.isRunning() || pending_;
+  return watcher_.isRunning() || pending_ || jobs_ > 0;
 }
 
 void Session::cancel() {
@@ -131,6 +152,7 @@ void Session::cancel() {
 void Session::waitForBuild() {
   while (busy()) {
     watcher_.waitForFinished();
+    for (auto& f : running_) f.waitForFinished();
     QCoreApplication::processEvents(QEventLoop::AllEvents, 50);
   }
   QCoreApplication::processEvents();

@@ -4,48 +4,24 @@
 // the opened take is its first character, with its exaggeration; more characters are other
 // takes or retargeted children, each placed) and the segments of the first take. The scene is
 // rebuilt on a worker thread whenever it changes; the window shows the last completed build.
-// No widgets here: panels edit the session through undo commands.
+// Other long work on a build (segmenting the take, the plots' filter responses) runs on a
+// worker too, through run(). No widgets here: panels edit the session through undo commands.
 
 #include <QFutureWatcher>
 #include <QObject>
 #include <QString>
+#include <QtConcurrent/QtConcurrentRun>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
 
-#include "trajex/core/io/take.h"
-#include "trajex/core/trajectories.h"
-#include "trajex/core/trajectory_filter.h"
+#include "build.h"
 #include "trajex/scene/scene.h"
 #include "trajex/segmentation/segmentation.h"
 
 namespace trajex::gui {
-
-struct BuiltCharacter {
-  std::string name;
-  core::io::Take take;           // after retargeting/exaggeration and placement
-  core::Trajectories positions;  // of `take`
-  std::string summary;
-};
-
-// Everything one build produces.
-struct Build {
-  std::vector<BuiltCharacter> characters;
-  // The first character before any filter (BVH layout, unplaced) and, when it is exaggerated,
-  // the filtered trajectories the IK followed: the plots compare them.
-  core::io::Take primary;
-  core::Trajectories primaryPositions;
-  std::optional<core::Trajectories> filterTargets;
-  std::optional<core::BoneLengthSignals> bonesBeforeIk, bonesAfterIk;
-  double seconds = 0;  // how long the build took
-};
-
-struct SegmentEntry {
-  int first = 0, last = 0;  // 0-based, inclusive
-  std::string label;
-  bool operator==(const SegmentEntry&) const = default;
-};
 
 class Session : public QObject {
   Q_OBJECT
@@ -57,10 +33,33 @@ class Session : public QObject {
   // Replaces the scene and starts rebuilding it (a build in progress is cancelled).
   void setScene(const scene::Scene& scene);
   const Build* build() const { return build_.get(); }  // the last completed build, or null
+  std::shared_ptr<const Build> sharedBuild() const { return build_; }
+  // A build, or work run(), is in progress.
   bool busy() const;
   void cancel();
-  // Blocks until the current build is done (tests, exports).
+  // Blocks until the current build and all work run() are done (tests, exports).
   void waitForBuild();
+
+  // A new document: what run() started for the last one is dropped when it finishes.
+  void startDocument();
+  // Runs `job` on a worker thread, then `done` with its result on this thread unless the
+  // document changed meanwhile. `job` must not touch the session; give it what it needs (a
+  // sharedBuild() keeps a build alive while it runs).
+  template <typename Result>
+  void run(std::function<Result()> job, std::function<void(Result)> done) {
+    auto* watcher = new QFutureWatcher<Result>(this);
+    const int document = document_;
+    ++jobs_;
+    connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, document, done] {
+      --jobs_;
+      watcher->deleteLater();
+      if (document == document_) done(watcher->result());
+    });
+    auto future = QtConcurrent::run(std::move(job));
+    std::erase_if(running_, [](const QFuture<void>& f) { return f.isFinished(); });
+    running_.push_back(QFuture<void>(future));
+    watcher->setFuture(future);
+  }
 
   const std::vector<SegmentEntry>& segments() const { return segments_; }
   void setSegments(std::vector<SegmentEntry> segments);
@@ -89,6 +88,9 @@ class Session : public QObject {
   QFutureWatcher<std::shared_ptr<const Build>> watcher_;
   std::shared_ptr<std::atomic<bool>> cancel_;
   bool pending_ = false;  // a newer scene waits for the running build to stop
+  int document_ = 0;
+  int jobs_ = 0;                        // run() jobs whose `done` has not run yet
+  std::vector<QFuture<void>> running_;  // waited for on destruction
 };
 
 }  // namespace trajex::gui

@@ -1,0 +1,102 @@
+#pragma once
+
+// The document the panels work on: the session (scene, builds, segments), its undo history and
+// what every view shares — the frame shown, the selected joint, the σ the response plot uses,
+// what the 3D view draws. No widgets: panels call the edits here and follow the signals; the
+// edits compute their result with the Qt-free functions of scene_edits.h and push it as one
+// undo command.
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+
+#include "scene_edits.h"
+#include "session.h"
+
+class QUndoStack;
+
+namespace trajex::gui {
+
+class Document : public QObject {
+  Q_OBJECT
+ public:
+  explicit Document(QObject* parent = nullptr);
+  ~Document() override;
+
+  Session& session() { return session_; }
+  const Session& session() const { return session_; }
+  QUndoStack& undoStack() { return *undo_; }
+  const scene::Scene& scene() const { return session_.scene(); }
+  const Build* build() const { return session_.build(); }
+
+  // A new document: `scene`, an empty undo history, no segments, the first frame.
+  void start(const scene::Scene& scene, const QString& scenePath);
+
+  // Frames of the built scene (its longest character) and the first character's frame time.
+  int frameCount() const;
+  double frameTime() const;
+  int frame() const { return frame_; }
+  void setFrame(int frame);  // clamped to the take
+  QString selectedJoint() const { return selectedJoint_; }
+  void selectJoint(const QString& name);
+  double responseSigmaS() const { return responseSigmaS_; }
+  void setResponseSigmaS(double sigma);
+  bool showTrajectories() const { return showTrajectories_; }
+  void setShowTrajectories(bool on);
+  bool showOriginal() const { return showOriginal_; }
+  void setShowOriginal(bool on);
+
+  // Edits; each is one undo step, or nothing when it changes nothing.
+  void setExaggeration(const QString& mode, double sigmaS, double amount, bool keepFeet);
+  void removeExaggeration();
+  void setStretch(const QStringList& joints, int first, int last, double factor,
+                  const edits::EndPointOptions& options);
+  void setTargets(const edits::Targets& targets, int first, int last,
+                  const edits::EndPointOptions& options);
+  // The end-point handles dropped where they are now: they become absolute targets.
+  void moveEndPoints(const std::vector<edits::Handle>& handles,
+                     const edits::EndPointOptions& options);
+  void addChild(double age, const QString& method);
+  bool addTake(const QString& path);
+  void placeCharacter(int index, double dx, double dz, double headingDeg, double timeOffsetS);
+  void removeCharacter(int index);
+  // Segments the first take on a worker thread; the result is one undo step when it arrives.
+  void runSegmentation(const QString& method, double minLengthS, double threshold);
+  void mergeSegmentWithNext(int index);
+  void splitSegmentAt(int frame);
+  void deleteSegment(int index);
+  void renameSegment(int index, const QString& label);
+
+  // Files; each reports failure through failed() and returns false.
+  bool exportSegmentsCsv(const QString& path);
+  bool exportSegmentsJson(const QString& path);
+  bool exportClips(const QString& folder);
+  bool exportBvh(int character, const QString& path);
+  bool saveScene(const QString& path);
+  // The score as one line, or empty after failed().
+  QString compareWithLabels(const QString& labels, const QString& trial, double toleranceS);
+
+ signals:
+  void started();  // a new document
+  void frameChanged(int frame);
+  void selectedJointChanged(const QString& name);
+  void responseSigmaChanged(double sigmaS);
+  void viewOptionsChanged();
+  void failed(const QString& title, const QString& message);
+  void message(const QString& text);  // for the status bar
+
+ private:
+  void pushScene(const std::optional<scene::Scene>& after, const QString& text);
+  void pushSegments(const std::optional<edits::Segments>& after, const QString& text);
+  double metresPerUnit() const;
+
+  Session session_;
+  QUndoStack* undo_;
+  int frame_ = 0;
+  QString selectedJoint_;
+  double responseSigmaS_ = 0.1;
+  bool showTrajectories_ = true;
+  bool showOriginal_ = true;
+};
+
+}  // namespace trajex::gui

@@ -1,0 +1,74 @@
+#include "playback.h"
+
+#include <QDateTime>
+
+#include "document.h"
+
+namespace trajex::gui {
+
+Playback::Playback(Document& document, QObject* parent) : QObject(parent), document_(document) {
+  timer_.setTimerType(Qt::PreciseTimer);
+  timer_.setInterval(0);  // as fast as frames can be shown; the clock decides the frame
+  connect(&timer_, &QTimer::timeout, this, &Playback::tick);
+  // A seek from anywhere else moves the clock there.
+  connect(&document_, &Document::frameChanged, this, [this](int frame) {
+    if (!ticking_) playTime_ = frame * document_.frameTime();
+  });
+}
+
+void Playback::play(bool on) {
+  if (on == timer_.isActive()) return;
+  if (on) {
+    if (document_.frame() >= document_.frameCount() - 1) document_.setFrame(0);
+    playTime_ = document_.frame() * document_.frameTime();
+    lastTick_ = QDateTime::currentMSecsSinceEpoch();
+    timer_.start();
+    emit playingChanged(true);
+  } else {
+    timer_.stop();
+    emit playingChanged(false);
+    document_.setFrame(document_.frame());  // every view shows the frame playback stopped at
+  }
+}
+
+void Playback::step(int frames) {
+  play(false);
+  document_.setFrame(document_.frame() + frames);
+}
+
+void Playback::setSpeed(double speed) {
+  if (speed == speed_) return;
+  speed_ = speed;
+  emit speedChanged(speed);
+}
+
+void Playback::setLoop(bool on) {
+  if (on == loop_) return;
+  loop_ = on;
+  emit loopChanged(on);
+}
+
+void Playback::tick() {
+  const qint64 now = QDateTime::currentMSecsSinceEpoch();
+  playTime_ += speed_ * static_cast<double>(now - lastTick_) / 1000.0;
+  lastTick_ = now;
+  const int n = document_.frameCount();
+  if (n == 0) return;
+  int f = static_cast<int>(playTime_ / document_.frameTime());
+  if (f >= n) {
+    if (loop_) {
+      playTime_ = 0;
+      f = 0;
+    } else {
+      play(false);
+      f = n - 1;
+    }
+  }
+  if (f != document_.frame()) {
+    ticking_ = true;
+    document_.setFrame(f);
+    ticking_ = false;
+  }
+}
+
+}  // namespace trajex::gui

@@ -1,0 +1,153 @@
+#include "scene_viewport.h"
+
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
+
+#include <QDateTime>
+
+#include "document.h"
+#include "trajex/vis/scene_view.h"
+
+namespace trajex::gui {
+
+SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* parent)
+    : QObject(parent), document_(document), view_(new VtkViewWidget(true, surface, parent)) {
+  VtkBridge& vtk = view_->vtk();
+  connect(&vtk, &VtkBridge::clicked, this, &SceneViewport::pick);
+  connect(&vtk, &VtkBridge::dragStarted, this, [this](double x, double y) {
+    // The handle drawn nearest the press, within 15 pixels.
+    draggedHandle_ = -1;
+    double best = 15 * view_->devicePixelRatioF();
+    for (int h = 0; scene_ && h < static_cast<int>(handles_.size()); ++h) {
+      const double d = (scene_->toPixel(handles_[h].point) - Eigen::Vector2d(x, y)).norm();
+      if (d < best) {
+        best = d;
+        draggedHandle_ = h;
+      }
+    }
+  });
+  connect(&vtk, &VtkBridge::dragged, this, [this](double x, double y) {
+    if (draggedHandle_ < 0 || !scene_) return;
+    handles_[draggedHandle_].point = scene_->fromPixel({x, y}, handles_[draggedHandle_].point);
+    scene_->moveHandle(draggedHandle_, handles_[draggedHandle_].point);
+    view_->requestPaint();
+  });
+  connect(&vtk, &VtkBridge::dragFinished, this, [this](double x, double y) {
+    if (draggedHandle_ >= 0) dragHandle(draggedHandle_, x, y);
+    draggedHandle_ = -1;
+  });
+  connect(&vtk, &VtkBridge::painted, this, [this] {
+    // Frames painted per second over the last second, for the status bar.
+    const qint64 now = QDateTime::currentMSecsSinceEpoch();
+    if (lastFpsSample_ == 0) lastFpsSample_ = now;
+    if (now - lastFpsSample_ >= 1000) {
+      measuredFps_ = 1000.0 * (view_->framesPainted() - paintsAtLastSample_) /
+                     static_cast<double>(now - lastFpsSample_);
+      paintsAtLastSample_ = view_->framesPainted();
+      lastFpsSample_ = now;
+      emit fpsMeasured(measuredFps_);
+    }
+  });
+  connect(&document_.session(), &Session::built, this, &SceneViewport::rebuild);
+  connect(&document_, &Document::selectedJointChanged, this, &SceneViewport::rebuild);
+  connect(&document_, &Document::viewOptionsChanged, this, &SceneViewport::rebuild);
+  connect(&document_, &Document::started, this, [this] { cameraFramed_ = false; });
+  connect(&document_, &Document::frameChanged, this, [this](int frame) {
+    if (scene_) scene_->setFrame(frame);
+    view_->requestPaint();
+  });
+}
+
+SceneViewport::~SceneViewport() = default;
+
+void SceneViewport::resetCamera() {
+  cameraFramed_ = false;
+  rebuild();
+}
+
+void SceneViewport::rebuild() {
+  const Build* b = document_.build();
+  if (!b || b->characters.empty()) return;
+  const bool trajectories = document_.showTrajectories() && !document_.selectedJoint().isEmpty();
+  const std::string joint = document_.selectedJoint().toStdString();
+  auto next = std::make_unique<vis::SceneView>();
+  for (const BuiltCharacter& c : b->characters) {
+    vis::CharacterInput ci;
+    ci.name = c.name;
+    ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
+    for (int j = 0; j < c.take.skeleton.jointCount(); ++j)
+      ci.jointNames.push_back(c.take.skeleton.name(j));
+    ci.positions = c.positions;
+    const int index = next->addCharacter(std::move(ci));
+    if (trajectories)
+      if (const auto j = c.take.skeleton.find(joint))
+        next->addTrajectory(index, *j, c.positions, 0, c.positions.frameCount() - 1,
+                            vis::TrajectoryStyle::Modified);
+  }
+  // The exaggerated character's take before exaggeration, placed as the scene places the
+  // character (placed on the worker with the build): its path in grey and, optionally, its
+  // skeleton translucent over the result.
+  if (b->primaryPlaced) {
+    const core::Trajectories& original = *b->primaryPlaced;
+    if (trajectories)
+      if (const auto j = b->primary.skeleton.find(joint))
+        next->addTrajectory(0, *j, original, 0, original.frameCount() - 1,
+                            vis::TrajectoryStyle::Original);
+    if (document_.showOriginal()) {
+      vis::CharacterInput reference;
+      reference.name = "original";
+      reference.parents.assign(b->primary.skeleton.parents().begin(),
+                               b->primary.skeleton.parents().end());
+      reference.positions = original;
+      reference.reference = true;
+      next->addCharacter(std::move(reference));  // last, so the others keep their colours
+    }
+  }
+  // End-point handles: where the moved joints end (before IK), placed like the character.
+  handles_ = edits::endPointHandles(document_.scene().characters[0], *b);
+  for (const auto& h : handles_) next->addHandle(h.point, vis::kTargetMarker);
+  next->setFrame(document_.frame());
+  view_->setRenderer(next->renderer());
+  // The camera is kept across rebuilds (so edits do not move the view) unless asked.
+  if (!cameraFramed_ || !scene_) {
+    next->frameCamera(
+        0, next->frameCount() - 1,
+        static_cast<double>(std::max(1, view_->width())) / std::max(1, view_->height()));
+    cameraFramed_ = true;
+  } else {
+    next->renderer()->GetActiveCamera()->DeepCopy(scene_->renderer()->GetActiveCamera());
+    next->renderer()->ResetCameraClippingRange();
+  }
+  scene_ = std::move(next);
+  view_->requestPaint();
+}
+
+void SceneViewport::dragHandle(int handle, double x, double y) {
+  if (handle < 0 || handle >= static_cast<int>(handles_.size()) || !scene_) return;
+  handles_[handle].point = scene_->fromPixel({x, y}, handles_[handle].point);
+  emit handlesDropped(handles_);
+}
+
+void SceneViewport::pick(double x, double y) {
+  if (!scene_) return;
+  // The joint drawn nearest the click, within 15 pixels.
+  double best = 15 * view_->devicePixelRatioF();
+  int bestCharacter = -1, bestJoint = -1;
+  const Build* b = document_.build();
+  for (int c = 0; b && c < static_cast<int>(b->characters.size()); ++c)
+    for (int j = 0; j < b->characters[c].positions.jointCount(); ++j) {
+      const Eigen::Vector2d p = scene_->toPixel(scene_->jointPosition(c, j));
+      const double d = (p - Eigen::Vector2d(x, y)).norm();
+      if (d < best) {
+        best = d;
+        bestCharacter = c;
+        bestJoint = j;
+      }
+    }
+  if (bestJoint < 0) return;
+  emit jointPicked(
+      QString::fromStdString(b->characters[bestCharacter].take.skeleton.name(bestJoint)),
+      QString::fromStdString(b->characters[bestCharacter].name));
+}
+
+}  // namespace trajex::gui

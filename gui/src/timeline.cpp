@@ -1,0 +1,97 @@
+#include "timeline.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDateTime>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSlider>
+#include <QStyle>
+#include <QToolButton>
+
+#include "document.h"
+#include "playback.h"
+
+namespace trajex::gui {
+
+namespace {
+constexpr double kSpeeds[] = {0.25, 0.5, 1, 2, 4};
+}
+
+Timeline::Timeline(Document& document, Playback& playback, QWidget* parent)
+    : QWidget(parent), document_(document), playback_(playback) {
+  auto* row = new QHBoxLayout(this);
+  row->setContentsMargins(4, 2, 4, 2);
+  auto button = [&](QStyle::StandardPixmap icon, const QString& tip) {
+    auto* b = new QToolButton(this);
+    b->setIcon(style()->standardIcon(icon));
+    b->setToolTip(tip);
+    row->addWidget(b);
+    return b;
+  };
+  connect(button(QStyle::SP_MediaSkipBackward, "To the start (Home)"), &QToolButton::clicked, this,
+          [this] { document_.setFrame(0); });
+  connect(button(QStyle::SP_MediaSeekBackward, "Step back (Left)"), &QToolButton::clicked, this,
+          [this] { playback_.step(-1); });
+  play_ = button(QStyle::SP_MediaPlay, "Play / pause (Space)");
+  play_->setCheckable(true);
+  connect(play_, &QToolButton::toggled, &playback_, &Playback::play);
+  connect(button(QStyle::SP_MediaSeekForward, "Step forward (Right)"), &QToolButton::clicked, this,
+          [this] { playback_.step(1); });
+  slider_ = new QSlider(Qt::Horizontal, this);
+  slider_->setRange(0, 0);
+  row->addWidget(slider_, 1);
+  connect(slider_, &QSlider::valueChanged, this, [this](int f) {
+    if (f != document_.frame()) document_.setFrame(f);
+  });
+  frameLabel_ = new QLabel("frame 0", this);
+  frameLabel_->setMinimumWidth(150);
+  row->addWidget(frameLabel_);
+  speed_ = new QComboBox(this);
+  for (const char* s : {"0.25×", "0.5×", "1×", "2×", "4×"}) speed_->addItem(s);
+  speed_->setCurrentIndex(2);
+  connect(speed_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { playback_.setSpeed(kSpeeds[i]); });
+  row->addWidget(speed_);
+  loop_ = new QCheckBox("Loop", this);
+  loop_->setChecked(playback_.loop());
+  connect(loop_, &QCheckBox::toggled, &playback_, &Playback::setLoop);
+  row->addWidget(loop_);
+
+  connect(&playback_, &Playback::playingChanged, this, [this](bool on) {
+    play_->blockSignals(true);
+    play_->setChecked(on);
+    play_->setIcon(style()->standardIcon(on ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+    play_->blockSignals(false);
+  });
+  connect(&playback_, &Playback::speedChanged, this, [this](double speed) {
+    for (int i = 0; i < 5; ++i)
+      if (std::abs(kSpeeds[i] - speed) < 1e-9) speed_->setCurrentIndex(i);
+  });
+  connect(&playback_, &Playback::loopChanged, loop_, &QCheckBox::setChecked);
+  connect(&document_, &Document::frameChanged, this, [this](int frame) {
+    // While playing, ten times a second: the 3D view shows every frame it can.
+    const qint64 now = QDateTime::currentMSecsSinceEpoch();
+    if (playback_.playing() && now - lastUpdate_ < 100) return;
+    lastUpdate_ = now;
+    showFrame(frame);
+  });
+  connect(&document_.session(), &Session::built, this, [this] {
+    slider_->blockSignals(true);
+    slider_->setRange(0, std::max(0, document_.frameCount() - 1));
+    slider_->blockSignals(false);
+    showFrame(document_.frame());
+  });
+}
+
+void Timeline::showFrame(int frame) {
+  slider_->blockSignals(true);
+  slider_->setValue(frame);
+  slider_->blockSignals(false);
+  frameLabel_->setText(QString("frame %1 / %2  %3 s")
+                           .arg(frame)
+                           .arg(std::max(0, document_.frameCount() - 1))
+                           .arg(frame * document_.frameTime(), 0, 'f', 3));
+}
+
+}  // namespace trajex::gui
