@@ -54,6 +54,27 @@ vtkSmartPointer<vtkTable> table(std::span<const double> x, std::span<const doubl
   return t;
 }
 
+// Indices of the samples min/max decimation keeps: first and last, and the lowest and highest
+// of each of `buckets` runs of samples, in index order.
+std::vector<std::size_t> keptSamples(std::span<const double> y, std::size_t buckets) {
+  std::vector<std::size_t> kept{0};
+  const std::size_t n = y.size();
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t i0 = std::max<std::size_t>(1, b * n / buckets);
+    const std::size_t i1 = std::min(n - 1, (b + 1) * n / buckets);
+    if (i0 >= i1) continue;
+    std::size_t lo = i0, hi = i0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (y[i] < y[lo]) lo = i;
+      if (y[i] > y[hi]) hi = i;
+    }
+    kept.push_back(std::min(lo, hi));
+    if (hi != lo) kept.push_back(std::max(lo, hi));
+  }
+  if (n > 1) kept.push_back(n - 1);
+  return kept;
+}
+
 struct Band {
   double x0, x1;
   Rgb color;
@@ -64,6 +85,7 @@ struct Band {
 
 struct ChartView::Impl {
   double scale = 1;
+  int decimationPixels = 0;
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkContextActor> actor;
   vtkNew<vtkChartXY> chart;
@@ -140,9 +162,24 @@ void ChartView::setLegendVisible(bool shown) {
   impl_->chart->SetShowLegend(shown);
 }
 
+void ChartView::setLineDecimation(int pixels) {
+  impl_->decimationPixels = std::max(0, pixels);
+}
+
 void ChartView::addLine(const std::string& label, std::span<const double> x,
                         std::span<const double> y, const Rgb& color, double width, bool dashed) {
   if (x.size() != y.size()) throw std::invalid_argument("a line needs as many x as y values");
+  const auto pixels = static_cast<std::size_t>(impl_->decimationPixels);
+  if (pixels > 0 && x.size() > 2 * pixels) {
+    std::vector<double> xs, ys;
+    for (std::size_t i : keptSamples(y, std::max<std::size_t>(1, pixels / 3))) {
+      xs.push_back(x[i]);
+      ys.push_back(y[i]);
+    }
+    // The range is the full line's: min/max decimation keeps every extreme anyway.
+    addLine(label, xs, ys, color, width, dashed);
+    return;
+  }
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
     impl_->x0 = std::min(impl_->x0, x[i]);

@@ -31,6 +31,12 @@ class ChartView {
   void setTitle(const std::string& title);
   void setAxisTitles(const std::string& x, const std::string& y);
   void setLegendVisible(bool shown);
+  // For a chart `pixels` wide on screen (0: off, the default): a line added afterwards with
+  // more than two samples per pixel keeps only the lowest and highest sample of every three
+  // pixels' worth, in their order, and its first and last. A line a few pixels wide looks the
+  // same, and is drawn several times faster: a chart's render costs about its points (CMU
+  // 86_01's 4,579 frames took a trajectory chart 35-75 ms to draw with Mesa's llvmpipe).
+  void setLineDecimation(int pixels);
   void addLine(const std::string& label, std::span<const double> x, std::span<const double> y,
                const Rgb& color, double width = 2.0, bool dashed = false);
   // Drawn over the whole height of the data once finish() knows it; not in the legend.
