@@ -12,6 +12,7 @@ add_library(trajex_gui STATIC
   src/scene_edits.cpp
   src/session.cpp
   src/document.cpp
+  src/ui_steps.cpp
   src/playback.cpp
   src/scene_viewport.cpp
   src/plots.cpp

@@ -8,13 +8,15 @@
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/reader.h"
+#include "ui_steps.h"
 #include "undo_commands.h"
 
 namespace trajex::gui {
 
 namespace fs = std::filesystem;
 
-Document::Document(QObject* parent) : QObject(parent), undo_(new QUndoStack(this)) {
+Document::Document(QObject* parent)
+    : QObject(parent), undo_(new QUndoStack(this)), steps_(new UiSteps(this)) {
   // Before any view follows the build (connected first): the joint they show and a frame
   // inside the take.
   connect(&session_, &Session::built, this, [this] {
@@ -25,6 +27,10 @@ Document::Document(QObject* parent) : QObject(parent), undo_(new QUndoStack(this
       selectedJoint_ = QString::fromStdString(edits::defaultJoint(s));
     frame_ = std::clamp(frame_, 0, std::max(0, frameCount() - 1));
   });
+}
+
+bool Document::busy() const {
+  return session_.busy() || !steps_->idle();
 }
 
 Document::~Document() {

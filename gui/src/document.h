@@ -17,6 +17,10 @@ class QUndoStack;
 
 namespace trajex::gui {
 
+class UiSteps;
+// The keys of the UI thread's steps after an edit (UiSteps::post).
+enum UiStep { UiStepScene, UiStepPlots };
+
 class Document : public QObject {
   Q_OBJECT
  public:
@@ -26,6 +30,10 @@ class Document : public QObject {
   Session& session() { return session_; }
   const Session& session() const { return session_; }
   QUndoStack& undoStack() { return *undo_; }
+  // Where the views queue what they remake after an edit, one step per turn of the event loop.
+  UiSteps& steps() { return *steps_; }
+  // Something is being built, filtered or remade for the views.
+  bool busy() const;
   const scene::Scene& scene() const { return session_.scene(); }
   const Build* build() const { return session_.build(); }
 
@@ -92,6 +100,7 @@ class Document : public QObject {
 
   Session session_;
   QUndoStack* undo_;
+  UiSteps* steps_;
   int frame_ = 0;
   QString selectedJoint_;
   double responseSigmaS_ = 0.1;

@@ -1,6 +1,7 @@
 #include "plots.h"
 
 #include <QDateTime>
+#include <QEvent>
 #include <QTimer>
 #include <cmath>
 
@@ -8,6 +9,7 @@
 #include "playback.h"
 #include "trajex/vis/chart_view.h"
 #include "trajex/vis/plots.h"
+#include "ui_steps.h"
 
 namespace trajex::gui {
 
@@ -16,6 +18,7 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
   for (int p = 0; p < Count; ++p) {
     views_[p] = new VtkViewWidget(false, surface, parent);
     views_[p]->setMinimumHeight(180);
+    views_[p]->installEventFilter(this);
     views_[p]->vtk().setPlayhead([this, p]() -> std::optional<VtkBridge::Playhead> {
       if (!charts_[p] || document_.frameCount() == 0) return std::nullopt;
       const double t = document_.frame() * document_.frameTime();
@@ -61,31 +64,33 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
 
 Plots::~Plots() = default;
 
+bool Plots::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() == QEvent::Resize)
+    for (int p = 0; p < Count; ++p)
+      if (watched == views_[p] && charts_[p] &&
+          views_[p]->width() * views_[p]->devicePixelRatioF() > decimatedFor_[p] + 0.5)
+        invalidate(1u << p);
+  return QObject::eventFilter(watched, event);
+}
+
 void Plots::invalidate(unsigned plots) {
   dirty_ |= plots;
   if (plots & (1u << Response)) requestResponse();
-  if (!stepPending_ && dirty_) {
-    stepPending_ = true;
-    QTimer::singleShot(0, this, &Plots::rebuildNext);
-  }
+  const unsigned ready = dirty_ & ~(responseRequested_ ? 1u << Response : 0u);
+  if (ready) document_.steps().post(UiStepPlots, [this] { rebuildNext(); });
 }
 
 void Plots::rebuildNext() {
-  stepPending_ = false;
-  // One chart per turn, in the order a user looks at them; the response once it is filtered.
+  // One chart per step, in the order a user looks at them; the response once it is filtered.
   for (int p : {Trajectory, BoneLength, Segments, Response}) {
     if (!(dirty_ & (1u << p))) continue;
     if (p == Response && responseRequested_) continue;
     dirty_ &= ~(1u << p);
     rebuild(p);
+    document_.steps().awaitPaint(*views_[p]);
     break;
   }
-  const unsigned ready = dirty_ & ~(responseRequested_ ? 1u << Response : 0u);
-  if (ready) {
-    stepPending_ = true;
-    // After this chart's paint, which the event loop runs first.
-    QTimer::singleShot(1, this, &Plots::rebuildNext);
-  }
+  invalidate(0);  // the rest in the next steps
 }
 
 void Plots::requestResponse() {
@@ -126,6 +131,9 @@ void Plots::rebuild(int plot) {
   context.frameTime = b->primary.motion.frameTime();
   try {
     auto chart = std::make_unique<vis::ChartView>(scale);
+    // No more points than the plot has pixels for (remade when it grows: eventFilter).
+    decimatedFor_[plot] = static_cast<int>(std::lround(views_[plot]->width() * scale));
+    chart->setLineDecimation(decimatedFor_[plot]);
     if (plot == Segments) {
       std::vector<std::string> names;
       for (const auto& s : document_.session().segments()) names.push_back(s.label);

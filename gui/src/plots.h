@@ -38,6 +38,9 @@ class Plots : public QObject {
   VtkViewWidget& view(int plot) { return *views_[plot]; }
   vis::ChartView* chart(int plot) { return charts_[plot].get(); }
 
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
   void invalidate(unsigned plots);  // bits 1 << Plot
   void rebuildNext();
@@ -49,8 +52,8 @@ class Plots : public QObject {
   Playback& playback_;
   VtkViewWidget* views_[Count] = {};
   std::unique_ptr<vis::ChartView> charts_[Count];
+  int decimatedFor_[Count] = {};  // the width (device pixels) each chart's lines were fitted to
   unsigned dirty_ = 0;
-  bool stepPending_ = false;
   // The LoG response of the first take before any edit (the same in every build of a document:
   // `responseTake_` names it) at σ `responseSigma_`.
   std::shared_ptr<const core::Trajectories> response_;

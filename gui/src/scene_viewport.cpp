@@ -4,9 +4,11 @@
 #include <vtkRenderer.h>
 
 #include <QDateTime>
+#include <QTimer>
 
 #include "document.h"
 #include "trajex/vis/scene_view.h"
+#include "ui_steps.h"
 
 namespace trajex::gui {
 
@@ -48,9 +50,11 @@ SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* pa
       emit fpsMeasured(measuredFps_);
     }
   });
-  connect(&document_.session(), &Session::built, this, &SceneViewport::rebuild);
-  connect(&document_, &Document::selectedJointChanged, this, &SceneViewport::rebuild);
-  connect(&document_, &Document::viewOptionsChanged, this, &SceneViewport::rebuild);
+  // Rebuilt in a turn of the event loop of its own, not in the handler of the build's arrival
+  // with every other panel's update: each turn stays short.
+  connect(&document_.session(), &Session::built, this, &SceneViewport::scheduleRebuild);
+  connect(&document_, &Document::selectedJointChanged, this, &SceneViewport::scheduleRebuild);
+  connect(&document_, &Document::viewOptionsChanged, this, &SceneViewport::scheduleRebuild);
   connect(&document_, &Document::started, this, [this] { cameraFramed_ = false; });
   connect(&document_, &Document::frameChanged, this, [this](int frame) {
     if (scene_) scene_->setFrame(frame);
@@ -59,6 +63,13 @@ SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* pa
 }
 
 SceneViewport::~SceneViewport() = default;
+
+void SceneViewport::scheduleRebuild() {
+  document_.steps().post(UiStepScene, [this] {
+    rebuild();
+    document_.steps().awaitPaint(*view_);
+  });
+}
 
 void SceneViewport::resetCamera() {
   cameraFramed_ = false;
@@ -75,8 +86,8 @@ void SceneViewport::rebuild() {
     vis::CharacterInput ci;
     ci.name = c.name;
     ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
-    for (int j = 0; j < c.take.skeleton.jointCount(); ++j)
-      ci.jointNames.push_back(c.take.skeleton.name(j));
+    // No joint names: the view shows no labels, and a label actor per joint per character
+    // made a rebuild several milliseconds longer.
     ci.positions = c.positions;
     const int index = next->addCharacter(std::move(ci));
     if (trajectories)

@@ -42,6 +42,7 @@ class SceneViewport : public QObject {
   void fpsMeasured(double fps);
 
  private:
+  void scheduleRebuild();
   void rebuild();
   void pick(double x, double y);
 
