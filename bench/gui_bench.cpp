@@ -146,13 +146,14 @@ void BM_Open86_01ToFirstFrame(benchmark::State& state) {
     QApplication::processEvents();
     QElapsedTimer clock;
     clock.start();
+    // Until the built scene has been painted once (the first paint with a scene in the view:
+    // the scene is made after the build arrives, and the plots later still).
+    bool shown = false;
+    const auto connection = QObject::connect(&window.view3d().vtk(), &gui::VtkBridge::painted,
+                                             [&] { shown = shown || window.sceneView(); });
     window.openFile(QString::fromStdString(amc));
-    // Until the built scene has been painted once.
-    while (!window.session().build() || window.session().busy())
-      QApplication::processEvents(QEventLoop::AllEvents, 2);
-    const int painted = window.view3d().framesPainted();
-    while (window.view3d().framesPainted() == painted)
-      QApplication::processEvents(QEventLoop::AllEvents, 2);
+    while (!shown) QApplication::processEvents(QEventLoop::AllEvents, 2);
+    QObject::disconnect(connection);
     state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
   }
 }
