@@ -21,6 +21,7 @@ add_library(trajex_core
   src/io/amc_reader.cpp
   src/io/reader.cpp
   src/io/positions_csv.cpp
+  src/io/csv.cpp
 )
 add_library(trajex::core ALIAS trajex_core)
 # trajex/core/version.h: the version from project(), for --version and the package files.

@@ -19,6 +19,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/csv.h"
 #include "trajex/core/io/positions_csv.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/load.h"
@@ -307,16 +308,6 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
   return result;
 }
 
-namespace {
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' || c == '\r' ? ' ' : c);
-  return out + "\"";
-}
-}  // namespace
-
 void writeSummary(const std::string& outDir, const OpOptions& options,
                   std::vector<TakeResult> results) {
   std::sort(results.begin(), results.end(),
@@ -335,8 +326,9 @@ void writeSummary(const std::string& outDir, const OpOptions& options,
   int failed = 0;
   for (const auto& r : results) {
     failed += !r.ok;
-    csv << csvField(r.take) << ',' << (r.ok ? "ok" : "failed") << ',' << (r.reused ? 1 : 0) << ','
-        << csvField(r.error) << ',' << r.frames << ',' << r.durationS << ',' << r.elapsedS;
+    csv << core::io::csvField(r.take) << ',' << (r.ok ? "ok" : "failed") << ','
+        << (r.reused ? 1 : 0) << ',' << core::io::csvField(r.error) << ',' << r.frames << ','
+        << r.durationS << ',' << r.elapsedS;
     json figures = json::object();
     for (const auto& n : figureNames) {
       csv << ',';

@@ -2,16 +2,20 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <map>
 
 #include "commands.h"
 #include "common.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/csv.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/ops/compose.h"
 
 namespace trajex::cli {
+
+namespace fs = std::filesystem;
 
 Action addComposeCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -24,25 +28,51 @@ Action addComposeCommand(CLI::App& app) {
       ->required();
   return [scenePath, outDir] {
     const scene::Scene s = scene::readScene(*scenePath);
+    // Every output is named before anything is built: character names become one file name
+    // each, inside the folder, none the same as another or as an input.
+    std::vector<ops::Output> outputs;
+    std::map<std::string, std::string> taken;  // file name → character
+    for (std::size_t i = 0; i < s.characters.size(); ++i) {
+      const std::string& name = s.characters[i].name;
+      const std::string file = ops::safeFileName(name) + ".bvh";
+      const std::string where = *scenePath + ": /characters/" + std::to_string(i) + "/name";
+      if (!taken.emplace(file, name).second)
+        throw core::InputError(where, 0,
+                               "'" + name + "' would be written to " + file +
+                                   ", as is another character; give the characters other names");
+      outputs.push_back({(fs::path(*outDir) / file).string(), core::io::OutputKind::Take, where});
+    }
+    const std::string positions = (fs::path(*outDir) / "positions.csv").string();
+    outputs.push_back({positions, core::io::OutputKind::Trajectories, "--output"});
+    std::vector<std::string> inputs{*scenePath};
+    for (const scene::CharacterSpec& c : s.characters) {
+      inputs.push_back(c.file);
+      inputs.push_back(c.skeleton);
+    }
+    ops::checkOutputs(outputs, inputs);
     const ops::ComposeResult result = ops::compose(s);
     std::error_code ec;
-    std::filesystem::create_directories(*outDir, ec);
+    fs::create_directories(*outDir, ec);
     if (ec) throw core::InputError(*outDir, 0, "cannot create the folder: " + ec.message());
     std::string csv = "character,frame,time,joint,x,y,z\n";
-    for (const ops::ComposedCharacter& c : result.characters) {
-      const std::string bvh = (std::filesystem::path(*outDir) / (c.name + ".bvh")).string();
+    for (std::size_t i = 0; i < result.characters.size(); ++i) {
+      const ops::ComposedCharacter& c = result.characters[i];
+      const std::string& bvh = outputs[i].path;
       core::io::writeBvh(bvh, c.take.skeleton, c.take.motion);
       const core::Trajectories p = core::jointPositions(c.take.skeleton, c.take.motion);
       const double dt = c.take.motion.frameTime();
+      const std::string character = core::io::csvField(c.name);
+      std::vector<std::string> joints;
+      for (int j = 0; j < p.jointCount(); ++j)
+        joints.push_back(core::io::csvField(c.take.skeleton.name(j)));
       for (int f = 0; f < p.frameCount(); ++f)
         for (int j = 0; j < p.jointCount(); ++j) {
           const Eigen::Vector3d v = p.position(j, f);
           fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
-                         c.name, f, f * dt, c.take.skeleton.name(j), v.x(), v.y(), v.z());
+                         character, f, f * dt, joints[j], v.x(), v.y(), v.z());
         }
       fmt::print("{}: {} ({} frames) -> {}\n", c.name, c.summary, c.take.motion.frameCount(), bvh);
     }
-    const std::string positions = (std::filesystem::path(*outDir) / "positions.csv").string();
     core::io::writeFileAtomically(positions, csv);
     for (const ops::ContactReport& c : result.contacts)
       fmt::print("contact {}: gap {:.3g} mean, {:.3g} max (before: {:.3g} mean, {:.3g} max)\n",

@@ -5,6 +5,7 @@
 #include "common.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/csv.h"
 #include "trajex/ops/options.h"
 
 namespace trajex::cli {
@@ -81,7 +82,8 @@ void writeResponseCsv(const std::string& path, const core::io::Take& take,
     for (int j = 0; j < response.jointCount(); ++j) {
       const Eigen::Vector3d r = response.position(j, f);
       fmt::format_to(std::back_inserter(out), "{},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", f,
-                     f * dt, take.skeleton.name(j), r.x(), r.y(), r.z(), r.norm());
+                     f * dt, core::io::csvField(take.skeleton.name(j)), r.x(), r.y(), r.z(),
+                     r.norm());
     }
   core::io::writeFileAtomically(path, out);
 }
@@ -93,9 +95,11 @@ void writeBoneLengthCsv(const std::string& path, const core::io::Take& take,
   for (Eigen::Index f = 0; f < bones.length.rows(); ++f)
     for (std::size_t b = 0; b < bones.bones.size(); ++b) {
       const int j = bones.bones[b];
-      fmt::format_to(std::back_inserter(out), "{},{:.10g},{}-{},{:.10g},{:.10g}\n", f,
-                     static_cast<double>(f) * dt, take.skeleton.name(take.skeleton.parent(j)),
-                     take.skeleton.name(j), bones.length(f, b), bones.relative(f, b));
+      fmt::format_to(std::back_inserter(out), "{},{:.10g},{},{:.10g},{:.10g}\n", f,
+                     static_cast<double>(f) * dt,
+                     core::io::csvField(take.skeleton.name(take.skeleton.parent(j)) + "-" +
+                                        take.skeleton.name(j)),
+                     bones.length(f, b), bones.relative(f, b));
     }
   core::io::writeFileAtomically(path, out);
 }

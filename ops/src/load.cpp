@@ -33,6 +33,20 @@ std::vector<std::string> jointNames(const core::Skeleton& skeleton) {
   return names;
 }
 
+std::string safeFileName(const std::string& name) {
+  std::string out;
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    const bool bad = u < 0x20 || u == 0x7f || c == '/' || c == '\\' || c == ':' || c == '*' ||
+                     c == '?' || c == '"' || c == '<' || c == '>' || c == '|';
+    out += bad ? '_' : c;
+  }
+  if (out.empty() || out.front() == '.') out.insert(out.begin(), '_');
+  // File names have a length limit; keep the start, which is what people read.
+  if (out.size() > 200) out.resize(200);
+  return out;
+}
+
 std::vector<std::string> inputsOf(const core::io::Take& take) {
   std::vector<std::string> out{take.motionPath};
   if (!take.skeletonPath.empty() && take.skeletonPath != take.motionPath)

@@ -857,3 +857,41 @@ TEST_F(Cli, OutputsReplaceOnlyRegularFiles) {
     entries += e.path().filename().string().find(".trajex-") != std::string::npos;
   EXPECT_EQ(entries, 0);
 }
+
+// Scene character names become one file name each inside the output folder: never a path out
+// of it, never the scene itself, never two characters in one file.
+TEST_F(Cli, ComposeNamesStayInsideTheOutputFolder) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  auto scene = [&](const std::string& a, const std::string& b) {
+    return write("scene.json", R"({"characters": [{"name": ")" + a + R"(", "file": ")" + walk +
+                                   R"("}, {"name": ")" + b + R"(", "file": ")" + walk + R"("}]})");
+  };
+  const fs::path out = dir / "out";
+  Result r = run("compose " + scene("../../escape", "/tmp/absolute").string() + " -o " +
+                 out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "_.._.._escape.bvh"));
+  EXPECT_TRUE(fs::exists(out / "_tmp_absolute.bvh"));
+  EXPECT_FALSE(fs::exists(dir / "escape.bvh"));
+  // A NUL in the name is not where the file name ends.
+  r = run("compose " + scene("scene.json\\u0000", "b").string() + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "scene.json_.bvh"));
+  EXPECT_NE(slurp(dir / "scene.json").find("characters"), std::string::npos);
+  r = run("compose " + scene("a/b", "a_b").string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/characters/1/name"), std::string::npos) << r.err;
+}
+
+// CSV fields are quoted as RFC 4180 says, and names a spreadsheet would run are defused.
+TEST_F(Cli, CsvFieldsAreQuoted) {
+  std::string bvh = smallBvh();
+  bvh.replace(bvh.find("JOINT Spine"), 11, "JOINT a,b\"c");
+  bvh.replace(bvh.find("ROOT Hips"), 9, "ROOT =1+1");
+  const fs::path take = write("names.bvh", bvh);
+  Result r = run("positions " + take.string() + " -o " + (dir / "p.csv").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(dir / "p.csv");
+  EXPECT_NE(csv.find(",\"a,b\"\"c\","), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",\"'=1+1\","), std::string::npos) << csv;
+}

@@ -4,6 +4,7 @@
 
 #include "number_format.h"
 #include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/csv.h"
 
 namespace trajex::core::io {
 
@@ -15,6 +16,9 @@ std::string formatPositionsCsv(const std::vector<std::string>& jointNames,
   std::string out = "frame,time,joint,x,y,z\n";
   out.reserve(out.size() +
               static_cast<std::size_t>(positions.frameCount()) * positions.jointCount() * 64);
+  std::vector<std::string> names;
+  names.reserve(jointNames.size());
+  for (const std::string& name : jointNames) names.push_back(csvField(name));
   for (int f = 0; f < positions.frameCount(); ++f) {
     const int frame = options.firstFrame + f;
     std::string prefix = std::to_string(frame) + ",";
@@ -22,7 +26,7 @@ std::string formatPositionsCsv(const std::vector<std::string>& jointNames,
     prefix += ',';
     for (int j = 0; j < positions.jointCount(); ++j) {
       out += prefix;
-      out += jointNames[j];
+      out += names[j];
       const Eigen::Vector3d p = positions.position(j, f) * options.scale;
       for (int c = 0; c < 3; ++c) {
         out += ',';

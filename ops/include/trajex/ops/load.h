@@ -34,6 +34,11 @@ struct Output {
 // Before anything is computed: every output has an extension a writer of its kind writes, none
 // is one of the inputs, and no two are the same file. InputError naming the option otherwise.
 void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs);
+// A name users gave (a scene character's, a segment's) as one file name inside an output
+// folder: path separators, control characters and bytes a shell or another system reads
+// specially become '_', as does a leading dot; an empty name is "_". Never "." or "..".
+std::string safeFileName(const std::string& name);
+
 // The files a take was read from.
 std::vector<std::string> inputsOf(const core::io::Take& take);
 
