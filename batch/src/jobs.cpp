@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "trajex/batch/batch.h"
@@ -66,20 +67,21 @@ std::vector<Job> readManifest(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
-    std::istringstream fields(line);
-    std::vector<std::string> tokens;
-    for (std::string t; fields >> t;) tokens.push_back(t);
-    if (tokens.empty()) continue;
-    if (tokens.size() > 2)
-      throw core::InputError(
-          path, number,
-          "expected `TAKE [SKELETON.asf]`, found " + std::to_string(tokens.size()) + " fields");
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    line = line.substr(first, line.find_last_not_of(" \t") - first + 1);
+    // A line is the take's whole path, spaces and all, optionally followed by its skeleton: the
+    // last field when it names an .asf and what stands before it names a take.
+    std::vector<std::string> tokens{line};
+    const auto gap = line.find_last_of(" \t");
+    if (gap != std::string::npos && core::io::extensionOf(line.substr(gap + 1)) == ".asf") {
+      const std::string head = line.substr(0, line.find_last_not_of(" \t", gap) + 1);
+      if (isTake(head)) tokens = {head, line.substr(gap + 1)};
+    }
     if (!isTake(tokens[0]))
-      throw core::InputError(
-          path, number,
-          "expected a take (" + core::io::takeFilePatterns() + "), found '" + tokens[0] + "'");
-    if (tokens.size() == 2 && core::io::extensionOf(tokens[1]) != ".asf")
-      throw core::InputError(path, number, "expected an .asf skeleton, found '" + tokens[1] + "'");
+      throw core::InputError(path, number,
+                             "expected `TAKE [SKELETON.asf]` with a take (" +
+                                 core::io::takeFilePatterns() + "), found '" + line + "'");
     auto resolve = [&](const std::string& t) {
       const fs::path p(t);
       return (p.is_absolute() ? p : base / p).lexically_normal();
@@ -97,8 +99,72 @@ std::vector<Job> readManifest(const std::string& path) {
     jobs.push_back(std::move(job));
   }
   if (jobs.empty()) throw core::InputError(path, 0, "the manifest lists no takes");
+  // A take listed twice runs once (and must not be told apart from itself below).
+  std::set<std::pair<std::string, std::string>> listed;
+  std::erase_if(jobs, [&](const Job& j) {
+    std::error_code ec;
+    return !listed
+                .emplace(fs::weakly_canonical(j.input, ec).string(),
+                         j.skeleton.empty() ? "" : fs::weakly_canonical(j.skeleton, ec).string())
+                .second;
+  });
   disambiguate(jobs);
   return jobs;
+}
+
+namespace {
+// The path as it will be, resolved through the links that exist (for comparisons).
+fs::path resolved(const std::string& path) {
+  std::error_code ec;
+  return fs::weakly_canonical(fs::absolute(path, ec), ec);
+}
+bool inside(const fs::path& child, const fs::path& parent) {
+  auto c = child.begin(), p = parent.begin();
+  for (; p != parent.end() && !p->empty(); ++p, ++c)
+    if (c == child.end() || *c != *p) return false;
+  return true;
+}
+}  // namespace
+
+void checkJobs(std::vector<Job>& jobs, const OpOptions& options, const std::string& outDir,
+               const std::string& inputRoot) {
+  const fs::path out = resolved(outDir);
+  if (!inputRoot.empty()) {
+    const fs::path in = resolved(inputRoot);
+    if (inside(out, in))
+      throw core::InputError("--output", 0,
+                             "'" + outDir + "' is " + (out == in ? "" : "inside ") +
+                                 "the input folder " + inputRoot +
+                                 "; outputs go to a folder of their own");
+  }
+  std::set<std::pair<fs::path, fs::path>> seen;
+  std::erase_if(jobs, [&](const Job& j) {
+    return !seen.emplace(resolved(j.input), j.skeleton.empty() ? fs::path() : resolved(j.skeleton))
+                .second;
+  });
+  std::map<fs::path, std::string> writers;  // output → take that writes it
+  for (const char* reserved : {"summary.csv", "summary.json"})
+    writers.emplace(out / reserved, std::string("the batch summary"));
+  std::set<fs::path> inputs;
+  for (const Job& j : jobs) {
+    inputs.insert(resolved(j.input));
+    if (!j.skeleton.empty()) inputs.insert(resolved(j.skeleton));
+  }
+  for (const Job& j : jobs) {
+    std::vector<std::string> paths = outputPaths(j, options, outDir);
+    paths.push_back(recordPath(j, outDir));
+    for (const std::string& p : paths) {
+      const fs::path r = resolved(p);
+      if (inputs.count(r))
+        throw core::InputError(j.input, j.line,
+                               "its output " + p + " is one of the inputs; choose another -o");
+      const auto [it, fresh] = writers.emplace(r, j.input);
+      if (!fresh)
+        throw core::InputError(
+            j.input, j.line,
+            "its output " + p + " is also written by " + it->second + "; rename one of the takes");
+    }
+  }
 }
 
 }  // namespace trajex::batch

@@ -269,7 +269,14 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
       if (complete) {
         std::ifstream in(record);
         const json r = json::parse(in, nullptr, false);
-        if (!r.is_discarded() && r.value("input_sha256", "") == inputHash &&
+        // The outputs must be the ones the record wrote: a truncated or edited one is redone.
+        bool outputsIntact = r.is_object() && r.contains("outputs_sha256") &&
+                             r["outputs_sha256"].is_array() &&
+                             r["outputs_sha256"].size() == outputs.size();
+        for (std::size_t i = 0; outputsIntact && i < outputs.size(); ++i)
+          outputsIntact = r["outputs_sha256"][i].is_string() &&
+                          r["outputs_sha256"][i].get<std::string>() == fileSha256(outputs[i]);
+        if (!r.is_discarded() && outputsIntact && r.value("input_sha256", "") == inputHash &&
             r.value("options", "") == optionsLine && r.contains("result") &&
             (job.skeleton.empty() || r.value("skeleton_sha256", "") == fileSha256(job.skeleton))) {
           TakeResult kept = resultFromJson(r["result"].dump());
@@ -285,6 +292,8 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
     result.figures = process(take, job, options, outputs);
     result.ok = true;
     result.elapsedS = seconds() - start;
+    std::vector<std::string> outputHashes;
+    for (const std::string& o : outputs) outputHashes.push_back(fileSha256(o));
     // The record goes last: a run killed before it leaves the take to be redone.
     const json r = {
         {"trajex_record", 1},
@@ -294,6 +303,7 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
         {"skeleton_sha256", take.skeletonPath.empty() ? "" : fileSha256(take.skeletonPath)},
         {"options", optionsLine},
         {"outputs", outputs},
+        {"outputs_sha256", outputHashes},
         {"result", json::parse(resultToJson(result))}};
     core::io::writeFileAtomically(record, r.dump(2) + "\n");
   } catch (const std::exception& e) {

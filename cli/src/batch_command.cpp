@@ -80,9 +80,10 @@ Action addBatchCommand(CLI::App& app) {
         core::parseChoice<segmentation::SegmentMethod>(a->segmentMethod, "--segment-method");
     a->options.keepFeet = !a->noKeepFeet;
     batch::validateOptions(a->options);
-    const std::vector<batch::Job> jobs =
+    std::vector<batch::Job> jobs =
         a->input.empty() ? batch::readManifest(a->manifest) : batch::discoverJobs(a->input);
     if (jobs.empty()) throw core::InputError(a->input, 0, "no .bvh or .amc takes in the folder");
+    batch::checkJobs(jobs, a->options, a->output, a->input);
     const int threads =
         a->jobs > 0 ? a->jobs : static_cast<int>(std::thread::hardware_concurrency());
     std::vector<batch::TakeResult> results;

@@ -244,12 +244,56 @@ TEST_F(Batch, BadArgumentsAndManifests) {
                                   " --op positions -o " + (*root / "x").string() + " 2>" + err)
                                      .c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
-  EXPECT_NE(slurp(err).find("bad.txt:3: expected `TAKE [SKELETON.asf]`, found 3 fields"),
-            std::string::npos)
+  EXPECT_NE(slurp(err).find("bad.txt:3: expected `TAKE [SKELETON.asf]`"), std::string::npos)
       << slurp(err);
   EXPECT_EQ(run(trajex() + " batch --op positions -o x"), 2);
   EXPECT_EQ(run(trajex() + " batch --input /nonexistent --op positions -o x"), 2);
   EXPECT_EQ(run(trajex() + " batch --input . --op wiggle -o x"), 2);
+}
+
+// The batch never writes where it reads or over its own outputs: -o is not the input folder or
+// inside it, two takes never share an output, the summary is nobody's output, a take listed
+// twice runs once, and manifest paths may hold spaces.
+TEST_F(Batch, OutputsNeverMeetInputsOrEachOther) {
+  const fs::path in = *root / "guard";
+  fs::create_directories(in / "with space");
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  fs::copy_file(walk, in / "with space" / "walk one.bvh");
+  auto batch = [&](const std::string& args) {
+    const std::string err = (*root / "guard_err.txt").string();
+    const int status =
+        std::system((trajex() + " batch " + args + " 2>" + err + " >/dev/null").c_str());
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err));
+  };
+  auto r = batch("--input " + in.string() + " --op positions -o " + in.string());
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("is the input folder"), std::string::npos) << r.second;
+  r = batch("--input " + in.string() + " --op positions -o " + (in / "out").string());
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("inside the input folder"), std::string::npos) << r.second;
+  fs::copy_file(walk, in / "summary.bvh");
+  r = batch("--input " + in.string() + " --op positions -o " + (*root / "guard_out").string());
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("the batch summary"), std::string::npos) << r.second;
+  fs::remove(in / "summary.bvh");
+  // A manifest: a path with spaces, listed twice.
+  const fs::path manifest = in / "takes.txt";
+  std::ofstream(manifest) << "with space/walk one.bvh\n  with space/walk one.bvh  # again\n";
+  const fs::path out = *root / "guard_manifest";
+  r = batch("--manifest " + manifest.string() + " --op positions -o " + out.string());
+  ASSERT_EQ(r.first, 0) << r.second;
+  EXPECT_EQ(summary(out)["takes"].get<int>(), 1);
+  EXPECT_TRUE(fs::exists(out / "with space" / "walk one.csv"));
+  // --resume redoes a take whose output was cut short since.
+  const fs::path csv = out / "with space" / "walk one.csv";
+  const std::string whole = slurp(csv);
+  fs::resize_file(csv, whole.size() / 2);
+  r = batch("--manifest " + manifest.string() + " --op positions --resume -o " + out.string());
+  ASSERT_EQ(r.first, 0) << r.second;
+  EXPECT_EQ(resumedCount(out), 0);
+  EXPECT_EQ(slurp(csv), whole);
+  r = batch("--manifest " + manifest.string() + " --op positions --resume -o " + out.string());
+  EXPECT_EQ(resumedCount(out), 1);
 }
 
 }  // namespace

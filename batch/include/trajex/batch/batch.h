@@ -127,6 +127,12 @@ class Progress {
 std::vector<TakeResult> runLocal(const std::vector<Job>& jobs, const OpOptions& options,
                                  const std::string& outDir, bool resume, int threads);
 
+// Before any take runs: the same take listed twice runs once; no two takes write one file, none
+// writes summary.csv or summary.json, no output is an input, and the output folder is neither
+// the input folder (`inputRoot`, empty for a manifest) nor inside it. InputError otherwise.
+void checkJobs(std::vector<Job>& jobs, const OpOptions& options, const std::string& outDir,
+               const std::string& inputRoot);
+
 // Every option checked once, before any take runs: an InputError naming the option.
 void validateOptions(const OpOptions& options);
 
