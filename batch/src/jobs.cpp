@@ -10,6 +10,7 @@
 #include "trajex/batch/batch.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/formats.h"
+#include "trajex/core/io/text_file.h"
 
 namespace trajex::batch {
 
@@ -56,8 +57,7 @@ std::vector<Job> discoverJobs(const std::string& dir) {
 }
 
 std::vector<Job> readManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, 0, "cannot open the manifest");
+  std::istringstream in(core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a manifest"));
   const fs::path base = fs::path(path).parent_path();
   std::vector<Job> jobs;
   std::string line;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "trajex/core/error.h"
+#include "trajex/core/io/text_file.h"
 
 namespace trajex::ops {
 
@@ -121,11 +122,11 @@ NamedTarget parseTarget(const std::string& text, const std::string& option) {
 }
 
 std::vector<NamedTarget> readTargetsFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) bad(path, "cannot open the targets file");
+  const std::string text =
+      core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a targets file");
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     bad(path, std::string("not valid JSON: ") + e.what());
   }

@@ -8,6 +8,7 @@
 #include "trajex/core/io/asf_amc.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/formats.h"
+#include "trajex/core/io/text_file.h"
 
 namespace trajex::ops {
 
@@ -15,11 +16,10 @@ namespace {
 
 // {"source joint": "target joint", ...}
 std::vector<std::pair<std::string, std::string>> readJointMap(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, 0, "cannot open the joint map");
+  const std::string text = core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a joint map");
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
   }

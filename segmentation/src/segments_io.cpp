@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "trajex/core/error.h"
+#include "trajex/core/io/text_file.h"
 
 namespace trajex::segmentation {
 
@@ -40,8 +41,7 @@ std::string formatSegmentsJson(const std::vector<Segment>& segments, double fram
 
 namespace {
 std::vector<std::vector<std::string>> readCsv(const std::string& path, const std::string& header) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, 0, "cannot open the file");
+  std::istringstream in(core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a CSV table"));
   std::vector<std::vector<std::string>> rows;
   std::string line;
   long number = 0;

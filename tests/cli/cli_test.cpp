@@ -895,3 +895,23 @@ TEST_F(Cli, CsvFieldsAreQuoted) {
   EXPECT_NE(csv.find(",\"a,b\"\"c\","), std::string::npos) << csv;
   EXPECT_NE(csv.find(",\"'=1+1\","), std::string::npos) << csv;
 }
+
+// Inputs are read only from regular files of a bounded size: a FIFO does not hang, /dev/zero does
+// not fill the memory.
+TEST_F(Cli, InputsAreRegularFiles) {
+  const fs::path fifo = dir / "take.bvh";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  Result r = run("info " + fifo.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is a FIFO"), std::string::npos) << r.err;
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  for (const std::string& args :
+       {"compose /dev/zero -o " + (dir / "o").string(),
+        "stretch " + walk + " --targets-json /dev/zero -o " + (dir / "o.csv").string(),
+        "batch --manifest /dev/zero --op positions -o " + (dir / "o").string(),
+        "segment-eval --truth /dev/zero --trial x --pred /dev/zero"}) {
+    r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("is a character device"), std::string::npos) << args << "\n" << r.err;
+  }
+}

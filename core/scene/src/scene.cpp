@@ -9,6 +9,7 @@
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/text_file.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/rotation.h"
 
@@ -303,11 +304,7 @@ void writeScene(const Scene& scene, const std::string& path) {
 }
 
 Scene readScene(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(path, 0, "cannot open the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseScene(ss.str(), path);
+  return parseScene(core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a scene file"), path);
 }
 
 }  // namespace trajex::scene

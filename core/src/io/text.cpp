@@ -1,24 +1,48 @@
 #include "text.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "trajex/core/io/text_file.h"
+
+namespace trajex::core::io {
+
+std::string readTextFile(const std::string& path, std::size_t limit, const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw InputError(path, 0,
+                     std::string("is ") +
+                         (S_ISDIR(st.st_mode)    ? "a folder"
+                          : S_ISFIFO(st.st_mode) ? "a FIFO"
+                          : S_ISCHR(st.st_mode)  ? "a character device"
+                                                 : "not a regular file") +
+                         "; expected " + what + " in a regular file");
+  if (static_cast<std::size_t>(st.st_size) > limit)
+    throw InputError(path, 0,
+                     "is " + std::to_string(st.st_size >> 20) + " MiB; trajex reads " + what +
+                         " of at most " + std::to_string(limit >> 20) + " MiB");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
+  std::string data(static_cast<std::size_t>(st.st_size), '\0');
+  in.read(data.data(), static_cast<std::streamsize>(data.size()));
+  if (in.gcount() != static_cast<std::streamsize>(data.size()))
+    throw InputError(path, 0, "cannot read the file");
+  return data;
+}
+
+}  // namespace trajex::core::io
+
 namespace trajex::core::io::detail {
 
 std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(path, 0, "cannot read the file (not a regular file?)");
-  std::string data(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  in.read(data.data(), size);
-  if (!in) throw InputError(path, 0, "cannot read the file");
-  return data;
+  return readTextFile(path, kMaxTakeBytes, "a take");
 }
 
 long lineOf(std::string_view text, std::size_t pos) {
