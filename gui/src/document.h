@@ -19,7 +19,7 @@ namespace trajex::gui {
 
 class UiSteps;
 // The keys of the UI thread's steps after an edit (UiSteps::post).
-enum UiStep { UiStepScene, UiStepPlots };
+enum UiStep { UiStepScene, UiStepPlots, UiStepWarmUp };
 
 class Document : public QObject {
   Q_OBJECT

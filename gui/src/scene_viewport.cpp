@@ -1,7 +1,9 @@
 #include "scene_viewport.h"
 
 #include <vtkCamera.h>
+#include <vtkCullerCollection.h>
 #include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
 
 #include <QDateTime>
 #include <QTimer>
@@ -68,7 +70,44 @@ void SceneViewport::scheduleRebuild() {
   document_.steps().post(UiStepScene, [this] {
     rebuild();
     document_.steps().awaitPaint(*view_);
+    if (!referenceWarmedUp_ && document_.build() && !document_.build()->characters.empty())
+      document_.steps().post(UiStepWarmUp, [this] { warmUpReference(); });
   });
+}
+
+void SceneViewport::warmUpReference() {
+  // The see-through original is drawn with GL programs of its own, and compiling them (Mesa's
+  // software rasterizer) made the first exaggeration's first paint 25-40 ms longer, over the
+  // 50 ms an edit may hold the UI thread. They are compiled once per view here, in a paint of
+  // their own after the first scene is shown: a reference skeleton behind a camera of its own,
+  // so it draws no pixel.
+  const Build* b = document_.build();
+  if (referenceWarmedUp_ || !b || b->characters.empty()) return;
+  const BuiltCharacter& c = b->characters.front();
+  if (c.positions.frameCount() == 0) return;
+  referenceWarmedUp_ = true;
+  vis::CharacterInput reference;
+  reference.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
+  reference.positions = core::Trajectories(c.positions.jointCount(), 1);
+  const double nearest =
+      c.positions.data().row(0).reshaped(3, c.positions.jointCount()).row(2).minCoeff();
+  for (int j = 0; j < c.positions.jointCount(); ++j)
+    reference.positions.setPosition(
+        j, 0, c.positions.position(j, 0) + Eigen::Vector3d(0, 0, 10 - nearest));
+  reference.reference = true;
+  vis::SceneView warm;
+  warm.addCharacter(std::move(reference));
+  vtkSmartPointer<vtkRenderer> renderer = warm.renderer();
+  // Not culled (a culled prop is not drawn, so its programs are not made), and behind the
+  // camera: every joint lies at z >= 10 and the camera looks from the origin towards -z.
+  renderer->GetCullers()->RemoveAllItems();
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetPosition(0, 0, 0);
+  camera->SetFocalPoint(0, 0, -1);
+  camera->SetViewUp(0, 1, 0);
+  camera->SetClippingRange(0.1, 1);
+  view_->vtk().warmUp(renderer);
+  document_.steps().awaitPaint(*view_);
 }
 
 void SceneViewport::resetCamera() {
@@ -77,8 +116,14 @@ void SceneViewport::resetCamera() {
 }
 
 void SceneViewport::rebuild() {
-  const Build* b = document_.build();
+  const std::shared_ptr<const Build> shared = document_.session().sharedBuild();
+  const Build* b = shared.get();
   if (!b || b->characters.empty()) return;
+  // The views share the build's positions (kept alive with it) instead of copying them: a copy
+  // of each character's, on CMU 86_01, held the UI thread about 10 ms per character.
+  auto sharedPositions = [&](const core::Trajectories& p) {
+    return std::shared_ptr<const core::Trajectories>(shared, &p);
+  };
   const bool trajectories = document_.showTrajectories() && !document_.selectedJoint().isEmpty();
   const std::string joint = document_.selectedJoint().toStdString();
   auto next = std::make_unique<vis::SceneView>();
@@ -88,8 +133,7 @@ void SceneViewport::rebuild() {
     ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
     // No joint names: the view shows no labels, and a label actor per joint per character
     // made a rebuild several milliseconds longer.
-    ci.positions = c.positions;
-    const int index = next->addCharacter(std::move(ci));
+    const int index = next->addCharacter(std::move(ci), sharedPositions(c.positions));
     if (trajectories)
       if (const auto j = c.take.skeleton.find(joint))
         next->addTrajectory(index, *j, c.positions, 0, c.positions.frameCount() - 1,
@@ -109,9 +153,9 @@ void SceneViewport::rebuild() {
       reference.name = "original";
       reference.parents.assign(b->primary.skeleton.parents().begin(),
                                b->primary.skeleton.parents().end());
-      reference.positions = original;
       reference.reference = true;
-      next->addCharacter(std::move(reference));  // last, so the others keep their colours
+      next->addCharacter(std::move(reference),
+                         sharedPositions(original));  // last, so the others keep their colours
     }
   }
   // End-point handles: where the moved joints end (before IK), placed like the character.

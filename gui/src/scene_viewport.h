@@ -44,6 +44,7 @@ class SceneViewport : public QObject {
  private:
   void scheduleRebuild();
   void rebuild();
+  void warmUpReference();
   void pick(double x, double y);
 
   Document& document_;
@@ -52,6 +53,7 @@ class SceneViewport : public QObject {
   std::vector<edits::Handle> handles_;
   int draggedHandle_ = -1;
   bool cameraFramed_ = false;
+  bool referenceWarmedUp_ = false;
   double measuredFps_ = 0;
   int paintsAtLastSample_ = 0;
   qint64 lastFpsSample_ = 0;

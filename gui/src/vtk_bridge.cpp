@@ -16,6 +16,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace trajex::gui {
 
@@ -84,6 +85,11 @@ void VtkBridge::requestRender() {
 }
 
 void VtkBridge::requestPlayhead() {
+  surface_.schedulePaint();
+}
+
+void VtkBridge::warmUp(vtkSmartPointer<vtkRenderer> renderer) {
+  warmUp_ = std::move(renderer);
   surface_.schedulePaint();
 }
 
@@ -158,6 +164,20 @@ void VtkBridge::paint() {
   vtkOpenGLState* state = window_->GetState();
   state->Reset();
   state->Push();
+  if (warmUp_ && !needsRender_ && framesRendered_ > 0) {
+    // Rendered alone and without erasing, so VTK's framebuffer keeps the last frame, which is
+    // shown again below; its props draw nothing, so what the view shows does not change.
+    vtkRendererCollection* shown = window_->GetRenderers();
+    std::vector<vtkSmartPointer<vtkRenderer>> kept;
+    for (shown->InitTraversal(); vtkRenderer* r = shown->GetNextItem();) kept.emplace_back(r);
+    for (auto& r : kept) window_->RemoveRenderer(r);
+    warmUp_->SetErase(false);
+    window_->AddRenderer(warmUp_);
+    window_->Render();
+    window_->RemoveRenderer(warmUp_);
+    for (auto& r : kept) window_->AddRenderer(r);
+    warmUp_ = nullptr;
+  }
   if (needsRender_) {
     window_->Render();
     needsRender_ = false;

@@ -65,6 +65,10 @@ class VtkBridge : public QObject {
   void requestRender();
   // Only the playhead moved: the next paint shows the last frame again with the playhead.
   void requestPlayhead();
+  // The next paint also renders `renderer` (whose props must draw nothing visible) over the
+  // last frame, in a paint of its own: the GL programs its props need are compiled then,
+  // before a scene that needs them arrives, instead of in that scene's first paint.
+  void warmUp(vtkSmartPointer<vtkRenderer> renderer);
 
   // The surface's context must be current for these three, and for paint() the framebuffer the
   // frame goes to must be bound. paint() renders if the scene changed since the last render,
@@ -105,6 +109,7 @@ class VtkBridge : public QObject {
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
   vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkRenderer> warmUp_;
   QPoint pressedAt_;
   bool inPaint_ = false;
   bool dragging_ = false;

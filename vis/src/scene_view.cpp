@@ -141,7 +141,8 @@ struct SkeletonActors {
 };
 
 struct Character {
-  CharacterInput input;
+  CharacterInput input;  // without its positions: those are shared, below
+  std::shared_ptr<const core::Trajectories> positions;
   Rgb color;
   double radius = 0;
   std::unique_ptr<SkeletonActors> actors;
@@ -228,12 +229,20 @@ vtkRenderer* SceneView::renderer() const {
 }
 
 int SceneView::addCharacter(CharacterInput input) {
-  if (static_cast<int>(input.parents.size()) != input.positions.jointCount())
+  auto positions = std::make_shared<const core::Trajectories>(std::move(input.positions));
+  input.positions = {};
+  return addCharacter(std::move(input), std::move(positions));
+}
+
+int SceneView::addCharacter(CharacterInput input,
+                            std::shared_ptr<const core::Trajectories> positions) {
+  if (!positions || static_cast<int>(input.parents.size()) != positions->jointCount())
     throw core::InputError("a character needs one parent per joint");
   Character c;
+  c.positions = std::move(positions);
   const int index = static_cast<int>(impl_->characters.size());
   c.color = input.reference ? kOriginalTrajectory : characterColor(index);
-  c.radius = 0.012 * standingHeight(input.positions);
+  c.radius = 0.012 * standingHeight(*c.positions);
   c.actors = std::make_unique<SkeletonActors>();
   c.actors->build(input.parents, input.reference ? 0.8 * c.radius : c.radius,
                   input.reference ? kReferenceSkeleton : c.color, 1.0, input.reference);
@@ -260,7 +269,7 @@ int SceneView::characterCount() const {
 
 int SceneView::frameCount() const {
   int n = 0;
-  for (const auto& c : impl_->characters) n = std::max(n, c.input.positions.frameCount());
+  for (const auto& c : impl_->characters) n = std::max(n, c.positions->frameCount());
   return n;
 }
 
@@ -373,12 +382,12 @@ void SceneView::setJointLabels(bool shown) {
 void SceneView::setFrame(int frame) {
   impl_->frame = std::max(0, frame);
   for (auto& c : impl_->characters) {
-    const int n = c.input.positions.frameCount();
+    const int n = c.positions->frameCount();
     if (n == 0) continue;
     const int f = std::min(impl_->frame, n - 1);
-    c.actors->pose(c.input.positions, f);
+    c.actors->pose(*c.positions, f);
     for (std::size_t j = 0; j < c.labels.size(); ++j) {
-      const Eigen::Vector3d p = c.input.positions.position(static_cast<int>(j), f);
+      const Eigen::Vector3d p = c.positions->position(static_cast<int>(j), f);
       c.labels[j]->SetPosition(p.x(), p.y(), p.z());
     }
   }
@@ -390,10 +399,10 @@ int SceneView::frame() const {
 
 Eigen::Vector3d SceneView::jointPosition(int character, int joint) const {
   const Character& c = impl_->characters.at(character);
-  if (joint < 0 || joint >= c.input.positions.jointCount())
+  if (joint < 0 || joint >= c.positions->jointCount())
     throw std::out_of_range("no joint " + std::to_string(joint));
-  const int f = std::min(impl_->frame, c.input.positions.frameCount() - 1);
-  return c.input.positions.position(joint, f);
+  const int f = std::min(impl_->frame, c.positions->frameCount() - 1);
+  return c.positions->position(joint, f);
 }
 
 Eigen::Vector2d SceneView::toPixel(const Eigen::Vector3d& world) const {
@@ -409,7 +418,7 @@ void SceneView::frameCamera(int first, int last, double aspect) {
   Eigen::Vector2d travel = Eigen::Vector2d::Zero();
   double height = 0;
   for (const auto& c : impl_->characters) {
-    const auto& p = c.input.positions;
+    const auto& p = *c.positions;
     if (p.frameCount() == 0) continue;
     const int a = std::clamp(first, 0, p.frameCount() - 1);
     const int b = std::clamp(last, a, p.frameCount() - 1);

@@ -49,6 +49,10 @@ class SceneView {
 
   // Returns the character's index; its colour is characterColor(index).
   int addCharacter(CharacterInput character);
+  // The same with the positions shared rather than copied (character.positions is ignored):
+  // copying a long take's positions costs the UI thread several milliseconds per character on
+  // every rebuild of the desktop view.
+  int addCharacter(CharacterInput character, std::shared_ptr<const core::Trajectories> positions);
   int characterCount() const;
   int frameCount() const;  // the longest character's
   // A joint's path over frames [first, last] of `path` (the character's own motion or another,
