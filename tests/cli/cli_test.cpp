@@ -740,7 +740,7 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
       {"retarget " + walk + " --to child --height 3 -o " + o + ".bvh", "--height"},
       {"retarget " + walk + " --to other.txt -o " + o + ".bvh", "--to"},
       {"retarget " + walk + " --to child --age 6 --method magic -o " + o + ".bvh", "--method"},
-      {"compose " + o + ".json -o " + o, "cannot open the scene file"},
+      {"compose " + o + ".json -o " + o, "cannot open the file"},
       {"compose " + scene.string() + " -o " + o, "/characters/0/exaggerate/mode"},
       {"segment " + walk + " --method magic -o " + o + ".csv", "--method"},
       {"segment " + walk + " --min-length 3 -o " + o + ".csv", "--min-length"},
@@ -843,7 +843,8 @@ TEST_F(Cli, OutputsReplaceOnlyRegularFiles) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   r = run("convert " + walk + " -o " + fifo.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("is a FIFO; trajex replaces only regular files"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is a FIFO; trajex replaces only regular files"), std::string::npos)
+      << r.err;
   EXPECT_TRUE(fs::is_fifo(fifo));
   const fs::path target = write("target.csv", "keep");
   const fs::path link = dir / "link.csv";
@@ -867,8 +868,8 @@ TEST_F(Cli, ComposeNamesStayInsideTheOutputFolder) {
                                    R"("}, {"name": ")" + b + R"(", "file": ")" + walk + R"("}]})");
   };
   const fs::path out = dir / "out";
-  Result r = run("compose " + scene("../../escape", "/tmp/absolute").string() + " -o " +
-                 out.string());
+  Result r =
+      run("compose " + scene("../../escape", "/tmp/absolute").string() + " -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "_.._.._escape.bvh"));
   EXPECT_TRUE(fs::exists(out / "_tmp_absolute.bvh"));
@@ -905,11 +906,11 @@ TEST_F(Cli, InputsAreRegularFiles) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("is a FIFO"), std::string::npos) << r.err;
   const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
-  for (const std::string& args :
-       {"compose /dev/zero -o " + (dir / "o").string(),
-        "stretch " + walk + " --targets-json /dev/zero -o " + (dir / "o.csv").string(),
-        "batch --manifest /dev/zero --op positions -o " + (dir / "o").string(),
-        "segment-eval --truth /dev/zero --trial x --pred /dev/zero"}) {
+  for (const std::string& args : std::vector<std::string>{
+           "compose /dev/zero -o " + (dir / "o").string(),
+           "stretch " + walk + " --targets-json /dev/zero -o " + (dir / "o.csv").string(),
+           "batch --manifest /dev/zero --op positions -o " + (dir / "o").string(),
+           "segment-eval --truth /dev/zero --trial x --pred /dev/zero"}) {
     r = run(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("is a character device"), std::string::npos) << args << "\n" << r.err;
