@@ -134,12 +134,17 @@ BENCHMARK_CAPTURE(playInTheMainWindow, Exaggerated, true)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 
-void BM_Open86_01ToFirstFrame(benchmark::State& state) {
+// CMU 86_01's AMC, or empty with the benchmark skipped when the shared takes are not there.
+std::string take86_01(benchmark::State& state) {
   const std::string amc = dataDir() + "/asf-amc/86/86_01.amc";
-  if (!std::filesystem::exists(amc)) {
-    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
-    return;
-  }
+  if (std::filesystem::exists(amc)) return amc;
+  state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
+  return "";
+}
+
+void BM_Open86_01ToFirstFrame(benchmark::State& state) {
+  const std::string amc = take86_01(state);
+  if (amc.empty()) return;
   for (auto _ : state) {
     gui::MainWindow window;
     if (!showMainWindow(window, {1280, 720}, state)) return;
@@ -219,11 +224,8 @@ double runUntil(const std::function<bool()>& done, int linger = 300, int timeout
 // session idle and the 3D view painted since), per edit, in ms (goal: under 50), and how long
 // the result took to arrive.
 void BM_EditStalls86_01(benchmark::State& state) {
-  const std::string amc = dataDir() + "/asf-amc/86/86_01.amc";
-  if (!std::filesystem::exists(amc)) {
-    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
-    return;
-  }
+  const std::string amc = take86_01(state);
+  if (amc.empty()) return;
   for (auto _ : state) {
     gui::MainWindow window;
     if (!showMainWindow(window, {1600, 1000}, state)) return;

@@ -1,7 +1,5 @@
 #include "characters_panel.h"
 
-#include "trajex/core/io/formats.h"
-
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -11,7 +9,9 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "choice_box.h"
 #include "document.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/core/retarget.h"
 
 namespace trajex::gui {
@@ -34,11 +34,7 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
   age_->setSuffix(" years");
   childForm->addRow("Child age", age_);
   method_ = new QComboBox(this);
-  for (const core::RetargetMethodRow& row : core::kRetargetMethods)
-    method_->addItem(QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size())));
-  method_->setToolTip(
-      "naive: scaled; velocity: travel scaled by the speed ratio "
-      "(Froude); sync: steps stretched to keep pace");
+  addChoices<core::RetargetMethod>(method_);
   childForm->addRow("Method", method_);
   auto* addChild = new QPushButton("Add child of the first take", this);
   childForm->addRow(addChild);
@@ -65,10 +61,9 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
 
   connect(list_, &QListWidget::currentRowChanged, this, &CharactersPanel::showPlacement);
   connect(addTake, &QPushButton::clicked, this, [this] {
-    const QString path =
-        QFileDialog::getOpenFileName(
-            this, "Add a take", QString(),
-            QString("Takes (%1)").arg(QString::fromStdString(core::io::takeFilePatterns())));
+    const QString path = QFileDialog::getOpenFileName(
+        this, "Add a take", QString(),
+        QString("Takes (%1)").arg(QString::fromStdString(core::io::takeFilePatterns())));
     if (!path.isEmpty()) document_.addTake(path);
   });
   connect(remove, &QPushButton::clicked, this,

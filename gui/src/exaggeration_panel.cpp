@@ -10,6 +10,7 @@
 #include <QPushButton>
 #include <QSpinBox>
 
+#include "choice_box.h"
 #include "document.h"
 #include "trajex/core/filter_modes.h"
 
@@ -19,13 +20,7 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
     : QWidget(parent), document_(document) {
   auto* form = new QFormLayout(this);
   mode_ = new QComboBox(this);
-  for (const core::FilterModeRow& row : core::kFilterModes) {
-    const QString name = QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size()));
-    mode_->addItem(name, name);
-  }
-  mode_->setToolTip(
-      "cartoon: x − A·(x ⊗ G''σ) (Wang et al. 2006); seed: j ⊗ −LoGσ, moved to "
-      "start where the joint starts");
+  addChoices<core::FilterMode>(mode_);
   form->addRow("Filter", mode_);
   sigma_ = new QDoubleSpinBox(this);
   sigma_->setRange(0.01, 2.0);

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "document.h"
+#include "ui_steps.h"
 #include "vtk_view_widget.h"
 
 class QLabel;
@@ -97,6 +98,9 @@ class MainWindow : public QMainWindow {
   // State for tests and the status bar.
   Document& document() { return document_; }
   Session& session() { return document_.session(); }
+  // Nothing left to do: no build or worker job running and every UI step after the last edit
+  // done and drawn (tests and benchmarks wait for this).
+  bool settled() { return !document_.session().busy() && document_.steps().idle(); }
   QUndoStack& undoStack() { return document_.undoStack(); }
   int frame() const { return document_.frame(); }
   int frameCount() const { return document_.frameCount(); }

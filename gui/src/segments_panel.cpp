@@ -13,6 +13,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "choice_box.h"
 #include "document.h"
 #include "trajex/segmentation/segment_take.h"
 
@@ -23,11 +24,7 @@ SegmentsPanel::SegmentsPanel(Document& document, QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   auto* form = new QFormLayout();
   method_ = new QComboBox(this);
-  for (const segmentation::SegmentMethodRow& row : segmentation::kSegmentMethods)
-    method_->addItem(QString::fromUtf8(row.name.data(), static_cast<qsizetype>(row.name.size())));
-  method_->setToolTip(
-      "log: LoG response novelty (default); bones: bone-length change; "
-      "pca/ppca: Barbič et al. 2004 on joint rotations");
+  addChoices<segmentation::SegmentMethod>(method_);
   form->addRow("Method", method_);
   minLength_ = new QDoubleSpinBox(this);
   minLength_->setRange(0.2, 60);

@@ -25,7 +25,7 @@ class UiSteps : public QObject {
   // Called by a step: the next step waits until `view` has painted (at most 40 ms: a hidden
   // view does not paint).
   void awaitPaint(VtkViewWidget& view);
-  bool idle() const { return queue_.empty() && !running_; }
+  bool idle() const { return queue_.empty() && !running_ && !waiting_; }
 
  private:
   void schedule();

@@ -11,6 +11,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QSettings>
 #include <QTemporaryDir>
@@ -85,8 +86,17 @@ class Gui : public ::testing::Test {
     settle();
   }
   // Lets the worker finish and the views paint.
+  // Lets the worker finish, the UI steps after it run and the views paint: on a loaded machine
+  // that takes longer than any fixed wait.
   void settle() {
     window->session().waitForBuild();
+    QElapsedTimer clock;
+    clock.start();
+    while (!window->settled() && clock.elapsed() < 30000) {
+      window->session().waitForBuild();
+      QTest::qWait(10);
+    }
+    EXPECT_TRUE(window->settled()) << "still busy after 30 s";
     for (int i = 0; i < 5; ++i) {
       QApplication::processEvents();
       QTest::qWait(20);
