@@ -16,7 +16,10 @@ FilterResult filter(const core::io::Take& take, const core::Trajectories& positi
   try {
     out.filtered = core::filterTrajectories(positions, request.mode, params);
   } catch (const core::InputError& e) {
-    throw e.within(std::isnan(params.amount) ? "--sigma" : "--amount");
+    // The filter refuses an amount its mode does not take; anything else is the width.
+    const bool amountRefused =
+        !std::isnan(params.amount) && !core::choiceRow(request.mode).takesAmount;
+    throw e.within(amountRefused ? "--amount" : "--sigma");
   }
   if (request.response)
     out.response = core::logResponse(positions, params.sigma, params.fps, params.boundary);
