@@ -6,8 +6,8 @@
 
 #include "text.h"
 #include "trajex/core/error.h"
-#include "trajex/core/joint_names.h"
 #include "trajex/core/io/asf_amc.h"
+#include "trajex/core/joint_names.h"
 
 namespace trajex::core::io {
 
@@ -46,7 +46,6 @@ std::vector<Line> tokenize(std::string_view text) {
   }
   return lines;
 }
-
 
 struct Bone {
   std::string name;

@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
     trajex::ops::ExaggerateRequest request;
     request.filter = trajex::ops::FilterRequest{};
     request.threads = 1;
-    const auto exaggerated = trajex::ops::exaggerate(trajex::ops::load({argv[1]}),
-                                                     positions, request);
+    const auto exaggerated =
+        trajex::ops::exaggerate(trajex::ops::load({argv[1]}), positions, request);
     std::printf("exaggerated frames %d\n", exaggerated.motion.frameCount());
 #endif
 #ifdef TRAJEX_CONSUMER_BATCH
