@@ -1,6 +1,7 @@
 # trajex::core — the motion model, readers/writers, kinematics. Depends on Eigen only.
 add_library(trajex_core
   src/error.cpp
+  src/limits.cpp
   src/rotation.cpp
   src/skeleton.cpp
   src/motion.cpp

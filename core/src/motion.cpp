@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "trajex/core/error.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::core {
 
@@ -32,8 +33,8 @@ inline void multiplyByAxisRotation(Eigen::Quaterniond& q, int axis, double halfA
 }  // namespace
 
 Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values) {
-  if (!(frameTime > 0) || !std::isfinite(frameTime))
-    throw InputError("frame time must be a positive number of seconds");
+  if (!(frameTime >= kMinFrameTime && frameTime <= kMaxFrameTime))
+    throw InputError("expected a frame time from 1e-06 s (1 MHz) to 3600 s");
   if (values.cols() != skeleton.channelCount())
     throw InputError("motion has " + std::to_string(values.cols()) + " channels, the skeleton " +
                      std::to_string(skeleton.channelCount()));

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "trajex/core/error.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::core {
 
@@ -56,7 +57,10 @@ std::string_view channelName(Channel c) {
 Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUnit)
     : joints_(std::move(joints)), unit_(std::move(unit)), angleUnit_(angleUnit) {
   if (joints_.empty()) throw InputError("a skeleton needs at least one joint");
+  if (joints_.size() > static_cast<std::size_t>(kMaxJoints))
+    throw InputError("more than " + std::to_string(kMaxJoints) + " joints");
   const int n = jointCount();
+  std::vector<int> depth(n, 0);
   parents_.resize(n);
   channelOffsets_.resize(n);
   rotationOrders_.resize(n);
@@ -76,6 +80,9 @@ Skeleton::Skeleton(std::vector<Joint> joints, LengthUnit unit, AngleUnit angleUn
       throw InputError("joint '" + joint.name + "' needs one limit per channel");
     joint.axis.normalize();
     parents_[j] = joint.parent;
+    if (joint.parent >= 0 && (depth[j] = depth[joint.parent] + 1) >= kMaxDepth)
+      throw InputError("joint '" + joint.name + "' is nested more than " +
+                       std::to_string(kMaxDepth) + " deep");
     channelOffsets_[j] = channelCount_;
     channelCount_ += static_cast<int>(joint.channels.size());
 

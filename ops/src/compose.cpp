@@ -7,6 +7,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/core/limits.h"
 #include "trajex/ops/load.h"
 #include "trajex/ops/options.h"
 #include "trajex/ops/retarget.h"
@@ -175,11 +176,18 @@ ExaggerateRequest exaggerateRequest(const scene::ExaggerateSpec& e, const std::s
 ComposeResult compose(const scene::Scene& scene, const std::function<bool(double)>& progress) {
   ComposeResult out;
   const double n = static_cast<double>(std::max<std::size_t>(1, scene.characters.size()));
+  double memory = 0;  // of the characters so far: a scene is refused before it outgrows the budget
   for (std::size_t i = 0; i < scene.characters.size(); ++i) {
     if (progress && !progress(static_cast<double>(i) / n)) throw core::IkCancelled();
     const scene::CharacterSpec& spec = scene.characters[i];
     const std::string where = "/characters/" + std::to_string(i);
     core::io::Take take = core::io::toBvh(load({spec.file, spec.skeleton, spec.fps}));
+    memory += workingSetBytes(take);
+    try {
+      core::checkMemory(memory, "the scene's characters up to " + where);
+    } catch (const core::InputError& e) {
+      throw e.within(scene.path);
+    }
     ComposedCharacter c;
     c.name = spec.name;
     c.summary = spec.file;

@@ -8,6 +8,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::ops {
 
@@ -19,7 +20,18 @@ core::io::Take load(const LoadRequest& r) {
   core::io::ReadOptions read;
   read.skeletonPath = r.skeleton;
   read.amcFps = r.fps;
-  return core::io::readTake(r.file, read);
+  core::io::Take take = core::io::readTake(r.file, read);
+  core::checkMemory(workingSetBytes(take), "working on " + take.motionPath);
+  return take;
+}
+
+double workingSetBytes(const core::io::Take& take) {
+  constexpr double kTrajectoryCopies = 8;
+  const double joints = take.skeleton.jointCount();
+  const double perFrame = take.skeleton.channelCount() * sizeof(double) +
+                          joints * (sizeof(Eigen::Quaterniond) + sizeof(Eigen::Vector3d)) +
+                          joints * kTrajectoryCopies * 3 * sizeof(double);
+  return perFrame * take.motion.frameCount();
 }
 
 core::Trajectories positions(const core::io::Take& take) {

@@ -5,6 +5,7 @@
 
 #include "text.h"
 #include "trajex/core/io/asf_amc.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::core::io {
 
@@ -87,8 +88,11 @@ class AmcParser {
                            "expected frame number " + std::to_string(expectedNumber) + ", found " +
                                std::to_string(number));
         finishFrame(line);
-        if (frame >= 0 && values.size() / columns > kMaxFrames)
-          throw InputError(name_, line, "more than " + std::to_string(kMaxFrames) + " frames");
+        if (frame >= 0 && values.size() / columns >= static_cast<std::size_t>(kMaxFrames))
+          throw InputError(name_, line,
+                           "more than trajex's limit of " + std::to_string(kMaxFrames) + " frames");
+        if (values.size() * sizeof(double) > budget_)
+          checkMemory(static_cast<double>(values.size() * sizeof(double)), name_);
         ++frame;
         expectedNumber = number + 1;
         linesInFrame = 0;
@@ -97,7 +101,9 @@ class AmcParser {
           // Estimate the frame count from the first frame's size.
           const std::size_t frameBytes = std::max<std::size_t>(
               1, static_cast<std::size_t>(q - text_.data()) - firstFrameStart_);
-          values.reserve((text_.size() / frameBytes + 2) * columns);
+          const std::size_t estimate = (text_.size() / frameBytes + 2) * columns;
+          checkMemory(static_cast<double>(estimate * sizeof(double)), name_);
+          values.reserve(estimate);
         }
         if (frame == 0) firstFrameStart_ = static_cast<std::size_t>(q - text_.data());
         continue;
@@ -149,10 +155,12 @@ class AmcParser {
                            "expected a number for bone " + quote(boneName) + ", found " +
                                quote(std::string_view(start, tokenEnd - start)));
         }
-        if (!std::isfinite(out[got]))
+        if (!(std::abs(out[got]) <= kMaxFileValue))
           throw InputError(name_, line,
                            "value " + std::to_string(got + 1) + " of bone " + quote(boneName) +
-                               " is not finite");
+                               (std::isfinite(out[got])
+                                    ? " is over " + std::string(kMaxFileValueText) + " in magnitude"
+                                    : std::string(" is not finite")));
         ++got;
         v = ptr;
       }
@@ -170,7 +178,6 @@ class AmcParser {
   }
 
  private:
-  static constexpr std::size_t kMaxFrames = 100'000'000;
   static constexpr long long kMaxFrameNumber = 1'000'000'000'000LL;
 
   struct Hash {
@@ -182,6 +189,7 @@ class AmcParser {
   const Skeleton& skeleton_;
   std::unordered_map<std::string, int, Hash, std::equal_to<>> byName_;
   std::size_t firstFrameStart_ = 0;
+  const std::size_t budget_ = memoryBudget();
 };
 
 }  // namespace
@@ -194,8 +202,9 @@ bool looksLikeAmc(std::string_view head) {
 
 Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& skeleton,
                 double fps) {
-  if (!(fps > 0) || !std::isfinite(fps))
-    throw InputError(name, 0, "the frame rate must be positive");
+  if (!(fps >= 1 / kMaxFrameTime && fps <= 1 / kMinFrameTime))
+    throw InputError(name, 0, "the frame rate must be from 1/3600 to 1e6 frames per second");
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   if (text.empty()) throw InputError(name, 0, "the file is empty; expected AMC frames");
   if (skeleton.channelCount() == 0)
     throw InputError(name, 0, "the skeleton has no dofs, so an AMC file has nothing to animate");

@@ -109,6 +109,9 @@ class AsfParser {
     if (!v) fail(l.number, std::string("expected ") + what + ", found " + quote(tok));
     if (!allowInfinite && !std::isfinite(*v)) fail(l.number, std::string(what) + " is not finite");
     if (std::isnan(*v)) fail(l.number, std::string(what) + " is not a number");
+    if (std::isfinite(*v) && std::abs(*v) > kMaxFileValue)
+      fail(l.number, std::string("expected ") + what + " of at most " + kMaxFileValueText +
+                         " in magnitude, found " + quote(tok));
     return *v;
   }
 
@@ -204,6 +207,9 @@ class AsfParser {
       const Line& l = lines_[i_++];
       if (foldCase(l.tokens[0]) != "begin")
         fail(l.number, "expected 'begin' of a bone in :bonedata, found " + quote(l.tokens[0]));
+      // The root is a joint too.
+      if (static_cast<int>(bones_.size()) + 1 >= kMaxJoints)
+        fail(l.number, "more than " + std::to_string(kMaxJoints) + " joints");
       Bone bone;
       bone.line = l.number;
       bool closed = false;
@@ -360,12 +366,17 @@ class AsfParser {
     };
     pushChildren("root", 0);
     std::vector<char> visited(bones_.size(), 0);
+    std::vector<int> depth{0};  // per joint, the root's 0
     while (!stack.empty()) {
       auto [name, parentJoint] = stack.back();
       stack.pop_back();
       const int b = boneIndex_.at(name);
       if (visited[b]) fail(childLine_[name], "the :hierarchy has a cycle through " + quote(name));
       visited[b] = 1;
+      depth.push_back(depth[parentJoint] + 1);
+      if (depth.back() >= kMaxDepth)
+        fail(childLine_[name], "bones are nested more than " + std::to_string(kMaxDepth) +
+                                   " deep (at " + quote(name) + ")");
       const Bone& bone = bones_[b];
       Joint j;
       j.name = bone.name;
@@ -443,6 +454,7 @@ bool looksLikeAsf(std::string_view head) {
 }
 
 Skeleton parseAsf(std::string_view text, const std::string& name) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
     throw InputError(name, detail::lineOf(text, nul),
                      "binary data (a NUL byte) in an ASF text file");

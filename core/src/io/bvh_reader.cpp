@@ -7,6 +7,7 @@
 #include "text.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::core::io {
 
@@ -14,9 +15,6 @@ using detail::Lexer;
 using detail::quote;
 
 namespace {
-
-constexpr int kMaxDepth = 512;
-constexpr int kMaxJoints = 10000;
 
 std::optional<Channel> parseChannelName(std::string_view s) {
   static constexpr std::pair<std::string_view, Channel> kNames[] = {
@@ -45,7 +43,7 @@ class HierarchyParser {
     while (true) {
       t = lex_.next();
       if (t.text == "ROOT") {
-        parseJoint(-1, 0, t.line);
+        parseJoint(t.line);
       } else if (t.text == "MOTION") {
         if (joints_.empty()) lex_.fail(t.line, "expected a ROOT joint before MOTION");
         return std::move(joints_);
@@ -81,57 +79,68 @@ class HierarchyParser {
     return v;
   }
 
-  void parseJoint(int parent, int depth, long keywordLine) {
-    if (depth > kMaxDepth) lex_.fail(keywordLine, "joints are nested more than 512 deep");
-    if (static_cast<int>(joints_.size()) >= kMaxJoints)
-      lex_.fail(keywordLine, "more than 10000 joints");
-    Joint joint;
-    joint.name = jointName(keywordLine);
-    joint.parent = parent;
-    expect("{", "after the name of joint " + quote(joint.name));
-    const int index = static_cast<int>(joints_.size());
-    joints_.push_back(joint);
-    bool haveOffset = false;
-    bool haveChannels = false;
-    bool haveChild = false;
-    while (true) {
+  // One ROOT and everything below it. Open joints are kept on a stack of their own rather than
+  // the call stack, so no nesting can overflow it.
+  void parseJoint(long keywordLine) {
+    struct Open {
+      int index;
+      int depth;
+      bool haveOffset = false;
+      bool haveChannels = false;
+      bool haveChild = false;
+    };
+    std::vector<Open> open;
+    auto begin = [&](int parent, int depth, long line) {
+      if (depth >= kMaxDepth)
+        lex_.fail(line, "joints are nested more than " + std::to_string(kMaxDepth) + " deep");
+      if (static_cast<int>(joints_.size()) >= kMaxJoints)
+        lex_.fail(line, "more than " + std::to_string(kMaxJoints) + " joints");
+      Joint joint;
+      joint.name = jointName(line);
+      joint.parent = parent;
+      expect("{", "after the name of joint " + quote(joint.name));
+      joints_.push_back(std::move(joint));
+      open.push_back({static_cast<int>(joints_.size()) - 1, depth});
+    };
+    begin(-1, 0, keywordLine);
+    while (!open.empty()) {
+      const int index = open.back().index;
+      Joint& joint = joints_[index];
       auto t = lex_.next();
       if (t.text == "OFFSET") {
-        if (haveOffset)
-          lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has two OFFSETs");
-        joints_[index].offset = offset(t);
-        haveOffset = true;
+        if (open.back().haveOffset)
+          lex_.fail(t.line, "joint " + quote(joint.name) + " has two OFFSETs");
+        joint.offset = offset(t);
+        open.back().haveOffset = true;
       } else if (t.text == "CHANNELS") {
-        if (haveChannels)
-          lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has two CHANNELS lines");
-        parseChannels(joints_[index], t.line);
-        haveChannels = true;
+        if (open.back().haveChannels)
+          lex_.fail(t.line, "joint " + quote(joint.name) + " has two CHANNELS lines");
+        parseChannels(joint, t.line);
+        open.back().haveChannels = true;
       } else if (t.text == "JOINT") {
-        haveChild = true;
-        parseJoint(index, depth + 1, t.line);
+        open.back().haveChild = true;
+        begin(index, open.back().depth + 1, t.line);
       } else if (t.text == "End") {
         auto site = lex_.next();
         if (site.text != "Site") lex_.fail(site.line, "expected 'Site' after 'End'");
-        if (joints_[index].endSite)
-          lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has two End Sites");
+        if (joint.endSite) lex_.fail(t.line, "joint " + quote(joint.name) + " has two End Sites");
         expect("{", "after End Site");
         const auto keyword = lex_.next();
         if (keyword.text != "OFFSET")
           lex_.fail(keyword.line,
                     "expected 'OFFSET' in End Site, found " +
                         (keyword.end() ? std::string("the end of the file") : quote(keyword.text)));
-        joints_[index].endSite = offset(keyword);
+        joint.endSite = offset(keyword);
         expect("}", "to close End Site");
       } else if (t.text == "}") {
-        if (!haveOffset)
-          lex_.fail(t.line, "joint " + quote(joints_[index].name) + " has no OFFSET");
-        if (!haveChild && !joints_[index].endSite)
-          lex_.fail(t.line,
-                    "joint " + quote(joints_[index].name) + " has no child JOINT and no End Site");
-        return;
+        if (!open.back().haveOffset)
+          lex_.fail(t.line, "joint " + quote(joint.name) + " has no OFFSET");
+        if (!open.back().haveChild && !joint.endSite)
+          lex_.fail(t.line, "joint " + quote(joint.name) + " has no child JOINT and no End Site");
+        open.pop_back();
       } else {
         lex_.fail(t.line, "expected OFFSET, CHANNELS, JOINT, End Site or '}' in joint " +
-                              quote(joints_[index].name) + ", found " +
+                              quote(joint.name) + ", found " +
                               (t.end() ? std::string("the end of the file") : quote(t.text)));
       }
     }
@@ -189,8 +198,9 @@ MotionHeader parseMotionHeader(Lexer& lex) {
     lex.fail(n.line, "expected a frame count after 'Frames:', found " +
                          (n.end() ? std::string("the end of the file") : quote(n.text)));
   if (*count == 0) lex.fail(n.line, "'Frames: 0': the take has no frames");
-  if (*count > std::numeric_limits<int>::max())
-    lex.fail(n.line, "frame count " + std::string(n.text) + " is too large");
+  if (*count > kMaxFrames)
+    lex.fail(n.line, "frame count " + std::string(n.text) + " is over trajex's limit of " +
+                         std::to_string(kMaxFrames) + " frames");
   h.frames = *count;
   auto f = lex.next();
   if (f.text != "Frame") lex.fail(f.line, "expected 'Frame Time:' after the frame count");
@@ -206,8 +216,9 @@ MotionHeader parseMotionHeader(Lexer& lex) {
   if (!value || !std::isfinite(*value))
     lex.fail(v.line, "expected a frame time in seconds after 'Frame Time:', found " +
                          (v.end() ? std::string("the end of the file") : quote(v.text)));
-  if (!(*value > 0)) lex.fail(v.line, "frame time must be positive, found " + quote(v.text));
-  if (*value > 3600) lex.fail(v.line, "frame time of more than an hour: " + quote(v.text));
+  if (!(*value >= kMinFrameTime && *value <= kMaxFrameTime))
+    lex.fail(v.line,
+             "expected a frame time from 1e-06 s (1 MHz) to 3600 s, found " + quote(v.text));
   h.frameTime = *value;
   return h;
 }
@@ -221,6 +232,7 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
   const long long possible =
       static_cast<long long>(remaining / (2 * static_cast<std::size_t>(columns))) + 1;
   const long long rows = std::min(frames, possible);
+  checkMemory(static_cast<double>(rows) * columns * sizeof(double), name);
   ChannelMatrix values(rows, columns);
   long long frame = 0;
   const char* p = text.data() + pos;
@@ -270,10 +282,13 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
                              std::to_string(frame) + "), found " +
                              quote(std::string_view(start, tokenEnd - start)));
       }
-      if (!std::isfinite(row[c]))
+      if (!(std::abs(row[c]) <= kMaxFileValue))
         throw InputError(name, line,
                          "channel " + std::to_string(c + 1) + " of frame " + std::to_string(frame) +
-                             " is not finite: " + quote(std::string_view(start, ptr - start)));
+                             (std::isfinite(row[c])
+                                  ? " is over " + std::string(kMaxFileValueText) + " in magnitude: "
+                                  : std::string(" is not finite: ")) +
+                             quote(std::string_view(start, ptr - start)));
       ++c;
       q = ptr;
       while (q < eol && detail::isBlank(*q)) ++q;

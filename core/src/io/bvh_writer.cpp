@@ -1,4 +1,5 @@
 #include <stdexcept>
+#include <vector>
 
 #include "number_format.h"
 #include "trajex/core/bvh_layout.h"
@@ -20,28 +21,46 @@ void appendVector(std::string& out, const Eigen::Vector3d& v, int precision) {
   appendNumber(out, v.z(), precision);
 }
 
-void writeJoint(std::string& out, const Skeleton& s, const std::vector<std::vector<int>>& children,
-                int j, int depth, int precision) {
-  const std::string indent(depth, '\t');
-  const Joint& joint = s.joint(j);
-  out += indent;
-  out += joint.parent < 0 ? "ROOT " : "JOINT ";
-  out += joint.name;
-  out += '\n' + indent + "{\n" + indent + "\tOFFSET ";
-  appendVector(out, joint.offset, precision);
-  out += '\n' + indent + "\tCHANNELS " + std::to_string(joint.channels.size());
-  for (Channel c : joint.channels) {
-    out += ' ';
-    out += channelName(c);
+// The hierarchy below root r, depth first with children in joint order. A stack of its own
+// instead of recursion: the close brace of a joint is pushed before its children.
+void writeHierarchy(std::string& out, const Skeleton& s,
+                    const std::vector<std::vector<int>>& children, int r, int precision) {
+  struct Item {
+    int joint;
+    int depth;
+    bool close;
+  };
+  std::vector<Item> stack{{r, 0, false}};
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const std::string indent(item.depth, '\t');
+    const Joint& joint = s.joint(item.joint);
+    if (item.close) {
+      if (joint.endSite) {
+        out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + "\t\tOFFSET ";
+        appendVector(out, *joint.endSite, precision);
+        out += '\n' + indent + "\t}\n";
+      }
+      out += indent + "}\n";
+      continue;
+    }
+    out += indent;
+    out += joint.parent < 0 ? "ROOT " : "JOINT ";
+    out += joint.name;
+    out += '\n' + indent + "{\n" + indent + "\tOFFSET ";
+    appendVector(out, joint.offset, precision);
+    out += '\n' + indent + "\tCHANNELS " + std::to_string(joint.channels.size());
+    for (Channel c : joint.channels) {
+      out += ' ';
+      out += channelName(c);
+    }
+    out += '\n';
+    stack.push_back({item.joint, item.depth, true});
+    const std::vector<int>& below = children[item.joint];
+    for (auto c = below.rbegin(); c != below.rend(); ++c)
+      stack.push_back({*c, item.depth + 1, false});
   }
-  out += '\n';
-  for (int c : children[j]) writeJoint(out, s, children, c, depth + 1, precision);
-  if (joint.endSite) {
-    out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + "\t\tOFFSET ";
-    appendVector(out, *joint.endSite, precision);
-    out += '\n' + indent + "\t}\n";
-  }
-  out += indent + "}\n";
 }
 
 }  // namespace
@@ -60,7 +79,7 @@ std::string formatBvh(const Skeleton& skeleton, const Motion& motion,
   const auto& values = motion.channels();
   out.reserve(4096 + static_cast<std::size_t>(values.size()) * 12);
   out += "HIERARCHY\n";
-  for (int r : skeleton.roots()) writeJoint(out, skeleton, children, r, 0, options.precision);
+  for (int r : skeleton.roots()) writeHierarchy(out, skeleton, children, r, options.precision);
   out += "MOTION\nFrames: " + std::to_string(motion.frameCount()) + "\nFrame Time: ";
   appendNumber(out, motion.frameTime(), options.precision);
   out += '\n';

@@ -103,6 +103,9 @@ double Lexer::number(const char* what) {
   if (!v) fail(t.line, std::string("expected ") + what + ", found " + quote(t.text));
   if (!std::isfinite(*v))
     fail(t.line, std::string("expected ") + what + ", found the non-finite value " + quote(t.text));
+  if (std::abs(*v) > kMaxFileValue)
+    fail(t.line, std::string("expected ") + what + " of at most " + kMaxFileValueText +
+                     " in magnitude, found " + quote(t.text));
   return *v;
 }
 

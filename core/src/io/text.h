@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "trajex/core/error.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::core::io::detail {
 

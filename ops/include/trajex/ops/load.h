@@ -20,6 +20,12 @@ struct LoadRequest {
 // Throws core::InputError naming the file (and line) or the option.
 core::io::Take load(const LoadRequest& request);
 
+// Memory an operation on `take` may hold at once, in bytes: its channels and decoded rotations,
+// and the copies of every joint's trajectories that filtering, IK and placement keep (input,
+// targets, planted goals, result, placed copy, report buffers). load() and compose() refuse
+// takes and scenes above core::memoryBudget() with it.
+double workingSetBytes(const core::io::Take& take);
+
 // World positions of every joint on every frame.
 core::Trajectories positions(const core::io::Take& take);
 std::vector<std::string> jointNames(const core::Skeleton& skeleton);
