@@ -63,12 +63,13 @@ struct Model {
   std::vector<int> roots;         // joints whose translation is solved
   std::vector<int> rootOf;        // per joint: its root
   std::vector<int> rootSlot;      // per joint: first unknown of its root's translation, or -1
-  std::vector<std::vector<int>> movers;  // per joint: active strict ancestors
+  std::vector<std::vector<int>> movers;  // per joint: active strict ancestors (dense solves)
   int unknowns = 0;
-  double scale = 1;  // mean bone length
+  double scale = 1;   // mean bone length
+  bool dense = true;  // normal equations and Cholesky; else matrix-free conjugate gradients
 };
 
-Model buildModel(const Skeleton& s) {
+Model buildModel(const Skeleton& s, IkLinearSolver solver = IkLinearSolver::Dense) {
   Model m;
   m.skeleton = &s;
   m.joints = s.jointCount();
@@ -94,18 +95,23 @@ Model buildModel(const Skeleton& s) {
   }
   m.unknowns = 3 * static_cast<int>(m.roots.size()) + 3 * next;
   m.rootSlot.assign(m.joints, -1);
+  std::vector<int> rootIndex(m.joints, -1);
+  for (std::size_t r = 0; r < m.roots.size(); ++r) rootIndex[m.roots[r]] = static_cast<int>(r);
   for (int j = 0; j < m.joints; ++j) {
     const int root = m.rootOf[j];
     if (!s.hasAnimatedTranslation(root)) continue;
-    const auto it = std::find(m.roots.begin(), m.roots.end(), root);
-    m.rootSlot[j] = 3 * next + 3 * static_cast<int>(it - m.roots.begin());
+    m.rootSlot[j] = 3 * next + 3 * rootIndex[root];
   }
-  m.movers.resize(m.joints);
+  m.dense = solver == IkLinearSolver::Dense ||
+            (solver == IkLinearSolver::Auto && m.unknowns <= kDenseIkUnknowns);
+  // The ancestor lists cost joints × depth; only the dense assembly reads them.
+  if (m.dense) m.movers.resize(m.joints);
   double total = 0;
   int bones = 0;
   for (int j = 0; j < m.joints; ++j) {
-    for (int a = m.parent[j]; a >= 0; a = m.parent[a])
-      if (m.active[a] >= 0) m.movers[j].push_back(a);
+    if (m.dense)
+      for (int a = m.parent[j]; a >= 0; a = m.parent[a])
+        if (m.active[a] >= 0) m.movers[j].push_back(a);
     if (m.parent[j] >= 0) {
       total += s.joint(j).offset.norm();
       ++bones;
@@ -179,10 +185,29 @@ class FrameSolver {
       : m_(m),
         options_(options),
         limits_(limits),
-        h_(m.unknowns, m.unknowns),
-        damped_(m.unknowns, m.unknowns),
+        h_(m.dense ? m.unknowns : 0, m.dense ? m.unknowns : 0),
+        damped_(h_.rows(), h_.cols()),
         g_(m.unknowns),
         step_(m.unknowns) {
+    if (!m.dense) {
+      const std::size_t blocks = static_cast<std::size_t>(m.unknowns / 3);
+      block_.resize(blocks);
+      poseBlock_.assign(blocks, Eigen::Matrix3d::Zero());
+      preconditioner_.resize(blocks);
+      damping_.resize(m.unknowns);
+      residual_.resize(m.unknowns);
+      direction_.resize(m.unknowns);
+      product_.resize(m.unknowns);
+      scaled_.resize(m.unknowns);
+      relative_.resize(m.joints);
+      spin_.resize(m.joints);
+      lever_.resize(m.joints);
+      sum_.resize(m.joints);
+      moment_.resize(m.joints);
+      subtreeWeight_.resize(m.joints);
+      subtreeFirstMoment_.resize(m.joints);
+      subtreeSecondMoment_.resize(m.joints);
+    }
     pose_.local.resize(m.joints);
     pose_.translation.resize(m.joints);
     pose_.world.resize(m.joints);
@@ -197,8 +222,28 @@ class FrameSolver {
                  double poseWeight, Eigen::MatrixXd& h, Eigen::VectorXd& g) {
     pose_.forward(m_);
     assemble(targets, reference, poseWeight);
-    h = h_.selfadjointView<Eigen::Lower>();
     g = g_;
+    if (m_.dense) {
+      h = h_.selfadjointView<Eigen::Lower>();
+      return;
+    }
+    // Column by column from the matrix-free product.
+    h.resize(m_.unknowns, m_.unknowns);
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(m_.unknowns), column(m_.unknowns);
+    for (int i = 0; i < m_.unknowns; ++i) {
+      unit[i] = 1;
+      multiply(targets, unit, column);
+      h.col(i) = column;
+      unit[i] = 0;
+    }
+  }
+
+  // The 3×3 diagonal blocks the iterative solve preconditions with (after linearise).
+  Eigen::MatrixXd blockDiagonal() const {
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m_.unknowns, m_.unknowns);
+    for (std::size_t b = 0; b < block_.size(); ++b)
+      d.block<3, 3>(static_cast<Eigen::Index>(3 * b), static_cast<Eigen::Index>(3 * b)) = block_[b];
+    return d;
   }
 
   void step(const Eigen::VectorXd& delta) {
@@ -239,21 +284,13 @@ class FrameSolver {
       assemble(targets, reference, poseWeight);
       bool improved = false;
       for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
-        damped_ = h_;
-        // Unknowns nothing constrains get a unit diagonal so they stay put.
-        for (int i = 0; i < m_.unknowns; ++i) {
-          if (damped_(i, i) == 0) damped_(i, i) = 1;
-          damped_(i, i) += lambda * (h_(i, i) + poseWeight + 1e-12) + stepRegularisation;
-        }
-        // The unblocked Cholesky is faster than Eigen's blocked one at these sizes (about 75
-        // unknowns for a CMU skeleton), which spends its time in tiny matrix products.
-        if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(damped_) >= 0) {
+        const bool solved = m_.dense
+                                ? solveDense(lambda, poseWeight, stepRegularisation)
+                                : solveIterative(targets, lambda, poseWeight, stepRegularisation);
+        if (!solved) {
           lambda *= 10;
           continue;
         }
-        step_ = -g_;
-        damped_.triangularView<Eigen::Lower>().solveInPlace(step_);
-        damped_.triangularView<Eigen::Lower>().adjoint().solveInPlace(step_);
         trial_ = pose_;
         applyStep(trial_, step_);
         trial_.forward(m_);
@@ -273,6 +310,180 @@ class FrameSolver {
     return iterations;
   }
 
+  // Damping of unknown i: λ·(H_ii + pose weight) plus the Tikhonov term; unknowns nothing
+  // constrains get a unit diagonal so they stay put.
+  static double damping(double hii, double lambda, double poseWeight, double regularisation) {
+    return (hii == 0 ? 1.0 : 0.0) + lambda * (hii + poseWeight + 1e-12) + regularisation;
+  }
+
+  bool solveDense(double lambda, double poseWeight, double regularisation) {
+    damped_ = h_;
+    for (int i = 0; i < m_.unknowns; ++i)
+      damped_(i, i) += damping(h_(i, i), lambda, poseWeight, regularisation);
+    // The unblocked Cholesky is faster than Eigen's blocked one at these sizes (about 75
+    // unknowns for a CMU skeleton), which spends its time in tiny matrix products.
+    if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(damped_) >= 0) return false;
+    step_ = -g_;
+    damped_.triangularView<Eigen::Lower>().solveInPlace(step_);
+    damped_.triangularView<Eigen::Lower>().adjoint().solveInPlace(step_);
+    return true;
+  }
+
+  // Preconditioned conjugate gradients on (JᵀWJ + pose term + damping)·Δ = −g, never forming
+  // the matrix. The cap on iterations bounds the work; Levenberg–Marquardt only needs a descent
+  // step, and every iterate of CG from zero is one.
+  bool solveIterative(const FrameTargets& t, double lambda, double poseWeight,
+                      double regularisation) {
+    constexpr int kMaxIterations = 60;
+    for (std::size_t b = 0; b < block_.size(); ++b) {
+      Eigen::Matrix3d p = block_[b];
+      for (int i = 0; i < 3; ++i) {
+        const double d = damping(block_[b](i, i), lambda, poseWeight, regularisation);
+        damping_[static_cast<Eigen::Index>(3 * b) + i] = d;
+        p(i, i) += d;
+      }
+      const Eigen::LLT<Eigen::Matrix3d> llt(p);
+      if (llt.info() != Eigen::Success) return false;
+      preconditioner_[b] = llt.solve(Eigen::Matrix3d::Identity());
+    }
+    auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+      for (std::size_t b = 0; b < block_.size(); ++b) {
+        const Eigen::Index i = static_cast<Eigen::Index>(3 * b);
+        z.segment<3>(i) = preconditioner_[b] * r.segment<3>(i);
+      }
+    };
+    step_.setZero();
+    residual_ = -g_;
+    precondition(residual_, scaled_);
+    direction_ = scaled_;
+    double rz = residual_.dot(scaled_);
+    const double stop = 1e-20 * g_.squaredNorm();
+    for (int it = 0; it < kMaxIterations && residual_.squaredNorm() > stop; ++it) {
+      multiply(t, direction_, product_);
+      product_ += damping_.cwiseProduct(direction_);
+      const double curvature = direction_.dot(product_);
+      if (!(curvature > 0)) break;
+      const double alpha = rz / curvature;
+      step_ += alpha * direction_;
+      residual_ -= alpha * product_;
+      precondition(residual_, scaled_);
+      const double next = residual_.dot(scaled_);
+      direction_ = scaled_ + (next / rz) * direction_;
+      rz = next;
+    }
+    return step_.allFinite();
+  }
+
+  // y = JᵀWJ·x plus the pose term, in two passes over the tree. Down: the velocity of joint k
+  // for rates x is v_k = Σ_a ω_a × (p_k − p_a) + t = s_k × p_k − l_k + t, with the rotation
+  // rates s_k = Σ ω_a and the levers l_k = Σ ω_a × p_a of its ancestors a summed from the
+  // parent's. Up: u_k = w_k·v_k, and y_j = Σ_{k below j} (p_k − p_j) × u_k = Σ p_k × u_k −
+  // p_j × Σ u_k, with both sums gathered from the children.
+  void multiply(const FrameTargets& t, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+    for (int k = 0; k < m_.joints; ++k) {
+      const int p = m_.parent[k];
+      if (p < 0) {
+        spin_[k].setZero();
+        lever_[k].setZero();
+      } else {
+        spin_[k] = spin_[p];
+        lever_[k] = lever_[p];
+        if (m_.active[p] >= 0) {
+          const Eigen::Vector3d w = x.segment<3>(3 * m_.active[p]);
+          spin_[k] += w;
+          lever_[k] += w.cross(relative_[p]);
+        }
+      }
+      Eigen::Vector3d v = spin_[k].cross(relative_[k]) - lever_[k];
+      if (m_.rootSlot[k] >= 0) v += x.segment<3>(m_.rootSlot[k]);
+      sum_[k] = t.weight[k] > 0 ? Eigen::Vector3d(t.weight[k] * v) : Eigen::Vector3d::Zero();
+    }
+    gather(y);
+    for (int j : m_.activeJoints) {
+      const int i = 3 * m_.active[j];
+      y.segment<3>(i) += poseBlock_[m_.active[j]] * x.segment<3>(i);
+    }
+  }
+
+  // From per-joint vectors u_k in sum_: y_j = Σ_{k below j} (p_k − p_j) × u_k for the rotation
+  // unknowns and Σ u_k over a root's joints for its translation.
+  void gather(Eigen::VectorXd& y) {
+    for (int k = 0; k < m_.joints; ++k) moment_[k] = relative_[k].cross(sum_[k]);
+    for (int k = m_.joints - 1; k >= 0; --k) {
+      const int p = m_.parent[k];
+      if (p < 0) continue;
+      sum_[p] += sum_[k];
+      moment_[p] += moment_[k];
+    }
+    y.setZero();
+    for (int j : m_.activeJoints)
+      y.segment<3>(3 * m_.active[j]) = moment_[j] - relative_[j].cross(sum_[j]);
+    for (int r : m_.roots)
+      if (m_.rootSlot[r] >= 0) y.segment<3>(m_.rootSlot[r]) = sum_[r];
+  }
+
+  // The gradient and the 3×3 diagonal blocks of JᵀWJ for the iterative solve, in O(joints):
+  // H_jj = Σ_{k below j} w_k (|d|² I − d dᵀ) with d = p_k − p_j, from the subtree sums of w,
+  // w·p and w·p pᵀ. Positions are taken relative to the first root so the sums do not cancel.
+  void assembleIterative(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
+                         double poseWeight) {
+    const Eigen::Vector3d origin = pose_.position[m_.roots.front()];
+    for (int k = 0; k < m_.joints; ++k) {
+      relative_[k] = pose_.position[k] - origin;
+      const double w = t.weight[k] > 0 ? t.weight[k] : 0.0;
+      sum_[k] = w * (pose_.position[k] - t.point[k]);
+    }
+    gather(g_);
+    for (int k = 0; k < m_.joints; ++k) {
+      const double w = t.weight[k] > 0 ? t.weight[k] : 0.0;
+      subtreeWeight_[k] = w;
+      subtreeFirstMoment_[k] = w * relative_[k];
+      subtreeSecondMoment_[k] = w * relative_[k] * relative_[k].transpose();
+    }
+    for (int k = m_.joints - 1; k >= 0; --k) {
+      const int p = m_.parent[k];
+      if (p < 0) continue;
+      subtreeWeight_[p] += subtreeWeight_[k];
+      subtreeFirstMoment_[p] += subtreeFirstMoment_[k];
+      subtreeSecondMoment_[p] += subtreeSecondMoment_[k];
+    }
+    for (auto& b : block_) b.setZero();
+    for (int j : m_.activeJoints) {
+      const Eigen::Vector3d& q = relative_[j];
+      const Eigen::Vector3d& s1 = subtreeFirstMoment_[j];
+      const Eigen::Matrix3d m = subtreeSecondMoment_[j] - s1 * q.transpose() - q * s1.transpose() +
+                                subtreeWeight_[j] * q * q.transpose();
+      block_[m_.active[j]] = m.trace() * Eigen::Matrix3d::Identity() - m;
+    }
+    const std::size_t rootBase = m_.activeJoints.size();
+    for (std::size_t r = 0; r < m_.roots.size(); ++r)
+      if (m_.rootSlot[m_.roots[r]] >= 0)
+        block_[rootBase + r] = subtreeWeight_[m_.roots[r]] * Eigen::Matrix3d::Identity();
+    addPoseTerm(reference, poseWeight, [&](int ia, const Eigen::Matrix3d& h) {
+      poseBlock_[ia / 3] = h;
+      block_[ia / 3] += h;
+    });
+  }
+
+  // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹); the update
+  // Q_j ← exp(W_pᵀω)·Q_j moves it by A·ω with A = J_l⁻¹(φ_j)·W_pᵀ. Adds Aᵀφ to the gradient
+  // and hands each joint's block AᵀA (weighted) to `addBlock`.
+  template <class AddBlock>
+  void addPoseTerm(const std::vector<Eigen::Quaterniond>& reference, double poseWeight,
+                   AddBlock addBlock) {
+    for (int j : m_.activeJoints) {
+      const int ia = 3 * m_.active[j];
+      const int p = m_.parent[j];
+      const Eigen::Matrix3d wpT =
+          p >= 0 ? Eigen::Matrix3d(pose_.world[p].conjugate().toRotationMatrix())
+                 : Eigen::Matrix3d::Identity();
+      const Eigen::Vector3d phi = logMap(pose_.local[j] * reference[j].conjugate());
+      const Eigen::Matrix3d a = leftJacobianInverse(phi) * wpT;
+      addBlock(ia, Eigen::Matrix3d(poseWeight * a.transpose() * a));
+      g_.segment<3>(ia) += poseWeight * a.transpose() * phi;
+    }
+  }
+
   double costOf(const Pose& p, const FrameTargets& t,
                 const std::vector<Eigen::Quaterniond>& reference, double poseWeight) const {
     double c = 0;
@@ -288,6 +499,14 @@ class FrameSolver {
   // Only the lower triangle of H is filled.
   void assemble(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
                 double poseWeight) {
+    if (m_.dense)
+      assembleDense(t, reference, poseWeight);
+    else
+      assembleIterative(t, reference, poseWeight);
+  }
+
+  void assembleDense(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
+                     double poseWeight) {
     h_.setZero();
     g_.setZero();
     for (int k = 0; k < m_.joints; ++k) {
@@ -321,19 +540,8 @@ class FrameSolver {
         }
       }
     }
-    // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹); the update
-    // Q_j ← exp(W_pᵀω)·Q_j moves it by A·ω with A = J_l⁻¹(φ_j)·W_pᵀ.
-    for (int j : m_.activeJoints) {
-      const int ia = 3 * m_.active[j];
-      const int p = m_.parent[j];
-      const Eigen::Matrix3d wpT =
-          p >= 0 ? Eigen::Matrix3d(pose_.world[p].conjugate().toRotationMatrix())
-                 : Eigen::Matrix3d::Identity();
-      const Eigen::Vector3d phi = logMap(pose_.local[j] * reference[j].conjugate());
-      const Eigen::Matrix3d a = leftJacobianInverse(phi) * wpT;
-      h_.block<3, 3>(ia, ia) += poseWeight * a.transpose() * a;
-      g_.segment<3>(ia) += poseWeight * a.transpose() * phi;
-    }
+    addPoseTerm(reference, poseWeight,
+                [&](int ia, const Eigen::Matrix3d& h) { h_.block<3, 3>(ia, ia) += h; });
   }
 
   void applyStep(Pose& p, const Eigen::VectorXd& step) const {
@@ -356,8 +564,15 @@ class FrameSolver {
   const IkOptions& options_;
   const LimitProjector& limits_;
   Pose pose_, trial_;
-  Eigen::MatrixXd h_, damped_;
+  Eigen::MatrixXd h_, damped_;  // dense solves
   Eigen::VectorXd g_, step_;
+  // Iterative solves: per 3-unknown block, per joint.
+  std::vector<Eigen::Matrix3d> block_, poseBlock_, preconditioner_;
+  Eigen::VectorXd damping_, residual_, direction_, product_, scaled_;
+  std::vector<Eigen::Vector3d> relative_, spin_, lever_, sum_, moment_;
+  std::vector<double> subtreeWeight_;
+  std::vector<Eigen::Vector3d> subtreeFirstMoment_;
+  std::vector<Eigen::Matrix3d> subtreeSecondMoment_;
 };
 
 std::vector<int> contiguousRuns(const std::vector<char>& flags, std::vector<int>& ends) {
@@ -441,7 +656,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   const SkeletalMotion bvh = toBvhLayout(skeleton, original);
   const Skeleton& s = bvh.skeleton;
   const Motion& m0 = bvh.motion;
-  const Model model = buildModel(s);
+  const Model model = buildModel(s, options.linearSolver);
   LimitProjector limits{&skeleton, options.jointLimits};
   const int frames = original.frameCount();
   const int n = s.jointCount();
@@ -637,6 +852,17 @@ void normalEquations(const Skeleton& s, const std::vector<Eigen::Quaterniond>& l
   const Model model = buildModel(s);
   FrameSolver solver = makeSolver(model, local, translation);
   solver.linearise({targets.data(), weights.data()}, local, 0.0, h, g);
+}
+
+void matrixFreeNormalEquations(const Skeleton& s, const std::vector<Eigen::Quaterniond>& local,
+                               const std::vector<Eigen::Vector3d>& translation,
+                               const std::vector<Eigen::Vector3d>& targets,
+                               const std::vector<double>& weights, Eigen::MatrixXd& h,
+                               Eigen::VectorXd& g, Eigen::MatrixXd& blockDiagonal) {
+  const Model model = buildModel(s, IkLinearSolver::Iterative);
+  FrameSolver solver = makeSolver(model, local, translation);
+  solver.linearise({targets.data(), weights.data()}, local, 0.0, h, g);
+  blockDiagonal = solver.blockDiagonal();
 }
 
 }  // namespace ik_detail

@@ -6,6 +6,7 @@
 
 #include "trajex/core/error.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/core/limits.h"
 
 namespace trajex::core {
 namespace {
@@ -102,6 +103,17 @@ TEST(Ik, NormalEquationsAreJacobianProducts) {
   const Eigen::MatrixXd j = ik_detail::positionJacobian(s, local, translation);
   EXPECT_LT((h - j.transpose() * w.asDiagonal() * j).cwiseAbs().maxCoeff(), 1e-10);
   EXPECT_LT((g - j.transpose() * w.asDiagonal() * r).cwiseAbs().maxCoeff(), 1e-10);
+
+  // The matrix-free solver's product, gradient and diagonal blocks are the same numbers.
+  Eigen::MatrixXd hFree, blocks;
+  Eigen::VectorXd gFree;
+  ik_detail::matrixFreeNormalEquations(s, local, translation, targets, weights, hFree, gFree,
+                                       blocks);
+  EXPECT_LT((hFree - h).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((gFree - g).cwiseAbs().maxCoeff(), 1e-10);
+  for (int b = 0; b < h.rows(); b += 3)
+    EXPECT_LT((blocks.block<3, 3>(b, b) - h.block<3, 3>(b, b)).cwiseAbs().maxCoeff(), 1e-10)
+        << "block " << b / 3;
 }
 
 // A take of `frames` frames whose pose wanders smoothly from a random start.
@@ -175,6 +187,82 @@ TEST(Ik, ThreadCountDoesNotChangeTheResult) {
   const IkResult a = solveIk(s, m, targets, one);
   const IkResult b = solveIk(s, m, targets, two);
   EXPECT_EQ(a.motion.channels(), b.motion.channels());
+}
+
+// Every joint of the branching skeleton solved both ways: the matrix-free solver must find the
+// same poses as the normal equations. Its steps agree with theirs to the conjugate gradients'
+// stopping tolerance, and a few Levenberg–Marquardt iterations per frame carry such
+// differences along the weakly held directions, so to far below what a viewer sees, not to
+// rounding.
+TEST(Ik, IterativeSolverMatchesTheDenseOne) {
+  const Skeleton s = branching();
+  const Motion m = wanderingTake(s, 120, 5);
+  Trajectories targets = jointPositions(s, m);
+  targets.data() *= 1.1;  // unreachable, so the pose pull and the damping both matter
+  IkOptions dense;
+  dense.linearSolver = IkLinearSolver::Dense;
+  IkOptions iterative;
+  iterative.linearSolver = IkLinearSolver::Iterative;
+  const IkResult a = solveIk(s, m, targets, dense);
+  const IkResult b = solveIk(s, m, targets, iterative);
+  // The skeleton is about 8 units tall; both land within 1e-4 of it of each other.
+  EXPECT_LT((a.positions.data() - b.positions.data()).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LE(b.report.boneLengthError, 1e-9);
+  for (int j = 0; j < s.jointCount(); ++j)
+    EXPECT_NEAR(a.report.trackingRms[j], b.report.trackingRms[j], 1e-5) << s.name(j);
+}
+
+// A straight chain of `depth` joints along +y, each with three rotation channels, the root
+// translated.
+Skeleton chain(int depth) {
+  std::vector<Joint> joints;
+  for (int i = 0; i < depth; ++i) {
+    Joint j;
+    j.name = "j";
+    j.name += std::to_string(i);
+    j.parent = i - 1;
+    j.offset = i == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 1, 0);
+    if (i == 0) j.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+    j.channels.insert(j.channels.end(),
+                      {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation});
+    joints.push_back(j);
+  }
+  joints.back().endSite = Eigen::Vector3d(0, 1, 0);
+  return Skeleton(joints, {}, AngleUnit::Degrees);
+}
+
+// A chain as deep as trajex allows goes through the iterative solver (linear work per frame)
+// and still ends rigid and close to its reachable targets: the same chain bent by a smooth
+// wave, its targets the wave of the next frames.
+TEST(Ik, DeepestChainIsSolvedRigidly) {
+  const int depth = kMaxDepth - 1;
+  const Skeleton s = chain(depth);
+  ASSERT_GT(ik_detail::unknownCount(s), kDenseIkUnknowns);
+  const int frames = 12;
+  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(depth) * frames);
+  std::vector<Eigen::Vector3d> translations(rotations.size());
+  for (int j = 0; j < depth; ++j)
+    for (int f = 0; f < frames; ++f) {
+      const double bend = 0.02 * std::sin(0.05 * j + 0.3 * f);
+      rotations[static_cast<std::size_t>(j) * frames + f] =
+          Eigen::Quaterniond(Eigen::AngleAxisd(bend, Eigen::Vector3d::UnitZ()));
+      translations[static_cast<std::size_t>(j) * frames + f] = s.joint(j).offset;
+    }
+  const Motion m = Motion::fromPose(s, 1.0 / 60, rotations, translations);
+  const Trajectories p = jointPositions(s, m);
+  // Targets: the pose three frames later (reachable), for every frame.
+  Trajectories targets = p;
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < depth; ++j)
+      targets.setPosition(j, f, p.position(j, std::min(frames - 1, f + 3)));
+  const IkResult r = solveIk(s, m, targets);
+  EXPECT_LE(r.report.boneLengthError, 1e-9);
+  double worst = 0;
+  for (double e : r.report.trackingRms) worst = std::max(worst, e);
+  // The chain is 511 units long; the targets move its tip by tens of units.
+  const double moved = (targets.data() - p.data()).cwiseAbs().maxCoeff();
+  EXPECT_GT(moved, 10);
+  EXPECT_LT(worst, 0.02 * moved);
 }
 
 TEST(Ik, RejectsMismatchedTargets) {

@@ -10,6 +10,15 @@
 // Each frame starts from the original pose with the previous frame's correction carried over,
 // so consecutive frames stay continuous (no pops). Long takes are solved in chunks of frames in
 // parallel (TBB); every chunk warm-starts from the original pose at its first frame.
+//
+// The linear system of each step is solved one of two ways. Skeletons of up to
+// kDenseIkUnknowns unknowns (every capture rig trajex has met: a CMU skeleton has 75) assemble
+// the normal equations and factor them (Cholesky), which costs the cube of the unknowns. Larger
+// ones never form the matrix: conjugate gradients with a 3×3 block-diagonal preconditioner,
+// where each product with JᵀWJ is one pass down the tree and one back up (the rotations of a
+// joint's ancestors summed on the way down, the weighted residuals of its descendants on the way
+// up), with a fixed cap on the iterations. Work and memory per frame are then linear in the
+// joints, however deep the chains.
 
 #include <functional>
 #include <stdexcept>
@@ -37,6 +46,14 @@ FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& po
 // Mean horizontal speed (file units per second) of the feet while in contact.
 double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps);
 
+inline constexpr int kDenseIkUnknowns = 240;
+
+enum class IkLinearSolver {
+  Auto,       // dense up to kDenseIkUnknowns unknowns, iterative above
+  Dense,      // normal equations and Cholesky
+  Iterative,  // matrix-free preconditioned conjugate gradients
+};
+
 struct IkOptions {
   int maxIterations = 4;
   double tolerance = 1e-9;  // stop when the step is this small (relative to the skeleton size)
@@ -48,6 +65,7 @@ struct IkOptions {
   double contactWeight = 20;
   FootContacts contacts;  // used with keepFeet; detected from the original when empty
   int threads = 0;        // 0 = TBB's default
+  IkLinearSolver linearSolver = IkLinearSolver::Auto;
   // Called after each chunk of frames with the chunks done and their total, from whichever
   // thread solved it (so it must be thread-safe); returning false stops the solve, which then
   // throws IkCancelled. For progress bars and a Cancel button.
@@ -101,6 +119,14 @@ void normalEquations(const Skeleton& bvhSkeleton, const std::vector<Eigen::Quate
                      const std::vector<Eigen::Vector3d>& translation,
                      const std::vector<Eigen::Vector3d>& targets,
                      const std::vector<double>& weights, Eigen::MatrixXd& h, Eigen::VectorXd& g);
+// The same from the matrix-free solver: H built column by column from its product, the gradient,
+// and the 3×3 diagonal blocks of H it preconditions with (zero elsewhere).
+void matrixFreeNormalEquations(const Skeleton& bvhSkeleton,
+                               const std::vector<Eigen::Quaterniond>& local,
+                               const std::vector<Eigen::Vector3d>& translation,
+                               const std::vector<Eigen::Vector3d>& targets,
+                               const std::vector<double>& weights, Eigen::MatrixXd& h,
+                               Eigen::VectorXd& g, Eigen::MatrixXd& blockDiagonal);
 
 }  // namespace ik_detail
 
