@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "../../vis/src/theora_encoder.h"
 
@@ -96,7 +97,8 @@ TEST(Theora, FilesDecodeToTheFramesThatWentIn) {
   const std::string path =
       (std::filesystem::temp_directory_path() / "trajex_theora_test.ogv").string();
   {
-    TheoraEncoder encoder(path, 100, 60, 30);  // not whole macroblocks on purpose
+    std::ofstream file(path, std::ios::binary);
+    TheoraEncoder encoder(file, 100, 60, 30);  // not whole macroblocks on purpose
     for (int i = 0; i < 12; ++i) {
       auto frame = i < 6 ? solid(100, 60, 200, 50, 50) : solid(100, 60, 250, 250, 250);
       encoder.add(frame);
@@ -116,13 +118,11 @@ TEST(Theora, FilesDecodeToTheFramesThatWentIn) {
 }
 
 TEST(Theora, FramesOfAnotherSizeAreRefused) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "trajex_theora_size.ogv").string();
-  TheoraEncoder encoder(path, 64, 48, 25);
+  std::ostringstream stream;
+  TheoraEncoder encoder(stream, 64, 48, 25);
   encoder.add(solid(64, 48, 0, 0, 0));
   EXPECT_THROW(encoder.add(solid(32, 48, 0, 0, 0)), std::runtime_error);
   encoder.finish();
-  std::filesystem::remove(path);
 }
 
 }  // namespace

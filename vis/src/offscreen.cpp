@@ -125,11 +125,11 @@ Image readPng(const std::string& path) {
 // Frames are encoded on a worker thread while the next one renders; they reach it as deep copies
 // through a short queue, and only the worker touches the encoder.
 struct VideoWriter::Impl {
-  std::string path, temporary;
+  std::string path;
+  std::unique_ptr<core::io::AtomicFile> file;  // refuses what may not be replaced, up front
   double fps = 30;
   std::unique_ptr<TheoraEncoder> encoder;
   int frames = 0;
-  bool finished = false;
 
   std::mutex mutex;
   std::condition_variable changed;
@@ -152,7 +152,7 @@ struct VideoWriter::Impl {
         if (!encoder) {
           int d[3];
           frame->GetDimensions(d);
-          encoder = std::make_unique<TheoraEncoder>(temporary, d[0], d[1], fps);
+          encoder = std::make_unique<TheoraEncoder>(file->stream(), d[0], d[1], fps);
         }
         encoder->add(frame);
       } catch (const std::exception&) {
@@ -180,17 +180,13 @@ struct VideoWriter::Impl {
 VideoWriter::VideoWriter(const std::string& path, double fps) : impl_(std::make_unique<Impl>()) {
   if (!(fps > 0)) throw core::InputError("the video frame rate must be positive");
   impl_->path = path;
-  impl_->temporary = path + ".partial.ogv";
+  impl_->file = std::make_unique<core::io::AtomicFile>(path);
   impl_->fps = fps;
   impl_->worker = std::thread([this] { impl_->encode(); });
 }
 
 VideoWriter::~VideoWriter() {
-  impl_->stop();
-  if (!impl_->finished) {
-    std::error_code ec;
-    std::filesystem::remove(impl_->temporary, ec);
-  }
+  impl_->stop();  // an uncommitted AtomicFile then removes its temporary file
 }
 
 void VideoWriter::add(vtkImageData* frame) {
@@ -209,10 +205,8 @@ void VideoWriter::finish() {
   if (impl_->frames == 0) throw core::InputError("a video needs at least one frame");
   impl_->stop();
   if (impl_->failed) throw core::InputError(impl_->path, 0, "the video encoder failed");
-  std::error_code ec;
-  std::filesystem::rename(impl_->temporary, impl_->path, ec);
-  if (ec) throw core::InputError(impl_->path, 0, "cannot write the video: " + ec.message());
-  impl_->finished = true;
+  impl_->encoder.reset();
+  impl_->file->commit();
 }
 
 int VideoWriter::frames() const {

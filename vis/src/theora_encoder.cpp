@@ -15,8 +15,8 @@ struct TheoraEncoder::State {
   ogg_stream_state stream;
 };
 
-TheoraEncoder::TheoraEncoder(const std::string& path, int width, int height, double fps)
-    : state_(new State), width_(width), height_(height) {
+TheoraEncoder::TheoraEncoder(std::ostream& out, int width, int height, double fps)
+    : out_(out), state_(new State), width_(width), height_(height) {
   frameWidth_ = (width + 15) & ~15;  // Theora codes whole 16x16 macroblocks
   frameHeight_ = (height + 15) & ~15;
   th_info_init(&state_->info);
@@ -43,14 +43,6 @@ TheoraEncoder::TheoraEncoder(const std::string& path, int width, int height, dou
   th_encode_ctl(state_->encoder, TH_ENCCTL_GET_SPLEVEL_MAX, &fastest, sizeof fastest);
   th_encode_ctl(state_->encoder, TH_ENCCTL_SET_SPLEVEL, &fastest, sizeof fastest);
   ogg_stream_init(&state_->stream, 0x7472616a);  // "traj"
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) {
-    th_encode_free(state_->encoder);
-    ogg_stream_clear(&state_->stream);
-    delete state_;
-    state_ = nullptr;
-    throw std::runtime_error("cannot open " + path + " for writing");
-  }
   // Headers: the first packet alone on the first page, the others flushed after it.
   th_comment comment;
   th_comment_init(&comment);
@@ -69,7 +61,6 @@ TheoraEncoder::TheoraEncoder(const std::string& path, int width, int height, dou
 }
 
 TheoraEncoder::~TheoraEncoder() {
-  if (file_) std::fclose(file_);
   if (state_) {
     th_encode_free(state_->encoder);
     ogg_stream_clear(&state_->stream);
@@ -81,11 +72,9 @@ void TheoraEncoder::writePages(bool flush) {
   ogg_page page;
   while (flush ? ogg_stream_flush(&state_->stream, &page)
                : ogg_stream_pageout(&state_->stream, &page)) {
-    if (std::fwrite(page.header, 1, static_cast<std::size_t>(page.header_len), file_) !=
-            static_cast<std::size_t>(page.header_len) ||
-        std::fwrite(page.body, 1, static_cast<std::size_t>(page.body_len), file_) !=
-            static_cast<std::size_t>(page.body_len))
-      throw std::runtime_error("cannot write the video (disk full?)");
+    out_.write(reinterpret_cast<const char*>(page.header), page.header_len);
+    out_.write(reinterpret_cast<const char*>(page.body), page.body_len);
+    if (!out_) throw std::runtime_error("cannot write the video (disk full?)");
   }
 }
 
@@ -144,11 +133,6 @@ void TheoraEncoder::finish() {
   if (pending_) submit(true);
   pending_ = false;
   writePages(true);
-  if (std::fclose(file_) != 0) {
-    file_ = nullptr;
-    throw std::runtime_error("cannot write the video");
-  }
-  file_ = nullptr;
 }
 
 }  // namespace trajex::vis

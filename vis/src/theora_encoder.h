@@ -5,8 +5,7 @@
 // long as rendering it; at the fastest level (what live encoders use) the quality setting still
 // decides the picture, only the motion search is shallower.
 
-#include <cstdio>
-#include <string>
+#include <ostream>
 #include <vector>
 
 class vtkImageData;
@@ -15,8 +14,9 @@ namespace trajex::vis {
 
 class TheoraEncoder {
  public:
-  // Frames must all be width x height RGB (VTK's bottom-up rows).
-  TheoraEncoder(const std::string& path, int width, int height, double fps);
+  // Frames must all be width x height RGB (VTK's bottom-up rows). The stream goes to `out`
+  // (an AtomicFile's, so the video appears whole or not at all), which must outlive the encoder.
+  TheoraEncoder(std::ostream& out, int width, int height, double fps);
   ~TheoraEncoder();
   TheoraEncoder(const TheoraEncoder&) = delete;
   TheoraEncoder& operator=(const TheoraEncoder&) = delete;
@@ -27,7 +27,7 @@ class TheoraEncoder {
   void submit(bool last);
   void writePages(bool flush);
 
-  std::FILE* file_ = nullptr;
+  std::ostream& out_;
   struct State;
   State* state_ = nullptr;
   int width_, height_, frameWidth_, frameHeight_;
