@@ -17,6 +17,7 @@ add_library(trajex_ops
 add_library(trajex::ops ALIAS trajex_ops)
 target_include_directories(trajex_ops PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trajex_ops
-  PUBLIC trajex::core trajex::scene trajex::segmentation nlohmann_json::nlohmann_json)
+  PUBLIC trajex::core trajex::scene trajex::segmentation nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt)
 trajex_set_warnings(trajex_ops)
 trajex_install_library(trajex_ops)

@@ -44,19 +44,22 @@ Action addBatchCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--jobs", a->jobs,
                   "Takes processed at once (default: one per core); under MPI, threads per rank")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   cmd->add_flag("--resume", a->resume,
                 "Skip takes whose outputs exist and were made from the same input and options");
   cmd->add_option("--fps", a->options.fps, "Frame rate of AMC takes")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--sigma", a->sigma, "exaggerate: cartoon filter width")->capture_default_str();
   cmd->add_option("--amount", a->options.amount,
-                  "exaggerate: cartoon amplitude A in s² (default σ²)");
+                  "exaggerate: cartoon amplitude A in s² (default σ²)")
+      ->check(finiteNumber());
   cmd->add_flag("--no-keep-feet", a->noKeepFeet, "exaggerate: let the IK move planted feet");
   cmd->add_option("--age", a->options.age, "retarget: the child's age in years")
+      ->check(finiteNumber())
       ->capture_default_str();
-  cmd->add_option("--height", a->options.height, "retarget: the child's height in metres instead");
+  cmd->add_option("--height", a->options.height, "retarget: the child's height in metres instead")
+      ->check(finiteNumber());
   addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->method, "retarget:")
       ->capture_default_str();
   addChoiceOption<segmentation::SegmentMethod>(*cmd, "--segment-method", a->segmentMethod,
@@ -66,7 +69,7 @@ Action addBatchCommand(CLI::App& app) {
                   "segment: label CSV (cmu86_segments.csv); F1 for takes named like its trials")
       ->check(CLI::ExistingFile);
   cmd->add_option("--tolerance", a->options.toleranceS, "segment: F1 tolerance in seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--frame", a->options.frame, "render: frame (default: the middle one)");
   cmd->add_option("--size", a->options.size, "render: image size")->capture_default_str();

@@ -1,6 +1,42 @@
 #include "common.h"
 
+#include <fmt/core.h>
+
+#include <cmath>
+#include <limits>
+
 namespace trajex::cli {
+
+namespace {
+CLI::Validator numberCheck(double lo, double hi, bool openLow, const std::string& what) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < lo || v > hi ||
+            (openLow && v == lo))
+          return fmt::format("expected {}, found '{}'", what, text);
+        return {};
+      },
+      "NUMBER");
+}
+}  // namespace
+
+CLI::Validator numberFrom(double lo, double hi) {
+  return numberCheck(lo, hi, false, fmt::format("a number from {} to {}", lo, hi));
+}
+
+CLI::Validator finiteNumber() {
+  const double big = std::numeric_limits<double>::max();
+  return numberCheck(-big, big, false, "a finite number");
+}
+
+CLI::Validator nonNegativeNumber() {
+  return numberCheck(0, std::numeric_limits<double>::max(), false, "a finite number from 0");
+}
+
+CLI::Validator positiveNumber() {
+  return numberCheck(0, std::numeric_limits<double>::max(), true, "a finite number above 0");
+}
 
 void addTakeOptions(CLI::App& command, ops::LoadRequest& take) {
   command
@@ -11,7 +47,7 @@ void addTakeOptions(CLI::App& command, ops::LoadRequest& take) {
                      "ASF skeleton of an AMC take (default: the one .asf beside it)");
   command.add_option("--fps", take.fps, "Frame rate of an AMC take (AMC stores none)")
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 1e5));
+      ->check(numberFrom(1e-3, 1e5));
 }
 
 }  // namespace trajex::cli

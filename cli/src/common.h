@@ -17,6 +17,16 @@ namespace trajex::cli {
 // 2 anything the user can fix: a bad file, option, field or value.
 inline constexpr int kExitInputError = 2;
 
+// A number check for options: finite and within [lo, hi]. Unlike CLI::Range and
+// CLI::PositiveNumber it refuses "nan" (which compares false with every bound) and "inf", so
+// no option can silently take its default or carry NaN into the work.
+CLI::Validator numberFrom(double lo, double hi);
+// Any finite number (for options whose range depends on the take, checked by the operation).
+CLI::Validator finiteNumber();
+// A finite number above zero, or from zero.
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+
 // Adds FILE, --skeleton and --fps to a subcommand.
 void addTakeOptions(CLI::App& command, ops::LoadRequest& take);
 

@@ -37,7 +37,7 @@ Action addExaggerateCommand(CLI::App& app) {
   cmd->add_flag("--joint-limits", a->jointLimits,
                 "Keep joints within the skeleton's dofs and limits (ASF)");
   cmd->add_option("--threads", a->threads, "Threads for IK (default: all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(numberFrom(0, 1024));
   cmd->add_option("-o,--output", a->output,
                   "BVH to write (the input's skeleton and channel layout)")
       ->required();

@@ -14,7 +14,8 @@ void addFitOptions(CLI::App& cmd, FitArgs& a) {
   auto* target = cmd.add_option("--target", a.targets,
                                 "End point of a joint, JOINT=x,y,z in file units (repeat)");
   auto* factor = cmd.add_option("--stretch", a.factor,
-                                "End points at start + K × (end − start) for the joints");
+                                "End points at start + K × (end − start) for the joints")
+                     ->check(finiteNumber());
   auto* json =
       cmd.add_option("--targets-json", a.targetsJson,
                      "End points from a JSON file: {\"targets\": {\"JOINT\": [x, y, z], ...}}");
@@ -31,7 +32,7 @@ void addFitOptions(CLI::App& cmd, FitArgs& a) {
       ->capture_default_str();
   cmd.add_option("--extrapolation", a.extrapolation,
                  "How far the σ weight may go beyond [0, 1] before the fallback")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(numberFrom(0.0, 100.0))
       ->capture_default_str();
 }
 
@@ -58,8 +59,8 @@ void addFilterOptions(CLI::App& cmd, FilterArgs& a, const std::string& modeHelp,
   addChoiceOption<core::FilterMode>(cmd, "--mode", a.mode, modeHelp);
   cmd.add_option("--sigma", a.sigma, "Filter width with its unit: 0.1s (seconds) or 12f (frames)")
       ->capture_default_str();
-  cmd.add_option("--amount", a.amount,
-                 "Cartoon amplitude A in s² (default σ², a +74 % peak boost)");
+  cmd.add_option("--amount", a.amount, "Cartoon amplitude A in s² (default σ², a +74 % peak boost)")
+      ->check(finiteNumber());
   if (withBoundary)
     addChoiceOption<core::Boundary>(cmd, "--boundary", a.boundary, "Samples beyond the ends:")
         ->capture_default_str();

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "common.h"
 #include "trajex/core/error.h"
 #include "trajex/vis/offscreen.h"
 
@@ -23,7 +24,7 @@ void addImageOutputOptions(CLI::App& cmd, std::string& output, CompareOptions& c
                  "TRAJEX_UPDATE_BASELINES=1 rewrites a missing or differing baseline");
   cmd.add_option("--tolerance", compare.tolerance,
                  "Largest vtkImageDifference thresholded error that --compare accepts")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->capture_default_str();
   // Checked when the command line is parsed, before anything is loaded or drawn.
   cmd.callback([&cmd, &output, &compare] {

@@ -47,7 +47,7 @@ Action addPlotCommand(CLI::App& app) {
                   "segments: a segments CSV from trajex segment (default: segment now)");
   cmd->add_option("--size", a->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--scale", a->scale, "Font and line scale: 1 for 100 %, 2 for 200 %")
-      ->check(CLI::Range(0.5, 4.0))
+      ->check(numberFrom(0.5, 4.0))
       ->capture_default_str();
   addImageOutputOptions(*cmd, a->output, a->compare, "PNG to write");
   return [a] {

@@ -34,17 +34,17 @@ Action addRenderCommand(CLI::App& app) {
       "render", "Render characters, trajectories and ghosts offscreen to PNG, PNGs or video");
   auto a = std::make_shared<RenderArgs>();
   addRenderInputOptions(*cmd, a->input);
-  auto* frame = cmd->add_option("--frame", a->frame, "Frame to render (0-based)")
-                    ->check(CLI::NonNegativeNumber);
+  auto* frame =
+      cmd->add_option("--frame", a->frame, "Frame to render (0-based)")->check(nonNegativeNumber());
   auto* time =
-      cmd->add_option("--time", a->time, "Time to render, seconds")->check(CLI::NonNegativeNumber);
+      cmd->add_option("--time", a->time, "Time to render, seconds")->check(nonNegativeNumber());
   auto* frames = cmd->add_option("--frames", a->frames,
                                  "Frame range a:b (0-based, inclusive) to a video or PNG folder");
   frame->excludes(time)->excludes(frames);
   time->excludes(frames);
   cmd->add_option("--video-fps", a->videoFps,
                   "Frames per second of the video (default: the take's)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   cmd->add_option("--size", a->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--show", a->show, "Comma-separated: trajectories, ghosts, labels");
   addImageOutputOptions(*cmd, a->output, a->compare,

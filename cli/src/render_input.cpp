@@ -1,5 +1,6 @@
 #include "render_input.h"
 
+#include "common.h"
 #include "trajex/core/error.h"
 #include "trajex/ops/options.h"
 #include "trajex/vis/offscreen.h"
@@ -15,7 +16,8 @@ void addRenderInputOptions(CLI::App& cmd, RenderInputArgs& a) {
                  "Joints whose trajectories are drawn, comma-separated (default: hands and feet)");
   addFilterOptions(cmd, a.filter, "Filter the whole take first:", false);
   cmd.add_option("--stretch", a.stretch,
-                 "Stretch the --joints' end points K times their chord over --stretch-frames");
+                 "Stretch the --joints' end points K times their chord over --stretch-frames")
+      ->check(finiteNumber());
   cmd.add_option("--stretch-frames", a.stretchFrames, "Frames a:b of the stretch (0-based)");
   cmd.add_flag("--ik", a.ik, "Put the skeleton back together with IK after filtering");
 }

@@ -29,19 +29,21 @@ Action addRetargetCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--map", a->request.mapFile,
                   "Joint map JSON for a skeleton file: {\"source joint\": \"target joint\", ...}");
-  auto* age = cmd->add_option("--age", a->request.age, "The child's age in years (2 to 99)");
+  auto* age = cmd->add_option("--age", a->request.age, "The child's age in years (2 to 99)")
+                  ->check(finiteNumber());
   auto* height = cmd->add_option("--height", a->request.height,
-                                 "The child's stature in metres (0.865 to 1.768)");
+                                 "The child's stature in metres (0.865 to 1.768)")
+                     ->check(finiteNumber());
   age->excludes(height);
   addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->method, "How the child keeps pace:")
       ->capture_default_str();
   cmd->add_option("--velocity-ratio", a->request.velocityRatio,
                   "v_child / v_adult for --method velocity (default: Froude, the square root of "
                   "the leg ratio)")
-      ->check(CLI::Range(1e-3, 10.0));
+      ->check(numberFrom(1e-3, 10.0));
   cmd->add_option("--source-height", a->request.sourceHeight,
                   "The source actor's stature in metres (default: measured)")
-      ->check(CLI::Range(0.3, 3.0));
+      ->check(numberFrom(0.3, 3.0));
   cmd->add_option("-o,--output", a->output, "BVH to write")->required();
   cmd->add_option("--report", a->report, "JSON report: proportions, foot skate, root progress gap");
   return [a] {

@@ -63,27 +63,27 @@ Action addSegmentCommand(CLI::App& app) {
   cmd->add_option("--sigma", a->sigmas, "Filter widths (repeat for several scales), e.g. 0.1s")
       ->capture_default_str();
   cmd->add_option("--window", a->window, "Novelty window on each side of a frame, seconds")
-      ->check(CLI::Range(1e-3, 3600.0))
+      ->check(numberFrom(1e-3, 3600.0))
       ->capture_default_str();
   cmd->add_option("--min-length", a->minLength, "Shortest segment, e.g. 3s")->capture_default_str();
   cmd->add_option("--threshold", a->threshold, "A cut's cue value relative to the take's maximum")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberFrom(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--prominence", a->prominence,
                   "A cut's prominence relative to the take's maximum cue value")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberFrom(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--vote", a->vote,
                 "With several --sigma: each width cuts on its own and the cuts are voted on");
   cmd->add_option("--votes", a->votes, "Votes a cut needs with --vote (default: a majority)")
-      ->check(CLI::Range(0, 100));
+      ->check(numberFrom(0, 100));
   cmd->add_option("--pca-ksigma", a->pca.kSigma,
                   "pca: a cut is an error derivative this many deviations above its mean")
-      ->check(CLI::Range(1e-3, 1e3))
+      ->check(numberFrom(1e-3, 1e3))
       ->capture_default_str();
   cmd->add_option("--ppca-rise", a->ppca.peakRise,
                   "ppca: a cut is a peak of the distance H this far above the valley before it")
-      ->check(CLI::Range(1e-3, 1e9))
+      ->check(numberFrom(1e-3, 1e9))
       ->capture_default_str();
   cmd->add_option("-o,--output", a->output,
                   "Segments CSV (segment,start_frame,end_frame,start_s,end_s,score)")
@@ -154,7 +154,7 @@ Action addSegmentEvalCommand(CLI::App& app) {
   cmd->add_option("--tolerance", a->tolerance, "How far a cut may be from a true one, e.g. 1s")
       ->capture_default_str();
   cmd->add_option("--fps", a->request.fps, "Frame rate of the labelled take")
-      ->check(CLI::Range(1e-3, 1e5))
+      ->check(numberFrom(1e-3, 1e5))
       ->capture_default_str();
   cmd->add_flag("--json", a->json,
                 "Print JSON (precision, recall, f1, tp, fp, fn, matched, missed, spurious)");

@@ -73,6 +73,12 @@ Blend chooseWeight(const Eigen::Vector3d& d1, const Eigen::Vector3d& d2, double 
   return {std::clamp(w, lo, hi), FitMethod::Fallback};
 }
 
+std::string jointLabel(const FitOptions& options, int joint) {
+  if (joint >= 0 && joint < static_cast<int>(options.jointNames.size()))
+    return "joint '" + options.jointNames[joint] + "'";
+  return "joint " + std::to_string(joint);
+}
+
 }  // namespace
 
 FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
@@ -88,6 +94,8 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   }
   const int a = range.first;
   const int n = range.count();
+  checkFilterWidth(options.sigma1, fps, positions.frameCount());
+  checkFilterWidth(options.sigma2, fps, positions.frameCount());
   const Kernel k1 = seedKernel(options.sigma1, fps);
   const Kernel k2 = seedKernel(options.sigma2, fps);
 
@@ -140,12 +148,12 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
     fit.gain1 = chord > chordScale ? d1.norm() / chord : 0;
     fit.gain2 = chord > chordScale ? d2.norm() / chord : 0;
     if (goal.norm() <= chordScale)
-      throw InputError("the target of joint " + std::to_string(t.joint) +
+      throw InputError("the target of " + jointLabel(options, t.joint) +
                        " is its start point; there is no path to exaggerate towards it");
     const Blend blend = chooseWeight(d1, d2, goal.norm(), options.extrapolation);
     const Eigen::Vector3d d = (1 - blend.w) * d1 + blend.w * d2;
     if (d.norm() <= chordScale)
-      throw InputError("joint " + std::to_string(t.joint) +
+      throw InputError(jointLabel(options, t.joint) +
                        " does not move over the range; its end cannot be placed by rotation");
     fit.method = blend.method;
     fit.weight = blend.w;

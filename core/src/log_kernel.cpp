@@ -1,5 +1,6 @@
 #include "trajex/core/log_kernel.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -52,13 +53,36 @@ int truncationRadius(double sigmaFrames) {
 }
 
 namespace {
+std::string number(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 3);
+  return std::string(buf, r.ptr);
+}
+
 void checkSigma(const Sigma& sigma, double fps) {
   if (!(sigma.value > 0) || !std::isfinite(sigma.value))
     throw InputError("the filter width must be positive");
-  if (!(fps > 0)) throw InputError("the frame rate must be positive");
-  if (sigma.frames(fps) > 1e6) throw InputError("the filter width is over a million frames");
+  if (!(fps > 0) || !std::isfinite(fps)) throw InputError("the frame rate must be positive");
+  if (!(sigma.frames(fps) >= kMinSigmaFrames)) {
+    const Sigma smallest{sigma.unit == SigmaUnit::Frames ? kMinSigmaFrames : kMinSigmaFrames / fps,
+                         sigma.unit};
+    throw InputError("the filter width " + sigma.toString() + " is below the smallest one trajex " +
+                     "can sample, " + number(smallest.value) +
+                     (sigma.unit == SigmaUnit::Frames ? "f" : "s") + " (" +
+                     number(kMinSigmaFrames) + " frames at " + number(fps) +
+                     " fps): a narrower Gaussian has no weight left one frame away");
+  }
+  if (sigma.frames(fps) > 1e6)
+    throw InputError("the filter width " + sigma.toString() + " is over a million frames");
 }
 }  // namespace
+
+void checkFilterWidth(const Sigma& sigma, double fps, int frames) {
+  checkSigma(sigma, fps);
+  if (sigma.frames(fps) > std::max(frames, 1))
+    throw InputError("the filter width " + sigma.toString() + " (" + number(sigma.frames(fps)) +
+                     " frames) is longer than the take (" + std::to_string(frames) + " frames)");
+}
 
 Kernel seedKernel(const Sigma& sigma, double fps) {
   checkSigma(sigma, fps);

@@ -11,6 +11,7 @@ namespace trajex::core {
 Trajectories seedFilter(const Trajectories& positions, const Sigma& sigma, double fps,
                         Boundary boundary, int first, int count) {
   if (count < 0) count = positions.frameCount() - first;
+  checkFilterWidth(sigma, fps, positions.frameCount());
   Trajectories s =
       convolve(positions, seedKernel(sigma, fps), boundary, ConvolutionMethod::Auto, first, count);
   if (count == 0) return s;
@@ -50,6 +51,7 @@ Trajectories filterTrajectories(const Trajectories& positions, FilterMode mode,
 
 Trajectories logResponse(const Trajectories& positions, const Sigma& sigma, double fps,
                          Boundary boundary) {
+  checkFilterWidth(sigma, fps, positions.frameCount());
   return convolve(positions, logKernel(sigma, fps), boundary);
 }
 

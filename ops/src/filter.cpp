@@ -1,5 +1,7 @@
 #include "trajex/ops/filter.h"
 
+#include <fmt/core.h>
+
 #include <cmath>
 
 #include "trajex/core/error.h"
@@ -10,9 +12,23 @@ FilterResult filter(const core::io::Take& take, const core::Trajectories& positi
                     const FilterRequest& request) {
   core::FilterParams params = request.params;
   params.fps = take.motion.fps();
-  if (!std::isnan(params.amount) && !std::isfinite(params.amount))
-    throw core::InputError("--amount", 0, "expected a finite number");
   FilterResult out;
+  try {
+    core::checkFilterWidth(params.sigma, params.fps, take.motion.frameCount());
+  } catch (const core::InputError& e) {
+    throw e.within("--sigma");
+  }
+  if (!std::isnan(params.amount)) {
+    // The cartoon filter's peak gain is 1 + 0.74·A/σ²: a hundred σ² is a 75-fold boost, far
+    // beyond any stylisation and still finite for every take trajex reads.
+    const double limit = kMaxAmountOverSigmaSquared * std::pow(params.sigma.seconds(params.fps), 2);
+    if (!(std::abs(params.amount) <= limit))
+      throw core::InputError("--amount", 0,
+                             fmt::format("expected a number from -{0:.3g} to {0:.3g} s² ({1}·σ² "
+                                         "for σ = {2:.3g} s), found {3}",
+                                         limit, kMaxAmountOverSigmaSquared,
+                                         params.sigma.seconds(params.fps), params.amount));
+  }
   try {
     out.filtered = core::filterTrajectories(positions, request.mode, params);
   } catch (const core::InputError& e) {
@@ -21,6 +37,8 @@ FilterResult filter(const core::io::Take& take, const core::Trajectories& positi
         !std::isnan(params.amount) && !core::choiceRow(request.mode).takesAmount;
     throw e.within(amountRefused ? "--amount" : "--sigma");
   }
+  if (!out.filtered.data().allFinite())
+    throw core::InputError(take.motionPath, 0, "the filtered trajectories are not finite");
   if (request.response)
     out.response = core::logResponse(positions, params.sigma, params.fps, params.boundary);
   const core::BoneLengthSignals bones = core::boneLengths(take.skeleton, positions, out.filtered);

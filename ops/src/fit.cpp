@@ -1,5 +1,8 @@
 #include "trajex/ops/fit.h"
 
+#include <fmt/core.h>
+
+#include <cmath>
 #include <set>
 
 #include "trajex/core/error.h"
@@ -16,12 +19,21 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
         "--target", 0, "give end points with --target JOINT=x,y,z or a factor with --stretch K");
   if (request.options.sigma1.unit != request.options.sigma2.unit)
     throw core::InputError("--sigma-range", 0, "give both widths in the same unit");
+  try {
+    for (const core::Sigma& s : {request.options.sigma1, request.options.sigma2})
+      core::checkFilterWidth(s, take.motion.fps(), frames);
+  } catch (const core::InputError& e) {
+    throw e.within("--sigma-range");
+  }
   const std::vector<core::FrameRange> ranges =
       request.ranges.empty() ? std::vector<core::FrameRange>{{0, frames - 1}} : request.ranges;
   checkFrameRanges(ranges, frames, "--frames");
   const double fps = take.motion.fps();
   FitResult out;
   core::FitResult fit;
+  core::FitOptions options = request.options;
+  for (int j = 0; j < take.skeleton.jointCount(); ++j)
+    options.jointNames.push_back(take.skeleton.name(j));
   try {
     if (!request.targets.empty()) {
       if (ranges.size() != 1)
@@ -35,18 +47,32 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
           throw core::InputError("--target", 0, "joint '" + t.joint + "' has two targets");
         if (!t.point.allFinite())
           throw core::InputError("--target", 0, "the target of '" + t.joint + "' is not finite");
+        const double reach = kMaxTargetDistanceInHeights * take.skeleton.restHeight();
+        const double distance = (t.point - positions.position(j, ranges.front().first)).norm();
+        if (!(distance <= reach))
+          throw core::InputError(
+              "--target", 0,
+              fmt::format("the target of '{}' is {:.4g} units from where the joint starts; "
+                          "targets lie within {} body heights ({:.4g} units)",
+                          t.joint, distance, kMaxTargetDistanceInHeights, reach));
         targets.push_back({j, t.point});
       }
-      fit = core::fitEndPoints(positions, fps, ranges.front(), targets, request.options);
+      fit = core::fitEndPoints(positions, fps, ranges.front(), targets, options);
     } else {
-      if (!std::isfinite(request.stretch))
-        throw core::InputError("--stretch", 0, "expected a finite stretch factor");
+      if (!(std::abs(request.stretch) <= kMaxStretch) || request.stretch == 0)
+        throw core::InputError("--stretch", 0,
+                               fmt::format("expected a factor from -{0} to {0} other than 0, "
+                                           "found {1}",
+                                           kMaxStretch, request.stretch));
       const std::vector<int> joints = findJoints(take.skeleton, request.joints, "--joints");
-      fit = core::stretch(positions, fps, ranges, joints, request.stretch, request.options);
+      fit = core::stretch(positions, fps, ranges, joints, request.stretch, options);
     }
   } catch (const core::InputError& e) {
     throw e.within(take.motionPath);
   }
+  if (!fit.positions.data().allFinite())
+    throw core::InputError(request.targets.empty() ? "--stretch" : "--target", 0,
+                           "the end points cannot be reached with finite trajectories");
   out.positions = std::move(fit.positions);
   out.segments = std::move(fit.segments);
   FitReport& r = out.report;

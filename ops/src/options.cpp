@@ -49,8 +49,16 @@ core::Sigma parseSigma(const std::string& text, const std::string& option) {
 }
 
 double parseSeconds(const std::string& text, const std::string& option) {
-  const core::Sigma s = parseSigma(text, option);
-  if (s.unit != core::SigmaUnit::Seconds) bad(option, "give a duration in seconds, e.g. 3s");
+  // The width parser knows the spellings of numbers and units; its messages speak of filter
+  // widths, so durations get their own.
+  core::Sigma s;
+  try {
+    s = core::Sigma::parse(text);
+  } catch (const core::InputError&) {
+    bad(option, "expected a duration in seconds such as 1s or 0.5s, found '" + text + "'");
+  }
+  if (s.unit != core::SigmaUnit::Seconds)
+    bad(option, "expected a duration in seconds such as 1s or 0.5s, found '" + text + "'");
   return s.value;
 }
 

@@ -46,14 +46,15 @@ core::Skeleton readSkeletonFile(const std::string& path) {
 }  // namespace
 
 core::BodyProportions childProportions(double age, double height) {
-  if ((age > 0) == (height > 0))
+  // 0 means "not given"; any other value is checked, so a negative or NaN age names --age.
+  if ((age != 0) == (height != 0))
     throw core::InputError("--to child", 0, "give the child's --age or --height (one of them)");
-  if (age > 0) {
-    if (!std::isfinite(age) || age < 2 || age > 99)
+  if (age != 0) {
+    if (!(age >= 2 && age <= 99))
       throw core::InputError("--age", 0, "expected an age from 2 to 99 years");
     return core::childProportions(age);
   }
-  if (!std::isfinite(height) || height < 0.865 || height > 1.768)
+  if (!(height >= 0.865 && height <= 1.768))
     throw core::InputError("--height", 0, "expected a stature from 0.865 to 1.768 m");
   return core::childProportionsForStature(height);
 }

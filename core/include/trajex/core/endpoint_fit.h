@@ -41,7 +41,8 @@ struct FitOptions {
   Sigma sigma1{0.4, SigmaUnit::Frames};
   Sigma sigma2{1.0, SigmaUnit::Frames};
   Boundary boundary = Boundary::Hold;
-  double extrapolation = 1.0;  // w may go this far beyond [0, 1] before the fallback
+  double extrapolation = 1.0;           // w may go this far beyond [0, 1] before the fallback
+  std::vector<std::string> jointNames;  // to name joints in messages; by index when empty
 };
 
 enum class FitMethod { Interpolate, Extrapolate, Fallback };

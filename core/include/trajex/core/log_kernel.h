@@ -57,6 +57,15 @@ struct Kernel {
 
 int truncationRadius(double sigmaFrames);
 
+// The narrowest width the kernels can sample: at 0.25 frames the Gaussian one frame away is
+// e^-8 ≈ 3e-4 of its peak; much narrower and every tap but the centre underflows, so the LoG
+// kernel's normalisation divides by zero. Both kernels refuse narrower widths (InputError).
+inline constexpr double kMinSigmaFrames = 0.25;
+
+// A width trajex can filter a take of `frames` frames with: from kMinSigmaFrames up to the
+// take's length (a wider Gaussian sees only the boundary's made-up samples). InputError if not.
+void checkFilterWidth(const Sigma& sigma, double fps, int frames);
+
 // −LoG_σ of the paper, sampled as described above (σ in frames or seconds).
 Kernel seedKernel(const Sigma& sigma, double fps);
 

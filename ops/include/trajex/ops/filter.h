@@ -11,6 +11,9 @@
 
 namespace trajex::ops {
 
+// The cartoon amount A is limited to ±100·σ² (s²): the filter's peak gain is 1 + 0.74·A/σ².
+inline constexpr double kMaxAmountOverSigmaSquared = 100;
+
 struct FilterRequest {
   core::FilterMode mode = core::FilterMode::Cartoon;
   core::FilterParams params;  // σ, amount (NaN: the mode's default), boundary; fps from the take

@@ -14,6 +14,11 @@
 
 namespace trajex::ops {
 
+// A stretch K is from −100 to 100 and not 0 (the end cannot be put back on its start by
+// rotating the path). Targets lie within 100 body heights of the joint's start point.
+inline constexpr double kMaxStretch = 100;
+inline constexpr double kMaxTargetDistanceInHeights = 100;
+
 struct FitRequest {
   std::vector<NamedTarget> targets;                           // absolute end points, or
   double stretch = std::numeric_limits<double>::quiet_NaN();  // K × the chord
