@@ -69,6 +69,15 @@ if(TRAJEX_BUILD_CLI)
     target_compile_definitions(cli_tests PRIVATE TRAJEX_HAS_VIS=1)
   endif()
   add_dependencies(cli_tests trajex)
+  # Hostile inputs and outputs (tests/data/hostile and generated cases), each run bounded in time
+  # and memory.
+  trajex_add_test(hostile_tests LABEL cli SOURCES cli/hostile_test.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(hostile_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")
+  if(TARGET trajex_vis)
+    target_compile_definitions(hostile_tests PRIVATE TRAJEX_HAS_VIS=1)
+  endif()
+  add_dependencies(hostile_tests trajex)
 
   add_library(trajex_motion_library STATIC support/motion_library.cpp)
   target_link_libraries(trajex_motion_library PUBLIC trajex::core)
