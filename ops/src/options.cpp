@@ -122,8 +122,11 @@ NamedTarget parseTarget(const std::string& text, const std::string& option) {
 }
 
 std::vector<NamedTarget> readTargetsFile(const std::string& path) {
-  const std::string text =
-      core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a targets file");
+  return parseTargets(core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a targets file"),
+                      path);
+}
+
+std::vector<NamedTarget> parseTargets(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);

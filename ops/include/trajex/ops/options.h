@@ -37,6 +37,8 @@ struct NamedTarget {
 NamedTarget parseTarget(const std::string& text, const std::string& option);
 // {"targets": {"JOINT": [x, y, z], ...}} from a file.
 std::vector<NamedTarget> readTargetsFile(const std::string& path);
+// The same from the file's text; errors name `path`.
+std::vector<NamedTarget> parseTargets(const std::string& text, const std::string& path);
 
 // A finite number, or an InputError naming the option.
 double finiteNumber(double value, const std::string& option);
