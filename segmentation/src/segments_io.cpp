@@ -40,8 +40,9 @@ std::string formatSegmentsJson(const std::vector<Segment>& segments, double fram
 }
 
 namespace {
-std::vector<std::vector<std::string>> readCsv(const std::string& path, const std::string& header) {
-  std::istringstream in(core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a CSV table"));
+std::vector<std::vector<std::string>> parseCsv(const std::string& text, const std::string& path,
+                                               const std::string& header) {
+  std::istringstream in(text);
   std::vector<std::vector<std::string>> rows;
   std::string line;
   long number = 0;
@@ -78,10 +79,18 @@ int wholeNumber(const std::string& path, const std::vector<std::string>& row, st
                            std::string("expected a whole ") + what + ", found '" + row[i] + "'");
   }
 }
+
+std::string readCsvText(const std::string& path) {
+  return core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a CSV table");
+}
 }  // namespace
 
 std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
-  const auto rows = readCsv(path, "segment,start_frame,end_frame");
+  return parsePredictedCuts(readCsvText(path), path, frames);
+}
+
+std::vector<int> parsePredictedCuts(const std::string& text, const std::string& path, int* frames) {
+  const auto rows = parseCsv(text, path, "segment,start_frame,end_frame");
   std::vector<int> ends;
   for (const auto& r : rows) ends.push_back(wholeNumber(path, r, 2, "end_frame"));
   std::sort(ends.begin(), ends.end());
@@ -91,7 +100,12 @@ std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
 }
 
 std::vector<int> readTruthCuts(const std::string& path, const std::string& trial, int* frames) {
-  const auto rows = readCsv(path, "trial,segment,label,start_frame,end_frame");
+  return parseTruthCuts(readCsvText(path), path, trial, frames);
+}
+
+std::vector<int> parseTruthCuts(const std::string& text, const std::string& path,
+                                const std::string& trial, int* frames) {
+  const auto rows = parseCsv(text, path, "trial,segment,label,start_frame,end_frame");
   std::vector<int> ends;
   for (const auto& r : rows)
     if (!r.empty() && r[0] == trial) ends.push_back(wholeNumber(path, r, 4, "end_frame"));

@@ -16,11 +16,16 @@ std::string formatSegmentsJson(const std::vector<Segment>& segments, double fram
                                const std::string& file);
 // Reads trajex's own segment CSV back as cut frames (the end of every segment but the last).
 std::vector<int> readPredictedCuts(const std::string& csvPath, int* frames = nullptr);
+// The same from the file's text; errors name `csvPath`.
+std::vector<int> parsePredictedCuts(const std::string& csv, const std::string& csvPath,
+                                    int* frames = nullptr);
 
 // Cuts (0-based) of one trial from a label CSV like cmu86_segments.csv: 1-based inclusive
 // segments; the cut after a segment ending at 1-based frame e is 0-based frame e − 1.
 // `frames` receives the trial's frame count (its last end frame).
 std::vector<int> readTruthCuts(const std::string& csvPath, const std::string& trial,
                                int* frames = nullptr);
+std::vector<int> parseTruthCuts(const std::string& csv, const std::string& csvPath,
+                                const std::string& trial, int* frames = nullptr);
 
 }  // namespace trajex::segmentation
