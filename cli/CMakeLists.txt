@@ -1,6 +1,7 @@
-# trajex — the command line over the libraries.
-add_executable(trajex
-  src/main.cpp
+# trajex — the command line over the libraries. Everything but main() is a library, so the
+# option-parser fuzz target builds the same app (makeApp) the program runs.
+add_library(trajex_cli_commands STATIC
+  src/app.cpp
   src/common.cpp
   src/info_command.cpp
   src/positions_command.cpp
@@ -14,12 +15,20 @@ add_executable(trajex
   src/segment_command.cpp
   src/batch_command.cpp
 )
+target_include_directories(trajex_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 if(TRAJEX_BUILD_VIS)
-  target_sources(trajex PRIVATE src/image_output.cpp src/render_input.cpp src/render_command.cpp src/plot_command.cpp)
-  target_link_libraries(trajex PRIVATE trajex::vis)
-  target_compile_definitions(trajex PRIVATE TRAJEX_HAS_VIS=1)
+  target_sources(trajex_cli_commands PRIVATE src/image_output.cpp src/render_input.cpp src/render_command.cpp src/plot_command.cpp)
+  target_link_libraries(trajex_cli_commands PRIVATE trajex::vis)
+  # Public: commands.h declares the render and plot commands only then.
+  target_compile_definitions(trajex_cli_commands PUBLIC TRAJEX_HAS_VIS=1)
 endif()
-target_link_libraries(trajex PRIVATE trajex::ops trajex::batch CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(trajex_cli_commands
+  PUBLIC trajex::ops trajex::batch CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+trajex_set_warnings(trajex_cli_commands)
+
+add_executable(trajex src/main.cpp)
+target_link_libraries(trajex PRIVATE trajex_cli_commands fmt::fmt)
 trajex_set_warnings(trajex)
 install(TARGETS trajex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
