@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -64,19 +65,25 @@ std::vector<std::vector<std::string>> parseCsv(const std::string& text, const st
   return rows;
 }
 
-int wholeNumber(const std::string& path, const std::vector<std::string>& row, std::size_t i,
-                const char* what) {
+// A frame number from `lowest` to one below the largest int, so that the frame count (the last
+// end frame + 1) and the cut after a frame (frame − 1) are ints too.
+int frameNumber(const std::string& path, const std::vector<std::string>& row, std::size_t i,
+                const char* what, int lowest) {
+  constexpr int highest = std::numeric_limits<int>::max() - 1;
   const long line = std::stol(row.back());
   if (i + 1 >= row.size())
     throw core::InputError(path, line, std::string("expected a ") + what + " column");
   try {
     std::size_t used = 0;
     const int v = std::stoi(row[i], &used);
-    if (used != row[i].size()) throw core::InputError("trailing text");
+    if (used != row[i].size() || v < lowest || v > highest)
+      throw core::InputError("not a frame number");
     return v;
   } catch (const std::exception&) {
     throw core::InputError(path, line,
-                           std::string("expected a whole ") + what + ", found '" + row[i] + "'");
+                           std::string("expected a whole ") + what + " from " +
+                               std::to_string(lowest) + " to " + std::to_string(highest) +
+                               ", found '" + row[i] + "'");
   }
 }
 
@@ -92,7 +99,7 @@ std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
 std::vector<int> parsePredictedCuts(const std::string& text, const std::string& path, int* frames) {
   const auto rows = parseCsv(text, path, "segment,start_frame,end_frame");
   std::vector<int> ends;
-  for (const auto& r : rows) ends.push_back(wholeNumber(path, r, 2, "end_frame"));
+  for (const auto& r : rows) ends.push_back(frameNumber(path, r, 2, "end_frame", 0));
   std::sort(ends.begin(), ends.end());
   if (frames) *frames = ends.empty() ? 0 : ends.back() + 1;
   if (!ends.empty()) ends.pop_back();  // the last segment ends with the take
@@ -108,7 +115,7 @@ std::vector<int> parseTruthCuts(const std::string& text, const std::string& path
   const auto rows = parseCsv(text, path, "trial,segment,label,start_frame,end_frame");
   std::vector<int> ends;
   for (const auto& r : rows)
-    if (!r.empty() && r[0] == trial) ends.push_back(wholeNumber(path, r, 4, "end_frame"));
+    if (!r.empty() && r[0] == trial) ends.push_back(frameNumber(path, r, 4, "end_frame", 1));
   if (ends.empty()) throw core::InputError(path, 0, "no segments for trial '" + trial + "'");
   std::sort(ends.begin(), ends.end());
   if (frames) *frames = ends.back();

@@ -76,6 +76,37 @@ TEST(SegmentFiles, CsvReadsBackAsCuts) {
   EXPECT_NE(json.find(R"("file": "a\"b\\c.bvh")"), std::string::npos) << json;
 }
 
+std::string messageOf(void (*read)()) {
+  try {
+    read();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SegmentFiles, EndFramesOutsideWhatTrajexCountsAreRefused) {
+  // Negative frames would index the cue before its first value; INT_MAX as the last end frame
+  // would overflow the frame count (and INT_MIN the cut before a label).
+  EXPECT_EQ(
+      messageOf([] { parsePredictedCuts("segment,start_frame,end_frame\n0,0,-1\n", "s.csv"); }),
+      "s.csv:2: expected a whole end_frame from 0 to 2147483646, found '-1'");
+  EXPECT_EQ(messageOf([] {
+              parsePredictedCuts("segment,start_frame,end_frame\n0,0,2147483647\n", "s.csv");
+            }),
+            "s.csv:2: expected a whole end_frame from 0 to 2147483646, found '2147483647'");
+  EXPECT_EQ(messageOf([] {
+              parseTruthCuts("trial,segment,label,start_frame,end_frame\nt,1,walk,1,0\n", "l.csv",
+                             "t");
+            }),
+            "l.csv:2: expected a whole end_frame from 1 to 2147483646, found '0'");
+  int frames = 0;
+  EXPECT_EQ(parsePredictedCuts("segment,start_frame,end_frame\n0,0,9\n1,10,2147483646\n", "s.csv",
+                               &frames),
+            std::vector<int>{9});
+  EXPECT_EQ(frames, 2147483647);
+}
+
 class LabelledTakes : public ::testing::Test {
  protected:
   void SetUp() override {
