@@ -127,6 +127,9 @@ TEST(Scene, EndPointStretchAndTargetsReadBackAndAreReached) {
 
 TEST(Scene, InvalidScenesNameTheField) {
   EXPECT_NE(messageOf("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(messageOf(R"({"characters": [{"file": "a.bvh", "fps": 1e999}]})")
+                .find("not valid JSON: [json.exception.out_of_range.406] number overflow"),
+            std::string::npos);
   EXPECT_EQ(messageOf("[]"), ": expected an object with \"characters\"");
   EXPECT_EQ(messageOf(R"({"characters": []})"),
             "/characters: expected a non-empty array of characters");

@@ -85,7 +85,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // Not only parse_error: a number beyond a double's range ("1e999") is an out_of_range.
     throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) r.fail("", "expected an object with \"characters\"");
