@@ -34,21 +34,43 @@ void replay(int (*target)(const std::uint8_t*, std::size_t), const std::vector<f
   }
 }
 
-std::vector<fs::path> corpus(const std::string& kind) {
-  auto files = filesWithExtension(fs::path(TRAJEX_FUZZ_SEEDS) / kind, "." + kind);
-  auto bad = filesWithExtension(fs::path(trajex::test::testDataDir()) / "malformed", "." + kind);
-  files.insert(files.end(), bad.begin(), bad.end());
+// Every seed of the kind, plus the malformed test files with the given extension.
+std::vector<fs::path> corpus(const std::string& kind, const std::string& malformed = "") {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(TRAJEX_FUZZ_SEEDS) / kind))
+    if (e.is_regular_file()) files.push_back(e.path());
+  if (!malformed.empty()) {
+    auto bad = filesWithExtension(fs::path(trajex::test::testDataDir()) / "malformed", malformed);
+    files.insert(files.end(), bad.begin(), bad.end());
+  }
   return files;
 }
 
 TEST(FuzzCorpus, Bvh) {
-  replay(trajex::fuzz::fuzzBvh, corpus("bvh"));
+  replay(trajex::fuzz::fuzzBvh, corpus("bvh", ".bvh"));
 }
 TEST(FuzzCorpus, Asf) {
-  replay(trajex::fuzz::fuzzAsf, corpus("asf"));
+  replay(trajex::fuzz::fuzzAsf, corpus("asf", ".asf"));
 }
 TEST(FuzzCorpus, Amc) {
-  replay(trajex::fuzz::fuzzAmc, corpus("amc"));
+  replay(trajex::fuzz::fuzzAmc, corpus("amc", ".amc"));
 }
+TEST(FuzzCorpus, Scene) {
+  replay(trajex::fuzz::fuzzScene, corpus("scene"));
+}
+TEST(FuzzCorpus, Targets) {
+  replay(trajex::fuzz::fuzzTargets, corpus("targets"));
+}
+TEST(FuzzCorpus, Labels) {
+  replay(trajex::fuzz::fuzzLabels, corpus("labels"));
+}
+TEST(FuzzCorpus, Segments) {
+  replay(trajex::fuzz::fuzzSegments, corpus("segments"));
+}
+#ifdef TRAJEX_FUZZ_HAS_CLI
+TEST(FuzzCorpus, Cli) {
+  replay(trajex::fuzz::fuzzCli, corpus("cli"));
+}
+#endif
 
 }  // namespace
