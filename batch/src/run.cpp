@@ -23,6 +23,7 @@
 #include "trajex/core/io/positions_csv.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/load.h"
+#include "trajex/ops/report_json.h"
 #include "trajex/ops/retarget.h"
 #include "trajex/ops/segment.h"
 #include "trajex/segmentation/segments_io.h"
@@ -88,8 +89,12 @@ void validateOptions(const OpOptions& o) {
       }
 #endif
       break;
-    case Op::Positions:
     case Op::Segment:
+      // Read once here, so that a label file that is not a regular file, too large or malformed
+      // stops the batch before any take instead of failing every one.
+      if (!o.labels.empty()) (void)segmentation::readLabels(o.labels);
+      break;
+    case Op::Positions:
       break;
   }
 }
@@ -130,7 +135,7 @@ std::string resultToJson(const TakeResult& r) {
   return json{{"take", r.take},          {"ok", r.ok},         {"reused", r.reused},
               {"error", r.error},        {"frames", r.frames}, {"duration_s", r.durationS},
               {"elapsed_s", r.elapsedS}, {"figures", figures}, {"figure_order", order}}
-      .dump();
+      .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 TakeResult resultFromJson(const std::string& text) {
@@ -216,13 +221,11 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
         evaluate.trial = fs::path(job.input).stem().string();
         evaluate.toleranceS = o.toleranceS;
         evaluate.fps = fps;
-        try {
+        // Takes that are not a labelled trial get no F1.
+        if (segmentation::readLabels(o.labels).count(evaluate.trial))
           figures.emplace_back(
               "f1",
               ops::evaluate(evaluate, r.cuts, take.motion.frameCount(), job.input).evaluation.f1);
-        } catch (const core::InputError&) {
-          // Not a labelled trial: no F1 for it.
-        }
       }
       break;
     }
@@ -279,7 +282,8 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
         if (!r.is_discarded() && outputsIntact && r.value("input_sha256", "") == inputHash &&
             r.value("options", "") == optionsLine && r.contains("result") &&
             (job.skeleton.empty() || r.value("skeleton_sha256", "") == fileSha256(job.skeleton))) {
-          TakeResult kept = resultFromJson(r["result"].dump());
+          TakeResult kept =
+              resultFromJson(r["result"].dump(-1, ' ', false, json::error_handler_t::replace));
           kept.reused = true;
           return kept;
         }
@@ -305,7 +309,7 @@ TakeResult runTake(const Job& job, const OpOptions& options, const std::string& 
         {"outputs", outputs},
         {"outputs_sha256", outputHashes},
         {"result", json::parse(resultToJson(result))}};
-    core::io::writeFileAtomically(record, r.dump(2) + "\n");
+    core::io::writeFileAtomically(record, ops::dump(r));
   } catch (const std::exception& e) {
     result.ok = false;
     result.error = e.what();
@@ -365,8 +369,7 @@ void writeSummary(const std::string& outDir, const OpOptions& options,
                         {"results", rows}};
   fs::create_directories(outDir);
   core::io::writeFileAtomically((fs::path(outDir) / "summary.csv").string(), csv.str());
-  core::io::writeFileAtomically((fs::path(outDir) / "summary.json").string(),
-                                summary.dump(2) + "\n");
+  core::io::writeFileAtomically((fs::path(outDir) / "summary.json").string(), ops::dump(summary));
 }
 
 Progress::Progress(int total) : total_(total), start_(seconds()), terminal_(isatty(2) != 0) {}

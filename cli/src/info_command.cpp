@@ -127,7 +127,7 @@ Action addInfoCommand(CLI::App& app) {
     if (options->file.empty()) throw core::InputError("info", 0, "give a take FILE (or --formats)");
     const core::io::Take take = ops::load(*options);
     if (*json)
-      fmt::print("{}\n", infoJson(take).dump(2));
+      fmt::print("{}", ops::dump(infoJson(take)));
     else
       printText(take);
     return 0;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <tuple>
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
@@ -164,7 +166,8 @@ ExaggerateRequest exaggerateRequest(const scene::ExaggerateSpec& e, const std::s
   fit.options.sigma2 = parseSigma(e.sigma2, where + "/sigma_range");
   // Scenes stretch over one range; last −1 is the take's end (resolved by the operation).
   fit.ranges = {{e.first, e.last}};
-  for (const auto& [name, p] : e.targets) fit.targets.push_back({name, {p[0], p[1], p[2]}});
+  for (const auto& [name, p] : e.targets)
+    fit.targets.push_back({name, {p[0], p[1], p[2]}, where + "/targets/" + name});
   if (e.targets.empty()) {
     fit.stretch = e.stretch;
     fit.joints = e.joints;
@@ -176,18 +179,28 @@ ExaggerateRequest exaggerateRequest(const scene::ExaggerateSpec& e, const std::s
 ComposeResult compose(const scene::Scene& scene, const std::function<bool(double)>& progress) {
   ComposeResult out;
   const double n = static_cast<double>(std::max<std::size_t>(1, scene.characters.size()));
-  double memory = 0;  // of the characters so far: a scene is refused before it outgrows the budget
+  // Every take is read once, however many characters share it, and the whole scene's working
+  // set is checked against the budget before any character is built.
+  std::map<std::tuple<std::string, std::string, double>, core::io::Take> takes;
+  double memory = 0;
+  for (const scene::CharacterSpec& spec : scene.characters) {
+    auto key = std::make_tuple(spec.file, spec.skeleton, spec.fps);
+    auto found = takes.find(key);
+    if (found == takes.end())
+      found = takes.emplace(key, core::io::toBvh(load({spec.file, spec.skeleton, spec.fps}))).first;
+    memory += workingSetBytes(found->second);
+  }
+  try {
+    core::checkMemory(memory,
+                      "the scene's " + std::to_string(scene.characters.size()) + " characters");
+  } catch (const core::InputError& e) {
+    throw e.within(scene.path);
+  }
   for (std::size_t i = 0; i < scene.characters.size(); ++i) {
     if (progress && !progress(static_cast<double>(i) / n)) throw core::IkCancelled();
     const scene::CharacterSpec& spec = scene.characters[i];
     const std::string where = "/characters/" + std::to_string(i);
-    core::io::Take take = core::io::toBvh(load({spec.file, spec.skeleton, spec.fps}));
-    memory += workingSetBytes(take);
-    try {
-      core::checkMemory(memory, "the scene's characters up to " + where);
-    } catch (const core::InputError& e) {
-      throw e.within(scene.path);
-    }
+    core::io::Take take = takes.at(std::make_tuple(spec.file, spec.skeleton, spec.fps));
     ComposedCharacter c;
     c.name = spec.name;
     c.summary = spec.file;

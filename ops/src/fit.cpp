@@ -42,16 +42,16 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
       std::vector<core::EndPointTarget> targets;
       std::set<int> seen;
       for (const NamedTarget& t : request.targets) {
-        const int j = findJoint(take.skeleton, t.joint, "--target");
+        const int j = findJoint(take.skeleton, t.joint, t.where);
         if (!seen.insert(j).second)
-          throw core::InputError("--target", 0, "joint '" + t.joint + "' has two targets");
+          throw core::InputError(t.where, 0, "joint '" + t.joint + "' has two targets");
         if (!t.point.allFinite())
-          throw core::InputError("--target", 0, "the target of '" + t.joint + "' is not finite");
+          throw core::InputError(t.where, 0, "the target of '" + t.joint + "' is not finite");
         const double reach = kMaxTargetDistanceInHeights * take.skeleton.restHeight();
         const double distance = (t.point - positions.position(j, ranges.front().first)).norm();
         if (!(distance <= reach))
           throw core::InputError(
-              "--target", 0,
+              t.where, 0,
               fmt::format("the target of '{}' is {:.4g} units from where the joint starts; "
                           "targets lie within {} body heights ({:.4g} units)",
                           t.joint, distance, kMaxTargetDistanceInHeights, reach));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
@@ -67,20 +68,25 @@ std::vector<std::string> inputsOf(const core::io::Take& take) {
 }
 
 namespace {
-// Two paths name the same existing file (hard links included).
-bool sameFile(const std::string& a, const std::string& b) {
-  struct stat sa {
-  }, sb{};
-  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
-  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-}
-// Two output paths that will be the same file once written.
-bool sameTarget(const std::string& a, const std::string& b) {
-  if (sameFile(a, b)) return true;
+// What makes two paths the same file once written: the existing file's device and inode (hard
+// links included), else the canonical path (other spellings, links in the folders).
+struct FileIdentity {
+  std::string canonical;
+  dev_t device = 0;
+  ino_t inode = 0;
+  bool exists = false;
+};
+FileIdentity identityOf(const std::string& path) {
+  FileIdentity id;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    id.exists = true;
+    id.device = st.st_dev;
+    id.inode = st.st_ino;
+  }
   std::error_code ec;
-  const fs::path pa = fs::weakly_canonical(fs::absolute(a, ec), ec);
-  const fs::path pb = fs::weakly_canonical(fs::absolute(b, ec), ec);
-  return pa == pb;
+  id.canonical = fs::weakly_canonical(fs::absolute(path, ec), ec).string();
+  return id;
 }
 // /dev/null, /dev/stdout, a terminal: written through whatever the name (AtomicFile).
 bool isCharacterDevice(const std::string& path) {
@@ -90,21 +96,40 @@ bool isCharacterDevice(const std::string& path) {
 }  // namespace
 
 void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs) {
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    const Output& o = outputs[i];
+  // Each path is resolved once and looked up in maps, so a scene with thousands of characters
+  // is checked in n log n.
+  std::map<std::string, std::string> inputByPath;
+  std::map<std::pair<dev_t, ino_t>, std::string> inputByFile;
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    const FileIdentity id = identityOf(input);
+    inputByPath.emplace(id.canonical, input);
+    if (id.exists) inputByFile.emplace(std::make_pair(id.device, id.inode), input);
+  }
+  std::map<std::string, const Output*> outputByPath;
+  std::map<std::pair<dev_t, ino_t>, const Output*> outputByFile;
+  for (const Output& o : outputs) {
     if (o.path.empty() || isCharacterDevice(o.path)) continue;
     (void)core::io::writerFor(o.path, o.kind, o.option);
-    for (const std::string& input : inputs)
-      if (!input.empty() && sameTarget(o.path, input))
-        throw core::InputError(
-            o.option, 0,
-            "'" + o.path + "' is the input " + input + "; refusing to overwrite an input file");
-    for (std::size_t k = 0; k < i; ++k)
-      if (!outputs[k].path.empty() && !isCharacterDevice(outputs[k].path) &&
-          sameTarget(o.path, outputs[k].path))
-        throw core::InputError(o.option, 0,
-                               "'" + o.path + "' is also the output of " + outputs[k].option +
-                                   "; give each output its own file");
+    const FileIdentity id = identityOf(o.path);
+    const auto file = std::make_pair(id.device, id.inode);
+    const std::string* input = nullptr;
+    if (auto it = inputByPath.find(id.canonical); it != inputByPath.end()) input = &it->second;
+    if (auto it = inputByFile.find(file); id.exists && it != inputByFile.end()) input = &it->second;
+    if (input)
+      throw core::InputError(
+          o.option, 0,
+          "'" + o.path + "' is the input " + *input + "; refusing to overwrite an input file");
+    const Output* earlier = nullptr;
+    if (auto it = outputByPath.find(id.canonical); it != outputByPath.end()) earlier = it->second;
+    if (auto it = outputByFile.find(file); id.exists && it != outputByFile.end())
+      earlier = it->second;
+    if (earlier)
+      throw core::InputError(o.option, 0,
+                             "'" + o.path + "' is also the output of " + earlier->option +
+                                 "; give each output its own file");
+    outputByPath.emplace(id.canonical, &o);
+    if (id.exists) outputByFile.emplace(file, &o);
   }
 }
 

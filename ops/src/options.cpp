@@ -8,6 +8,7 @@
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/text_file.h"
+#include "trajex/scene/json_text.h"
 
 namespace trajex::ops {
 
@@ -135,12 +136,7 @@ std::vector<NamedTarget> readTargetsFile(const std::string& path) {
 }
 
 std::vector<NamedTarget> parseTargets(const std::string& text, const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    bad(path, std::string("not valid JSON: ") + e.what());
-  }
+  nlohmann::json j = scene::parseJsonText(text, path);
   if (!j.is_object() || !j.contains("targets") || !j["targets"].is_object())
     bad(path, "expected {\"targets\": {\"JOINT\": [x, y, z], ...}}");
   std::vector<NamedTarget> out;
@@ -150,6 +146,7 @@ std::vector<NamedTarget> parseTargets(const std::string& text, const std::string
       bad(path, "/targets/" + name + ": expected three numbers [x, y, z]");
     NamedTarget t;
     t.joint = name;
+    t.where = path + ": /targets/" + name;
     for (int i = 0; i < 3; ++i) t.point[i] = point[i].get<double>();
     if (!t.point.allFinite()) bad(path, "/targets/" + name + ": expected finite numbers");
     out.push_back(t);

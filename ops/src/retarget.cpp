@@ -9,6 +9,7 @@
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/formats.h"
 #include "trajex/core/io/text_file.h"
+#include "trajex/scene/json_text.h"
 
 namespace trajex::ops {
 
@@ -17,12 +18,7 @@ namespace {
 // {"source joint": "target joint", ...}
 std::vector<std::pair<std::string, std::string>> readJointMap(const std::string& path) {
   const std::string text = core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a joint map");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json j = scene::parseJsonText(text, path);
   if (!j.is_object() || j.empty())
     throw core::InputError(path, 0,
                            "expected an object of source joint names to target joint names");

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "trajex/core/error.h"
+#include "trajex/core/limits.h"
 #include "trajex/segmentation/segments_io.h"
 
 namespace trajex::ops {
@@ -10,11 +11,10 @@ namespace trajex::ops {
 SegmentResult segment(const core::io::Take& take, const core::Trajectories& positions,
                       const segmentation::SegmentRequest& request) {
   const segmentation::CutOptions& c = request.cuts;
-  if (!std::isfinite(c.minSegmentS) || c.minSegmentS < 0 ||
-      c.minSegmentS > take.motion.duration() + 1)
-    throw core::InputError("--min-length", 0,
-                           "expected a duration from 0 s to the take's length (" +
-                               std::to_string(take.motion.duration()) + " s)");
+  // A minimum longer than the take only means no cut (one segment); findCuts clamps it to the
+  // take's frames, so no length overflows.
+  if (!(c.minSegmentS >= 0 && c.minSegmentS <= core::kMaxFrames * core::kMaxFrameTime))
+    throw core::InputError("--min-length", 0, "expected a duration of 0 s or more");
   if (!std::isfinite(request.cue.windowS) || request.cue.windowS <= 0)
     throw core::InputError("--window", 0, "expected a positive number of seconds");
   if (request.cue.sigmas.empty()) throw core::InputError("--sigma", 0, "give a filter width");

@@ -103,7 +103,9 @@ Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positio
 std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options) {
   const auto& v = cue.values;
   const int n = static_cast<int>(v.size());
-  const int gap = std::max(1, static_cast<int>(std::lround(options.minSegmentS * fps)));
+  // In frames, at most the take's: a longer minimum cannot be met anyway (and would overflow).
+  const int gap = static_cast<int>(
+      std::clamp(std::round(options.minSegmentS * fps), 1.0, static_cast<double>(std::max(n, 1))));
   const double top = n ? *std::max_element(v.begin(), v.end()) : 0;
   if (!(top > 0)) return {};
   std::vector<std::pair<double, int>> peaks;

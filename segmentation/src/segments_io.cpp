@@ -3,6 +3,8 @@
 #include "trajex/segmentation/segments_io.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -87,6 +89,30 @@ int frameNumber(const std::string& path, const std::vector<std::string>& row, st
   }
 }
 
+// A finite number in an optional column (absent columns are fine: older files lack them).
+void checkNumber(const std::string& path, const std::vector<std::string>& row, std::size_t i,
+                 const char* what) {
+  if (i + 1 >= row.size()) return;
+  const std::string& text = row[i];
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size() || text.empty() || !std::isfinite(v))
+    throw core::InputError(path, std::stol(row.back()),
+                           std::string("expected a finite ") + what + ", found '" + text + "'");
+}
+
+// The start and end frames of a row, the end not before the start.
+int endFrame(const std::string& path, const std::vector<std::string>& row, std::size_t start,
+             int lowest) {
+  const int first = frameNumber(path, row, start, "start_frame", lowest);
+  const int last = frameNumber(path, row, start + 1, "end_frame", lowest);
+  if (last < first)
+    throw core::InputError(path, std::stol(row.back()),
+                           "the segment ends (frame " + std::to_string(last) +
+                               ") before it starts (frame " + std::to_string(first) + ")");
+  return last;
+}
+
 std::string readCsvText(const std::string& path) {
   return core::io::readTextFile(path, core::io::kMaxSidecarBytes, "a CSV table");
 }
@@ -99,7 +125,12 @@ std::vector<int> readPredictedCuts(const std::string& path, int* frames) {
 std::vector<int> parsePredictedCuts(const std::string& text, const std::string& path, int* frames) {
   const auto rows = parseCsv(text, path, "segment,start_frame,end_frame");
   std::vector<int> ends;
-  for (const auto& r : rows) ends.push_back(frameNumber(path, r, 2, "end_frame", 0));
+  for (const auto& r : rows) {
+    ends.push_back(endFrame(path, r, 1, 0));
+    checkNumber(path, r, 3, "start_s");
+    checkNumber(path, r, 4, "end_s");
+    checkNumber(path, r, 5, "score");
+  }
   std::sort(ends.begin(), ends.end());
   if (frames) *frames = ends.empty() ? 0 : ends.back() + 1;
   if (!ends.empty()) ends.pop_back();  // the last segment ends with the take
@@ -110,14 +141,26 @@ std::vector<int> readTruthCuts(const std::string& path, const std::string& trial
   return parseTruthCuts(readCsvText(path), path, trial, frames);
 }
 
+std::map<std::string, std::vector<int>> readLabels(const std::string& path) {
+  return parseLabels(readCsvText(path), path);
+}
+
+std::map<std::string, std::vector<int>> parseLabels(const std::string& text,
+                                                    const std::string& path) {
+  std::map<std::string, std::vector<int>> trials;
+  for (const auto& r : parseCsv(text, path, "trial,segment,label,start_frame,end_frame"))
+    trials[r[0]].push_back(endFrame(path, r, 3, 1));
+  for (auto& [trial, ends] : trials) std::sort(ends.begin(), ends.end());
+  return trials;
+}
+
 std::vector<int> parseTruthCuts(const std::string& text, const std::string& path,
                                 const std::string& trial, int* frames) {
-  const auto rows = parseCsv(text, path, "trial,segment,label,start_frame,end_frame");
-  std::vector<int> ends;
-  for (const auto& r : rows)
-    if (!r.empty() && r[0] == trial) ends.push_back(frameNumber(path, r, 4, "end_frame", 1));
-  if (ends.empty()) throw core::InputError(path, 0, "no segments for trial '" + trial + "'");
-  std::sort(ends.begin(), ends.end());
+  const auto trials = parseLabels(text, path);
+  const auto found = trials.find(trial);
+  if (found == trials.end())
+    throw core::InputError(path, 0, "no segments for trial '" + trial + "'");
+  const std::vector<int>& ends = found->second;
   if (frames) *frames = ends.back();
   std::vector<int> cuts;
   for (std::size_t i = 0; i + 1 < ends.size(); ++i) cuts.push_back(ends[i] - 1);

@@ -461,6 +461,19 @@ TEST_F(Cli, SegmentAndEvaluateAgainstTheLabels) {
   EXPECT_EQ(run("segment " + amc + " --min-length 3f -o " + csv.string()).code, 2);
 }
 
+// A minimum segment longer than the take is not a mistake: it cannot be met, so the take stays
+// one segment (it used to overflow into ten short ones).
+TEST_F(Cli, MinimumLongerThanTheTakeLeavesOneSegment) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  const fs::path csv = dir / "one.csv";
+  const Result r = run("segment " + walk + " --min-length 1e8s -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = slurp(csv);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;
+  EXPECT_EQ(text.rfind("segment,start_frame,end_frame,start_s,end_s,score\n0,0,959,", 0), 0u)
+      << text;
+}
+
 TEST_F(Cli, SegmentWithTheBaselinesAndByVoting) {
   TRAJEX_REQUIRE_REAL_DATA(data);
   const std::string amc = data + "/asf-amc/86/86_09.amc";
@@ -744,7 +757,7 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
       {"compose " + scene.string() + " -o " + o, "/characters/0/exaggerate/mode"},
       {"segment " + walk + " --method magic -o " + o + ".csv", "--method"},
       {"segment " + walk + " --min-length 3 -o " + o + ".csv", "--min-length"},
-      {"segment " + walk + " --min-length 1e8s -o " + o + ".csv", "--min-length"},
+      {"segment " + walk + " --min-length -1s -o " + o + ".csv", "--min-length"},
       {"segment " + walk + " --sigma 2 -o " + o + ".csv", "--sigma"},
       {"segment " + walk + " -o " + o + ".csv --cue " + o + ".csv", "--cue"},
       {"segment " + walk + " -o " + o + ".json", "--output"},

@@ -325,7 +325,7 @@ TEST_F(Hostile, CorpusValuesOutOfRange) {
       {"7: OFFSET 1e308",
        {"positions", c("bvh_offset_1e308.bvh"), "-o", o("p.csv")},
        2,
-       {"bvh_offset_1e308.bvh:9:"}},
+       {"bvh_offset_1e308.bvh:8:"}},
       {"6: Frames beyond 64 bits",
        {"info", c("bvh_frames_overflow.bvh")},
        2,
@@ -554,10 +554,11 @@ TEST_F(Hostile, OptionValuesOutOfRange) {
        {"stretch", walk, "--stretch", "nan", "--joints", "LeftWrist", "-o", csv},
        2,
        {"--stretch"}},
-      {"8: --stretch 0 names the joint",
+      // K = 0 cannot be reached by rotating the path; it is the option's mistake, not a joint's.
+      {"8: --stretch 0 names the option, not a joint index",
        {"stretch", walk, "--stretch", "0", "--joints", "LeftWrist", "-o", csv},
        2,
-       {"LeftWrist"},
+       {"--stretch", "other than 0"},
        {},
        "joint 20"},
       {"7: a target at 1e308",
@@ -976,14 +977,15 @@ TEST_F(Hostile, BoundedWork) {
   scene += "]}";
   spit(dir / "crowd.json", scene);
   const std::vector<Case> cases = {
+      // 50,000 bones are over the joint limit before their depth is known.
       {"6: ASF chained 50,000 deep, convert",
        {"convert", f("deep.amc"), "--skeleton", f("deep.asf"), "-o", o("d.bvh")},
        2,
-       {"deep.asf:", "512"}},
+       {"deep.asf:", "10000"}},
       {"6: ASF chained 50,000 deep, info",
        {"info", f("deep.amc"), "--skeleton", f("deep.asf")},
        2,
-       {"deep.asf:", "512"}},
+       {"deep.asf:", "10000"}},
       {"6: ASF chained 600 deep, like BVH's depth limit",
        {"info", f("deep600.amc"), "--skeleton", f("deep600.asf")},
        2,

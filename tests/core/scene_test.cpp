@@ -127,9 +127,15 @@ TEST(Scene, EndPointStretchAndTargetsReadBackAndAreReached) {
 
 TEST(Scene, InvalidScenesNameTheField) {
   EXPECT_NE(messageOf("{").find("not valid JSON"), std::string::npos);
-  EXPECT_NE(messageOf(R"({"characters": [{"file": "a.bvh", "fps": 1e999}]})")
-                .find("not valid JSON: [json.exception.out_of_range.406] number overflow"),
-            std::string::npos);
+  // Where the parser stopped: the JSON path of the value, and its line.
+  const std::string overflow = "{\"characters\": [{\"file\": \"a.bvh\",\n \"fps\": 1e999}]}";
+  EXPECT_EQ(messageOf(overflow),
+            "not valid JSON at /characters/0/fps: number overflow parsing '1e999'");
+  try {
+    parseScene(overflow, "s.json");
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
   EXPECT_EQ(messageOf("[]"), ": expected an object with \"characters\"");
   EXPECT_EQ(messageOf(R"({"characters": []})"),
             "/characters: expected a non-empty array of characters");

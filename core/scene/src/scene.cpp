@@ -12,6 +12,7 @@
 #include "trajex/core/io/text_file.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/rotation.h"
+#include "trajex/scene/json_text.h"
 
 namespace trajex::scene {
 
@@ -82,13 +83,7 @@ class Reader {
 
 Scene parseScene(const std::string& text, const std::string& path) {
   Reader r(path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    // Not only parse_error: a number beyond a double's range ("1e999") is an out_of_range.
-    throw core::InputError(path, 0, std::string("not valid JSON: ") + e.what());
-  }
+  json j = parseJsonText(text, path);
   if (!j.is_object()) r.fail("", "expected an object with \"characters\"");
   r.onlyKeys(j, "", {"characters", "contacts", "$schema", "description"});
   if (!j.contains("characters") || !j["characters"].is_array() || j["characters"].empty())
@@ -297,7 +292,8 @@ std::string formatScene(const Scene& scene, const std::string& path) {
     }
     out["contacts"] = contacts;
   }
-  return out.dump(2) + "\n";
+  // Names and paths that are not UTF-8 are written with U+FFFD; JSON must be UTF-8.
+  return out.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 void writeScene(const Scene& scene, const std::string& path) {

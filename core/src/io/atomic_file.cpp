@@ -157,9 +157,14 @@ struct AtomicFile::Impl {
 AtomicFile::AtomicFile(std::string path) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = std::move(path);
-  struct stat st {};
+  struct stat st {
+  }, followed{};
   if (::lstat(m.path.c_str(), &st) == 0) {
-    if (S_ISCHR(st.st_mode)) {
+    // A link to a character device (/dev/stdout → /proc/self/fd/1 → /dev/pts/0) is written
+    // through like the device; any other link is refused, never replaced.
+    const bool linkToDevice =
+        S_ISLNK(st.st_mode) && ::stat(m.path.c_str(), &followed) == 0 && S_ISCHR(followed.st_mode);
+    if (S_ISCHR(st.st_mode) || linkToDevice) {
       m.fd = ::open(m.path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
       if (m.fd < 0) throw InputError(m.path, 0, "cannot write to the device: " + reason(errno));
     } else if (!S_ISREG(st.st_mode)) {

@@ -32,6 +32,7 @@ std::vector<int> findJoints(const core::Skeleton& skeleton, const std::vector<st
 struct NamedTarget {
   std::string joint;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::string where = "--target";  // what gave it, for messages: the option or file: JSON path
 };
 // "JOINT=x,y,z".
 NamedTarget parseTarget(const std::string& text, const std::string& option);

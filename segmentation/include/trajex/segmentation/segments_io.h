@@ -3,6 +3,7 @@
 // Segment files: trajex's own segments as CSV and JSON (written and read back) and the label
 // files segmentations are scored against. Kept apart from the algorithms, which never touch files.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ std::vector<int> parsePredictedCuts(const std::string& csv, const std::string& c
 // Cuts (0-based) of one trial from a label CSV like cmu86_segments.csv: 1-based inclusive
 // segments; the cut after a segment ending at 1-based frame e is 0-based frame e − 1.
 // `frames` receives the trial's frame count (its last end frame).
+// Every trial of a label CSV with its segments' end frames (1-based, sorted); every row is
+// checked, so a file that reads here reads for any trial.
+std::map<std::string, std::vector<int>> readLabels(const std::string& csvPath);
+std::map<std::string, std::vector<int>> parseLabels(const std::string& csv,
+                                                    const std::string& csvPath);
 std::vector<int> readTruthCuts(const std::string& csvPath, const std::string& trial,
                                int* frames = nullptr);
 std::vector<int> parseTruthCuts(const std::string& csv, const std::string& csvPath,

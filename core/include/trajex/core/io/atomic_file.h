@@ -6,7 +6,8 @@
 //   planted under that name is never followed), is flushed to disk, and is renamed over the
 //   destination on commit(); destroyed uncommitted, or interrupted by SIGINT, SIGTERM or SIGHUP,
 //   it leaves nothing behind;
-// - a character device (/dev/null, /dev/stdout, a terminal): written through in place;
+// - a character device (/dev/null, /dev/stdout, a terminal), or a symbolic link to one:
+//   written through in place;
 // - anything else (a folder, a FIFO, a socket, a block device, a symbolic link): refused with an
 //   InputError, before anything is written.
 
