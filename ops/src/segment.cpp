@@ -1,5 +1,6 @@
 #include "trajex/ops/segment.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "trajex/core/error.h"
@@ -46,8 +47,12 @@ EvaluateReport evaluate(const EvaluateRequest& request, const std::vector<int>& 
     throw core::InputError(predictedSource, 0,
                            "the segments cover " + std::to_string(frames) + " frames but trial " +
                                request.trial + " has " + std::to_string(trueFrames));
-  out.evaluation = segmentation::evaluateCuts(
-      out.truth, predicted, static_cast<int>(std::lround(request.toleranceS * request.fps)));
+  if (!(request.toleranceS > 0 && std::isfinite(request.toleranceS)))
+    throw core::InputError("--tolerance", 0, "expected a positive duration");
+  // In frames, at most the take's: any wider tolerance matches the same cuts.
+  const int tolerance = static_cast<int>(
+      std::clamp(std::round(request.toleranceS * request.fps), 0.0, static_cast<double>(frames)));
+  out.evaluation = segmentation::evaluateCuts(out.truth, predicted, tolerance);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "trajex/core/error.h"
+#include "trajex/core/limits.h"
 #include "trajex/core/trajectory_filter.h"
 
 namespace trajex::segmentation {
@@ -212,17 +213,38 @@ std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, 
   return out;
 }
 
-Evaluation evaluateCuts(const std::vector<int>& truth, const std::vector<int>& predicted,
+Evaluation evaluateCuts(const std::vector<int>& truthIn, const std::vector<int>& predictedIn,
                         int tolerance) {
   Evaluation e;
+  // A cut listed twice is one cut.
+  auto distinct = [](std::vector<int> v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  const std::vector<int> truth = distinct(truthIn), predicted = distinct(predictedIn);
   struct Pair {
     int distance, t, p;
   };
+  // Count the candidate pairs first (both lists sorted: a sliding window), so that files with
+  // millions of cuts within the tolerance are refused before the pairs are stored.
+  double candidates = 0;
+  for (std::size_t t = 0, lo = 0, hi = 0; t < truth.size(); ++t) {
+    while (lo < predicted.size() && predicted[lo] < 0LL + truth[t] - tolerance) ++lo;
+    hi = std::max(hi, lo);
+    while (hi < predicted.size() && predicted[hi] <= 0LL + truth[t] + tolerance) ++hi;
+    candidates += static_cast<double>(hi - lo);
+  }
+  core::checkMemory(candidates * sizeof(Pair), "matching the cuts");
   std::vector<Pair> pairs;
-  for (int t = 0; t < static_cast<int>(truth.size()); ++t)
-    for (int p = 0; p < static_cast<int>(predicted.size()); ++p)
-      if (const int d = std::abs(truth[t] - predicted[p]); d <= tolerance)
-        pairs.push_back({d, t, p});
+  pairs.reserve(static_cast<std::size_t>(candidates));
+  for (std::size_t t = 0, lo = 0; t < truth.size(); ++t) {
+    while (lo < predicted.size() && predicted[lo] < 0LL + truth[t] - tolerance) ++lo;
+    for (std::size_t p = lo; p < predicted.size() && predicted[p] <= 0LL + truth[t] + tolerance;
+         ++p)
+      pairs.push_back(
+          {std::abs(truth[t] - predicted[p]), static_cast<int>(t), static_cast<int>(p)});
+  }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
     return a.distance != b.distance ? a.distance < b.distance
                                     : (a.t != b.t ? a.t < b.t : a.p < b.p);

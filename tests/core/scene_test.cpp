@@ -131,6 +131,11 @@ TEST(Scene, InvalidScenesNameTheField) {
   const std::string overflow = "{\"characters\": [{\"file\": \"a.bvh\",\n \"fps\": 1e999}]}";
   EXPECT_EQ(messageOf(overflow),
             "not valid JSON at /characters/0/fps: number overflow parsing '1e999'");
+  // A frame number beyond an int used to wrap: [0, 4294967396] read as [0, 100].
+  EXPECT_EQ(messageOf(R"({"characters": [{"file": "a.bvh",
+      "exaggerate": {"stretch": 2, "frames": [0, 4294967396]}}]})"),
+            "/characters/0/exaggerate/frames: expected [first, last] whole frames, 0 <= first < "
+            "last");
   try {
     parseScene(overflow, "s.json");
   } catch (const core::InputError& e) {

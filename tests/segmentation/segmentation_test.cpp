@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "test_data.h"
 #include "trajex/core/error.h"
@@ -36,6 +37,27 @@ TEST(Evaluation, CountsMatchesOnHandMadeCases) {
   e = evaluateCuts({100}, {}, 10);
   EXPECT_EQ(e.f1, 0);
   EXPECT_EQ(e.fn, 1);
+  // A cut listed twice is one cut, on either side.
+  e = evaluateCuts({100, 100, 200}, {101, 101, 101}, 5);
+  EXPECT_EQ(e.tp, 1);
+  EXPECT_EQ(e.fp, 0);
+  EXPECT_EQ(e.fn, 1);
+}
+
+// A million predicted cuts against a million true ones, every pair far apart but one: the
+// matching looks only within the tolerance, so this is quick, and a tolerance wider than any
+// take does not overflow.
+TEST(Evaluation, ManyCutsAreMatchedWithinTheirWindowOnly) {
+  std::vector<int> truth, predicted;
+  for (int i = 0; i < 1'000'000; ++i) {
+    truth.push_back(1000 * i);
+    predicted.push_back(1000 * i + 500);
+  }
+  predicted[7] = truth[7];
+  const Evaluation e = evaluateCuts(truth, predicted, 10);
+  EXPECT_EQ(e.tp, 1);
+  EXPECT_EQ(e.fn, 999'999);
+  EXPECT_EQ(evaluateCuts({5}, {2'000'000'000}, std::numeric_limits<int>::max()).tp, 1);
 }
 
 TEST(Cuts, PeaksAboveTheThresholdAndApart) {
@@ -105,6 +127,21 @@ TEST(SegmentFiles, EndFramesOutsideWhatTrajexCountsAreRefused) {
                                &frames),
             std::vector<int>{9});
   EXPECT_EQ(frames, 2147483647);
+  // Every field of a row is checked, not only the end frames.
+  EXPECT_EQ(messageOf([] {
+              parseTruthCuts("trial,segment,label,start_frame,end_frame\nt,1,walk,nan,9\n", "l.csv",
+                             "t");
+            }),
+            "l.csv:2: expected a whole start_frame from 1 to 2147483646, found 'nan'");
+  EXPECT_EQ(
+      messageOf([] { parsePredictedCuts("segment,start_frame,end_frame\n0,9,3\n", "s.csv"); }),
+      "s.csv:2: the segment ends (frame 3) before it starts (frame 9)");
+  EXPECT_EQ(messageOf([] {
+              parsePredictedCuts(
+                  "segment,start_frame,end_frame,start_s,end_s,score\n0,0,9,0,0.1,1e999\n",
+                  "s.csv");
+            }),
+            "s.csv:2: expected a finite score, found '1e999'");
 }
 
 class LabelledTakes : public ::testing::Test {

@@ -10,6 +10,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/text_file.h"
+#include "trajex/core/limits.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/rotation.h"
 #include "trajex/scene/json_text.h"
@@ -78,6 +79,15 @@ class Reader {
  private:
   std::string path_;
 };
+
+// Two whole frame numbers a frame index can hold (get<int> of a larger JSON integer wraps).
+bool frameNumbers(const json& f) {
+  if (!f.is_array() || f.size() != 2) return false;
+  for (const json& v : f)
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > core::kMaxFrames)
+      return false;
+  return true;
+}
 
 }  // namespace
 
@@ -162,8 +172,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
       }
       if (e.contains("frames")) {
         const json& f = e["frames"];
-        if (!f.is_array() || f.size() != 2 || !f[0].is_number_integer() ||
-            !f[1].is_number_integer() || f[0].get<int>() < 0 || f[1].get<int>() <= f[0].get<int>())
+        if (!frameNumbers(f) || f[1].get<int>() <= f[0].get<int>())
           r.fail(w + "/frames", "expected [first, last] whole frames, 0 <= first < last");
         es.first = f[0].get<int>();
         es.last = f[1].get<int>();
@@ -218,8 +227,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
       if (spec.a == spec.b) r.fail(where, "a contact ties two different characters");
       if (c.contains("frames")) {
         const json& f = c["frames"];
-        if (!f.is_array() || f.size() != 2 || !f[0].is_number_integer() ||
-            !f[1].is_number_integer() || f[0].get<int>() < 0 || f[1].get<int>() < f[0].get<int>())
+        if (!frameNumbers(f) || f[1].get<int>() < f[0].get<int>())
           r.fail(where + "/frames", "expected [first, last] whole frames, 0 <= first <= last");
         spec.first = f[0].get<int>();
         spec.last = f[1].get<int>();
