@@ -87,6 +87,9 @@ void validateOptions(const OpOptions& o) {
       } catch (const core::InputError& e) {
         throw e.within("--size");
       }
+#else
+      throw core::InputError("--op", 0,
+                             "this trajex was built without rendering (TRAJEX_BUILD_VIS=OFF)");
 #endif
       break;
     case Op::Segment:

@@ -36,10 +36,24 @@ namespace {
 
 // A correct trajex answers every case here in well under a second; the bound stops a case that
 // hangs or computes for minutes from holding up the suite.
-constexpr int kCaseTimeoutSeconds = 5;
 // Address space of one run: the default memory budget (4 GiB) and room for the program itself.
 // Above it a run that ignores the budget fails at once instead of taking the machine's memory.
+// Under AddressSanitizer (the sanitize build, where trajex is instrumented too) the shadow
+// memory alone reserves terabytes of address space, so there is no cap, and runs are slower.
+#if defined(__SANITIZE_ADDRESS__)
+#define TRAJEX_HOSTILE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TRAJEX_HOSTILE_ASAN 1
+#endif
+#endif
+#ifdef TRAJEX_HOSTILE_ASAN
+constexpr int kCaseTimeoutSeconds = 30;
+constexpr long kAddressSpaceKiB = 0;
+#else
+constexpr int kCaseTimeoutSeconds = 5;
 constexpr long kAddressSpaceKiB = 6L << 20;
+#endif
 
 // Exit code of a case whose input trajex may either take (exit 0, the bad bytes escaped in valid
 // UTF-8) or refuse (exit 2, naming the file).
@@ -227,7 +241,8 @@ class Hostile : public ::testing::Test {
   // Runs trajex under the time and memory bounds.
   Result run(const std::vector<std::string>& args) const {
     const fs::path stdoutFile = dir / "stdout.txt", stderrFile = dir / "stderr.txt";
-    std::string cmd = "ulimit -v " + std::to_string(kAddressSpaceKiB) + "; ";
+    std::string cmd =
+        kAddressSpaceKiB > 0 ? "ulimit -v " + std::to_string(kAddressSpaceKiB) + "; " : "";
     cmd += "exec timeout -s KILL " + std::to_string(kCaseTimeoutSeconds) + " " + TRAJEX_CLI;
     // (append, not operator+: GCC 12 warns falsely on a literal plus a temporary string)
     for (const auto& a : args) cmd.append(" ").append(shellQuote(a));
@@ -614,11 +629,16 @@ TEST_F(Hostile, OptionValuesOutOfRange) {
         "-o", o("b")},
        2,
        {"--age:"}},
+      // Without rendering built in, --op render itself is refused before any take.
       {"4: batch --size 0x0",
        {"batch", "--op", "render", "--size", "0x0", "--input", (corpus / "with space").string(),
         "-o", o("b")},
        2,
+#ifdef TRAJEX_HAS_VIS
        {"--size"}},
+#else
+       {"--op"}},
+#endif
       {"4: batch --sigma nan s",
        {"batch", "--op", "exaggerate", "--sigma", "nan s", "--input",
         (corpus / "with space").string(), "-o", o("b")},
