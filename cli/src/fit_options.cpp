@@ -34,7 +34,23 @@ void addFitOptions(CLI::App& cmd, FitArgs& a) {
                  "How far the σ weight may go beyond [0, 1] before the fallback")
       ->check(numberFrom(0.0, 100.0))
       ->capture_default_str();
+  addChoiceOption<core::AfterEdit>(cmd, "--after", a.after, "Frames after each range:")
+      ->capture_default_str();
+  cmd.add_option("--blend", a.blend, "How long the return to the input takes, e.g. 0.3s")
+      ->capture_default_str();
+  cmd.add_option("--ease-in", a.easeIn,
+                 "How long the edit takes to ease in at each range's start, e.g. 0.1s")
+      ->capture_default_str();
 }
+
+namespace {
+// A duration that may be zero ("0s": no ease / an immediate return).
+double parseDuration(const std::string& text, const std::string& option) {
+  const std::string trimmed = text.substr(0, text.find_last_not_of(' ') + 1);
+  if (trimmed == "0" || trimmed == "0s") return 0;
+  return ops::parseSeconds(text, option);
+}
+}  // namespace
 
 ops::FitRequest fitRequest(const FitArgs& a) {
   ops::FitRequest r;
@@ -45,6 +61,9 @@ ops::FitRequest fitRequest(const FitArgs& a) {
   r.options.sigma2 = ops::parseSigma(a.sigmaRange.substr(comma + 1), "--sigma-range");
   r.options.boundary = core::parseChoice<core::Boundary>(a.boundary, "--boundary");
   r.options.extrapolation = a.extrapolation;
+  r.options.after = core::parseChoice<core::AfterEdit>(a.after, "--after");
+  r.options.blendS = parseDuration(a.blend, "--blend");
+  r.options.easeInS = parseDuration(a.easeIn, "--ease-in");
   if (!a.frames.empty()) r.ranges = ops::parseFrameRanges(a.frames, "--frames");
   for (const std::string& t : a.targets) r.targets.push_back(ops::parseTarget(t, "--target"));
   if (!a.targetsJson.empty())

@@ -25,11 +25,14 @@ struct FitArgs {
   std::string sigmaRange = "0.4f,1.0f";
   std::string boundary = "hold";
   double extrapolation = 1.0;
+  std::string after = "return";
+  std::string blend = "0.3s";
+  std::string easeIn = "0.1s";
 
   bool given() const { return !targets.empty() || !targetsJson.empty() || !std::isnan(factor); }
 };
 // Adds --target, --targets-json, --stretch, --joints, --frames, --sigma-range, --boundary,
-// --extrapolation.
+// --extrapolation, --after, --blend, --ease-in.
 void addFitOptions(CLI::App& command, FitArgs& args);
 ops::FitRequest fitRequest(const FitArgs& args);
 

@@ -79,6 +79,64 @@ std::string jointLabel(const FitOptions& options, int joint) {
   return "joint " + std::to_string(joint);
 }
 
+// Frames of the edit's ease-in (from a) and of its return (after b), and what follows.
+struct EditWindow {
+  int easeIn = 0;
+  int blend = 0;
+  AfterEdit after = AfterEdit::Return;
+};
+
+EditWindow editWindow(const FitOptions& options, double fps, const FrameRange& range, int frames) {
+  if (!(options.easeInS >= 0 && options.blendS >= 0 && std::isfinite(options.easeInS) &&
+        std::isfinite(options.blendS)))
+    throw InputError("the ease-in and blend times must be finite and not negative");
+  EditWindow w;
+  w.after = options.after;
+  // The ease-in takes at most half the range, so the curve's own shape carries the rest.
+  w.easeIn = static_cast<int>(std::min(std::round(options.easeInS * fps), range.count() / 2.0));
+  w.blend = static_cast<int>(
+      std::min(std::round(options.blendS * fps), static_cast<double>(frames - 1 - range.last)));
+  return w;
+}
+
+double smoothstep(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * (3 - 2 * u);
+}
+
+// Writes input + offset over the range (offset n × 3, zero at a), eased in over its first
+// frames; then, after b, either the return (a cubic Hermite from the offset and its velocity at
+// b to zero with zero velocity at the blend's end: C¹ on both sides) or the carried end offset.
+void applyOffset(Trajectories& out, const Trajectories& input, int joint, const FrameRange& range,
+                 const EditWindow& window, Eigen::MatrixXd offset) {
+  const int a = range.first;
+  const int n = range.count();
+  for (int i = 0; i < window.easeIn; ++i)
+    offset.row(i) *= smoothstep(static_cast<double>(i) / window.easeIn);
+  out.joint(joint).middleRows(a, n) = input.joint(joint).middleRows(a, n) + offset;
+  const Eigen::RowVector3d end = offset.row(n - 1);
+  const int after = input.frameCount() - range.last - 1;
+  if (after <= 0) return;
+  if (window.after == AfterEdit::Carry) {
+    out.joint(joint).bottomRows(after) = input.joint(joint).bottomRows(after).rowwise() + end;
+    return;
+  }
+  // The offset's velocity at b, per frame, from the range's last two frames.
+  const Eigen::RowVector3d slope = end - offset.row(n - 2);
+  const int m = window.blend;
+  for (int i = 1; i <= after; ++i) {
+    const int f = range.last + i;
+    Eigen::RowVector3d d = Eigen::RowVector3d::Zero();
+    if (i < m) {
+      const double u = static_cast<double>(i) / m;
+      const double h00 = (1 + 2 * u) * (1 - u) * (1 - u);  // the value at b
+      const double h10 = u * (1 - u) * (1 - u);            // the slope at b (per unit of u)
+      d = h00 * end + h10 * m * slope;
+    }
+    out.joint(joint).row(f) = input.joint(joint).row(f) + d;
+  }
+}
+
 }  // namespace
 
 FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
@@ -115,20 +173,21 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
     const Eigen::RowVector3d shift = positions.joint(joint).row(a) - f.row(0);
     f.rowwise() += shift;
   };
-  // f = start + scale·R·(blend − start) over the range; later frames follow the new end point.
+  const EditWindow window = editWindow(options, fps, range, positions.frameCount());
+  // f = start + scale·R·(blend − start) over the range, applied as an offset from the input
+  // that eases in over the range's start and out after it (see FitOptions).
   auto write = [&](int joint, const Eigen::MatrixXd& blend, const Eigen::Quaterniond& rotation,
                    double scale) {
     const Eigen::RowVector3d start = positions.joint(joint).row(a);
     const Eigen::Matrix3d r = rotation.toRotationMatrix() * scale;
-    auto target = out.joint(joint).middleRows(a, n);
+    Eigen::MatrixXd offset(n, 3);
     for (int c = 0; c < 3; ++c)
-      target.col(c) = start[c] + r(c, 0) * (blend.col(0).array() - start[0]) +
-                      r(c, 1) * (blend.col(1).array() - start[1]) +
-                      r(c, 2) * (blend.col(2).array() - start[2]);
-    const Eigen::RowVector3d shift =
-        out.joint(joint).row(range.last) - positions.joint(joint).row(range.last);
-    const int after = positions.frameCount() - range.last - 1;
-    if (after > 0) out.joint(joint).bottomRows(after).rowwise() += shift;
+      offset.col(c) = (start[c] + r(c, 0) * (blend.col(0).array() - start[0]) +
+                       r(c, 1) * (blend.col(1).array() - start[1]) +
+                       r(c, 2) * (blend.col(2).array() - start[2]))
+                          .matrix() -
+                      positions.joint(joint).middleRows(a, n).col(c);
+    applyOffset(out, positions, joint, range, window, std::move(offset));
   };
   Eigen::MatrixXd s1(n, 3), s2(n, 3), blended(n, 3);
 

@@ -695,6 +695,15 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     }
   }
 
+  // Frames whose goals are the input's own positions keep the input pose exactly (it is the
+  // solution: no residual, no pull): an edit confined to a few frames leaves every other frame
+  // as it was, instead of carrying the solver's corrections on.
+  std::vector<char> untouched(frames, 1);
+  const double same = 1e-12 * std::max(1.0, originalPositions.data().cwiseAbs().maxCoeff());
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < n && untouched[f]; ++j)
+      untouched[f] = (goal.position(j, f) - originalPositions.position(j, f)).norm() <= same;
+
   std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
   std::vector<Eigen::Vector3d> translations(rotations.size());
   std::vector<int> iterations(frames, 0);
@@ -745,7 +754,12 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
                 if (s.hasAnimatedTranslation(r) && f > start)
                   pose.translation[r] = previousTranslation[r] +
                                         (m0.localTranslation(r, f) - m0.localTranslation(r, f - 1));
-              const int used = solver.solve({point.data(), w.data()}, reference, f == start);
+              if (untouched[f]) {
+                for (int j = 0; j < n; ++j) pose.local[j] = reference[j];
+                for (int r : model.roots) pose.translation[r] = m0.localTranslation(r, f);
+              }
+              const int used =
+                  untouched[f] ? 0 : solver.solve({point.data(), w.data()}, reference, f == start);
               for (int j = 0; j < n; ++j) {
                 Eigen::Quaterniond q = pose.local[j];
                 // Keep the sign continuous over time: q and −q are the same rotation.

@@ -125,6 +125,8 @@ FitResult stretchSteps(const Trajectories& positions, double fps, const FootCont
   if (ranges.empty()) ranges.push_back({0, frames - 1});
   ranges.back().last = frames - 1;
   FitOptions fit;
+  // Each step starts where the previous one left the body: the stretched travel accumulates.
+  fit.after = AfterEdit::Carry;
   fit.boundary = Boundary::Reflect;
   fit.extrapolation = 2.0;
   return stretch(positions, fps, ranges, joints, factor, fit);

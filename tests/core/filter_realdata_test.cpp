@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "test_data.h"
 #include "trajex/core/endpoint_fit.h"
 #include "trajex/core/io/reader.h"
@@ -65,6 +69,80 @@ TEST(PaperClaim, StretchOfThePunchInterpolatesAndHitsTheTarget) {
     EXPECT_LT(fit.rotationDeg, 5.0);  // the end points lie near the chord, so the rotation is small
   }
   EXPECT_TRUE(r.positions.data().allFinite());
+}
+
+// Largest frame-to-frame velocity change |x(f+1) − 2x(f) + x(f−1)| of a joint at frame f.
+double velocityChange(const Trajectories& p, int joint, int f) {
+  return (p.position(joint, f + 1) - 2 * p.position(joint, f) + p.position(joint, f - 1)).norm();
+}
+
+// The input's 99th percentile of that change over the whole take, per joint.
+double p99VelocityChange(const Trajectories& p, int joint) {
+  std::vector<double> v;
+  for (int f = 1; f + 1 < p.frameCount(); ++f) v.push_back(velocityChange(p, joint, f));
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
+}
+
+// An end-point edit of the punch stays local: frames before the range and after its 0.3 s
+// return equal the input exactly, the end point is still met, and at the seams (the range's
+// start and end, the return's end) no joint's velocity jumps by more than the input's own
+// change there plus 1.5 × max(1, K) × the input's 99th-percentile change for that joint.
+TEST(PaperClaim, StretchOfThePunchIsLocalAndEasesInAndOut) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
+  const int wrist = punch.joint("rwrist");
+  const FrameRange range{300, 420};
+  const std::vector<FrameRange> ranges{range};
+  const std::vector<int> joints{wrist};
+  const FitOptions options;  // return over 0.3 s, ease in over 0.1 s
+  const int blendEnd = range.last + static_cast<int>(std::round(options.blendS * punch.fps));
+  for (const double k : {0.5, 2.0, 3.0, 5.0}) {
+    SCOPED_TRACE(k);
+    const FitResult r = stretch(punch.positions, punch.fps, ranges, joints, k, options);
+    const Trajectories& out = r.positions;
+    for (int j = 0; j < out.jointCount(); ++j) {
+      SCOPED_TRACE(punch.take.skeleton.name(j));
+      const double before =
+          (out.joint(j).topRows(range.first) - punch.positions.joint(j).topRows(range.first))
+              .cwiseAbs()
+              .maxCoeff();
+      const int tail = out.frameCount() - blendEnd;
+      const double after =
+          (out.joint(j).bottomRows(tail) - punch.positions.joint(j).bottomRows(tail))
+              .cwiseAbs()
+              .maxCoeff();
+      EXPECT_LT(before, 1e-9);
+      EXPECT_LT(after, 1e-9);
+      const double bound = 1.5 * std::max(1.0, k) * p99VelocityChange(punch.positions, j);
+      for (const int seam : {range.first, range.last, blendEnd})
+        EXPECT_LE(velocityChange(out, j, seam), velocityChange(punch.positions, j, seam) + bound)
+            << "frame " << seam;
+    }
+    const Eigen::Vector3d start = punch.positions.position(wrist, range.first);
+    const Eigen::Vector3d target =
+        start + k * (punch.positions.position(wrist, range.last) - start);
+    EXPECT_LT((out.position(wrist, range.last) - target).norm(), 1e-9);
+  }
+}
+
+// The old behaviour on request: the end displacement is carried to the end of the take.
+TEST(PaperClaim, StretchCanCarryTheEndDisplacement) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
+  const int wrist = punch.joint("rwrist");
+  const std::vector<FrameRange> ranges{{300, 420}};
+  const std::vector<int> joints{wrist};
+  FitOptions options;
+  options.after = AfterEdit::Carry;
+  const FitResult r = stretch(punch.positions, punch.fps, ranges, joints, 3.0, options);
+  const int last = punch.positions.frameCount() - 1;
+  const Eigen::Vector3d endShift =
+      r.positions.position(wrist, 420) - punch.positions.position(wrist, 420);
+  EXPECT_GT(endShift.norm(), 1.0);
+  EXPECT_LT(
+      (r.positions.position(wrist, last) - punch.positions.position(wrist, last) - endShift).norm(),
+      1e-9);
 }
 
 TEST(RealTakes, FiltersRunWithoutNanAndKeepTheirEnds) {

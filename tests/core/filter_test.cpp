@@ -250,10 +250,15 @@ TEST(EndPointFit, RandomTargetsAreReachedExactly) {
     EXPECT_LT((r.positions.position(1, range.last) - target).norm(), tol)
         << trial << " " << fitMethodName(fit.method);
     EXPECT_LT(fit.endError, tol);
-    // Frames before the range are untouched; after it they carry the end-point shift.
+    // Frames before the range are untouched; after it they return to the input by the take's
+    // last frame (the blend is cut to the frames there are) or, asked to, carry the end shift.
     EXPECT_EQ(r.positions.position(1, 5), t.position(1, 5));
-    const Eigen::Vector3d shift = r.positions.position(1, range.last) - t.position(1, range.last);
-    EXPECT_LT((r.positions.position(1, 85) - t.position(1, 85) - shift).norm(), tol);
+    EXPECT_LT((r.positions.position(1, 89) - t.position(1, 89)).norm(), tol);
+    FitOptions carry;
+    carry.after = AfterEdit::Carry;
+    const FitResult c = fitEndPoints(t, 120, range, std::span(&goal, 1), carry);
+    const Eigen::Vector3d shift = c.positions.position(1, range.last) - t.position(1, range.last);
+    EXPECT_LT((c.positions.position(1, 85) - t.position(1, 85) - shift).norm(), tol);
     if (fit.method == FitMethod::Interpolate) {
       EXPECT_GE(fit.weight, 0);
       EXPECT_LE(fit.weight, 1);
@@ -298,7 +303,9 @@ TEST(EndPointFit, StretchChainsSegments) {
   const Trajectories t = randomTake(2, 200, 5);
   const std::vector<FrameRange> ranges{{0, 80}, {100, 190}};
   const std::vector<int> joints{0};
-  const FitResult r = stretch(t, 120, ranges, joints, 3.0);
+  FitOptions carry;
+  carry.after = AfterEdit::Carry;
+  const FitResult r = stretch(t, 120, ranges, joints, 3.0, carry);
   ASSERT_EQ(r.segments.size(), 2u);
   // The second segment starts where the first left the joint (shifted), and stretches its chord.
   const Eigen::Vector3d shift = r.positions.position(0, 80) - t.position(0, 80);

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 
 #include "test_data.h"
+#include "trajex/core/endpoint_fit.h"
 #include "trajex/core/ik.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/reader.h"
@@ -115,6 +117,28 @@ TEST(IkRealData, NoPopsBetweenFrames) {
         ASSERT_LT(step, before + 0.05) << r.skeleton.name(j) << " frame " << f;
       }
   }
+}
+
+// After IK too, a local edit leaves the frames outside it as they were: frames whose targets are
+// the input's positions keep the input pose, so no correction is carried past the return.
+TEST(IkRealData, LocalEditLeavesOtherFramesAsTheyWere) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const io::Take take = io::readTake(dir + "/asf-amc/02/02_05.amc");
+  const Trajectories p = jointPositions(take.skeleton, take.motion);
+  const FrameRange range{300, 420};
+  const std::vector<FrameRange> ranges{range};
+  const std::vector<int> joints{*take.skeleton.find("rwrist")};
+  const FitOptions options;
+  const FitResult fit = stretch(p, take.motion.fps(), ranges, joints, 3.0, options);
+  const IkResult r = solveIk(take.skeleton, take.motion, fit.positions);
+  const int blendEnd =
+      range.last + static_cast<int>(std::round(options.blendS * take.motion.fps()));
+  double outside = 0;
+  for (int j = 0; j < p.jointCount(); ++j)
+    for (int f = 0; f < p.frameCount(); ++f)
+      if (f < range.first || f >= blendEnd)
+        outside = std::max(outside, (r.positions.position(j, f) - p.position(j, f)).norm());
+  EXPECT_LT(outside, 1e-6);
 }
 
 TEST(IkRealData, KeepingFeetPlantedReducesFootSkate) {

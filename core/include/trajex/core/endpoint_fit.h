@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "trajex/core/choices.h"
 #include "trajex/core/convolution.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/trajectories.h"
@@ -37,11 +38,33 @@ struct EndPointTarget {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
 
+// What the frames after an edited range do.
+enum class AfterEdit {
+  Return,  // ease back to the input over FitOptions::blendS (C¹): the edit stays local
+  Carry,   // keep the end point's displacement for the rest of the take
+};
+using AfterEditRow = ChoiceRow<AfterEdit>;
+inline constexpr AfterEditRow kAfterEdits[] = {
+    {AfterEdit::Return, "return", "ease back to the input motion over --blend (a local edit)"},
+    {AfterEdit::Carry, "carry", "keep the end point's displacement for the rest of the take"},
+};
+template <>
+struct Choices<AfterEdit> {
+  static constexpr std::string_view what = "after-edit mode";
+  static std::span<const AfterEditRow> rows() { return kAfterEdits; }
+};
+
 struct FitOptions {
   Sigma sigma1{0.4, SigmaUnit::Frames};
   Sigma sigma2{1.0, SigmaUnit::Frames};
   Boundary boundary = Boundary::Hold;
-  double extrapolation = 1.0;           // w may go this far beyond [0, 1] before the fallback
+  double extrapolation = 1.0;  // w may go this far beyond [0, 1] before the fallback
+  // The edit's offset from the input eases in over the range's first easeInS seconds
+  // (smoothstep: no velocity jump at a) and, with AfterEdit::Return, eases out over blendS
+  // seconds after b (a cubic Hermite that starts with the offset's own velocity at b: C¹).
+  double easeInS = 0.1;
+  double blendS = 0.3;
+  AfterEdit after = AfterEdit::Return;
   std::vector<std::string> jointNames;  // to name joints in messages; by index when empty
 };
 
@@ -72,8 +95,9 @@ struct FitResult {
 };
 
 // One segment with absolute targets. Joints without a target get the mean w of the targets and
-// no rotation, so the whole body is exaggerated coherently. Frames outside [a, b] keep their
-// positions, shifted after b by each joint's end-point displacement so nothing jumps.
+// no rotation, so the whole body is exaggerated coherently. Frames before a keep their
+// positions; after b they return to the input over the blend (or carry the end displacement),
+// see FitOptions.
 FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
                        std::span<const EndPointTarget> targets, const FitOptions& options = {});
 

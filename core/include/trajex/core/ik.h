@@ -7,6 +7,7 @@
 // The solver is Levenberg–Marquardt with the analytic Jacobian (∂p_k/∂ω_j = −[p_k − p_j]× for a
 // rotation ω_j in world axes at joint j, identity for the root translation), with a small pull
 // towards the original pose that fixes otherwise free twists and keeps solutions from flipping.
+// Frames whose targets are the input's own positions keep the input pose exactly.
 // Each frame starts from the original pose with the previous frame's correction carried over,
 // so consecutive frames stay continuous (no pops). Long takes are solved in chunks of frames in
 // parallel (TBB); every chunk warm-starts from the original pose at its first frame.
