@@ -3,8 +3,10 @@
 #include "commands.h"
 #include "common.h"
 #include "fit_options.h"
+#include "trajex/core/error.h"
 #include "trajex/core/io/positions_csv.h"
 #include "trajex/ops/filter.h"
+#include "trajex/ops/options.h"
 
 namespace trajex::cli {
 
@@ -15,6 +17,7 @@ struct FilterCommandArgs {
   std::string output;
   std::string response;
   std::string bones;
+  std::string frames;
 };
 }  // namespace
 
@@ -32,8 +35,16 @@ Action addFilterCommand(CLI::App& app) {
   cmd->add_option(
       "--bone-lengths", a->bones,
       "Bone length CSV of the filtered trajectories (frame,time,bone,length,relative_change)");
+  cmd->add_option("--frames", a->frames,
+                  "Only frames a:b (0-based, inclusive), filtered as a clip of their own; the "
+                  "seed filter starts where each joint is at a");
   return [a] {
     ops::FilterRequest request = filterRequest(a->filter);
+    if (!a->frames.empty()) {
+      const auto ranges = ops::parseFrameRanges(a->frames, "--frames");
+      if (ranges.size() != 1) throw core::InputError("--frames", 0, "expected one frame range a:b");
+      request.range = ranges.front();
+    }
     const core::io::Take take = ops::load(a->take);
     using core::io::OutputKind;
     ops::checkOutputs({output(a->output, OutputKind::Trajectories, "--output"),
@@ -44,10 +55,10 @@ Action addFilterCommand(CLI::App& app) {
     request.boneLengths = !a->bones.empty();
     const ops::FilterResult r = ops::filter(take, ops::positions(take), request);
     core::io::writePositionsCsv(a->output, ops::jointNames(take.skeleton), r.filtered,
-                                take.motion.frameTime());
-    if (r.response) writeResponseCsv(a->response, take, *r.response);
+                                take.motion.frameTime(), {.firstFrame = r.firstFrame});
+    if (r.response) writeResponseCsv(a->response, take, *r.response, r.firstFrame);
     if (r.bones) {
-      writeBoneLengthCsv(a->bones, take, *r.bones);
+      writeBoneLengthCsv(a->bones, take, *r.bones, r.firstFrame);
       fmt::print("largest bone-length change: {:.2f} %\n", 100 * r.bones->maxRelative());
     }
     fmt::print("wrote {} ({} mode, sigma {} = {:.4g} frames, boundary {})\n", a->output,

@@ -95,28 +95,30 @@ ops::FilterRequest filterRequest(const FilterArgs& a, core::FilterMode defaultMo
 }
 
 void writeResponseCsv(const std::string& path, const core::io::Take& take,
-                      const core::Trajectories& response) {
+                      const core::Trajectories& response, int firstFrame) {
   std::string out = "frame,time,joint,rx,ry,rz,magnitude\n";
   const double dt = take.motion.frameTime();
   for (int f = 0; f < response.frameCount(); ++f)
     for (int j = 0; j < response.jointCount(); ++j) {
       const Eigen::Vector3d r = response.position(j, f);
-      fmt::format_to(std::back_inserter(out), "{},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", f,
-                     f * dt, core::io::csvField(take.skeleton.name(j)), r.x(), r.y(), r.z(),
-                     r.norm());
+      const int frame = firstFrame + f;
+      fmt::format_to(std::back_inserter(out), "{},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g}\n",
+                     frame, frame * dt, core::io::csvField(take.skeleton.name(j)), r.x(), r.y(),
+                     r.z(), r.norm());
     }
   core::io::writeFileAtomically(path, out);
 }
 
 void writeBoneLengthCsv(const std::string& path, const core::io::Take& take,
-                        const core::BoneLengthSignals& bones) {
+                        const core::BoneLengthSignals& bones, int firstFrame) {
   std::string out = "frame,time,bone,length,relative_change\n";
   const double dt = take.motion.frameTime();
   for (Eigen::Index f = 0; f < bones.length.rows(); ++f)
     for (std::size_t b = 0; b < bones.bones.size(); ++b) {
       const int j = bones.bones[b];
-      fmt::format_to(std::back_inserter(out), "{},{:.10g},{},{:.10g},{:.10g}\n", f,
-                     static_cast<double>(f) * dt,
+      const Eigen::Index frame = firstFrame + f;
+      fmt::format_to(std::back_inserter(out), "{},{:.10g},{},{:.10g},{:.10g}\n", frame,
+                     static_cast<double>(frame) * dt,
                      core::io::csvField(take.skeleton.name(take.skeleton.parent(j)) + "-" +
                                         take.skeleton.name(j)),
                      bones.length(f, b), bones.relative(f, b));

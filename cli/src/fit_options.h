@@ -49,10 +49,11 @@ void addFilterOptions(CLI::App& command, FilterArgs& args, const std::string& mo
 ops::FilterRequest filterRequest(const FilterArgs& args,
                                  core::FilterMode defaultMode = core::FilterMode::Cartoon);
 
-// CSV writers for the filter signals (frames 0-based, time in seconds).
+// CSV writers for the filter signals (frames 0-based, time in seconds; row 0 is the take's
+// frame `firstFrame`).
 void writeResponseCsv(const std::string& path, const core::io::Take& take,
-                      const core::Trajectories& response);
+                      const core::Trajectories& response, int firstFrame = 0);
 void writeBoneLengthCsv(const std::string& path, const core::io::Take& take,
-                        const core::BoneLengthSignals& bones);
+                        const core::BoneLengthSignals& bones, int firstFrame = 0);
 
 }  // namespace trajex::cli

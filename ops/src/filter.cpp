@@ -5,11 +5,25 @@
 #include <cmath>
 
 #include "trajex/core/error.h"
+#include "trajex/ops/options.h"
 
 namespace trajex::ops {
 
 FilterResult filter(const core::io::Take& take, const core::Trajectories& positions,
                     const FilterRequest& request) {
+  if (request.range) {
+    checkFrameRanges({*request.range}, take.motion.frameCount(), "--frames");
+    const core::FrameRange& r = *request.range;
+    core::io::Take clip = take;
+    clip.motion = take.motion.slice(r.first, r.count());
+    core::Trajectories part(positions.jointCount(), r.count());
+    part.data() = positions.data().middleRows(r.first, r.count());
+    FilterRequest whole = request;
+    whole.range.reset();
+    FilterResult out = filter(clip, part, whole);
+    out.firstFrame = r.first;
+    return out;
+  }
   core::FilterParams params = request.params;
   params.fps = take.motion.fps();
   FilterResult out;

@@ -226,6 +226,42 @@ TEST_F(Cli, FilterWritesTrajectoriesResponseAndBoneLengths) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// The paper filters a motion segment: `filter --frames a:b` writes only those frames, numbered
+// as in the take, with the seed filter translated to start where each joint is at a.
+TEST_F(Cli, FilterOfAFrameRangeStartsWhereTheJointsAre) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_05.amc";
+  const fs::path in = dir / "in.csv", out = dir / "f.csv", bones = dir / "b.csv";
+  ASSERT_EQ(run("positions " + amc + " -o " + in.string()).code, 0);
+  const Result r = run("filter " + amc + " --mode seed --sigma 0.6f --frames 300:420 -o " +
+                       out.string() + " --bone-lengths " + bones.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto rows = [](const std::string& text, const std::string& prefix) {
+    std::vector<std::string> v;
+    std::istringstream lines(text);
+    for (std::string l; std::getline(lines, l);)
+      if (l.rfind(prefix, 0) == 0) v.push_back(l);
+    return v;
+  };
+  const std::string filtered = slurp(out);
+  EXPECT_EQ(std::count(filtered.begin(), filtered.end(), '\n'), 1 + 121 * 31);
+  EXPECT_TRUE(rows(filtered, "299,").empty());
+  EXPECT_EQ(rows(filtered, "421,").size(), 0u);
+  // At frame 300 every joint is where the take has it (the time column is the take's too).
+  const auto start = rows(filtered, "300,");
+  ASSERT_EQ(start.size(), 31u);
+  EXPECT_EQ(start, rows(slurp(in), "300,"));
+  EXPECT_FALSE(rows(slurp(bones), "300,").empty());
+  EXPECT_TRUE(rows(slurp(bones), "299,").empty());
+  EXPECT_EQ(
+      run("filter " + amc + " --mode seed --sigma 0.6f --frames 0:10,20:30 -o " + out.string())
+          .code,
+      2);
+  EXPECT_EQ(
+      run("filter " + amc + " --mode seed --sigma 0.6f --frames 300:99999 -o " + out.string()).code,
+      2);
+}
+
 TEST_F(Cli, FilterRejectsBadSigmaAndOptions) {
   const fs::path bvh = write("small.bvh", smallBvh());
   const fs::path out = dir / "f.csv";

@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "trajex/core/endpoint_fit.h"
 #include "trajex/core/filter_modes.h"
 #include "trajex/core/io/take.h"
 #include "trajex/core/trajectory_filter.h"
@@ -19,6 +20,10 @@ struct FilterRequest {
   core::FilterParams params;  // σ, amount (NaN: the mode's default), boundary; fps from the take
   bool response = false;      // also the LoG response j ⊗ G''_σ
   bool boneLengths = false;   // also the filtered bones' lengths
+  // Only these frames, filtered as a clip of their own (the boundary at its ends; the seed filter
+  // translated to start where each joint is at the range's first frame), as the exaggeration
+  // paper filters a motion segment. Empty: the whole take.
+  std::optional<core::FrameRange> range;
 };
 
 struct FilterReport {
@@ -31,6 +36,7 @@ struct FilterReport {
 };
 
 struct FilterResult {
+  int firstFrame = 0;  // the take's frame of row 0 (the range's first frame)
   core::Trajectories filtered;
   std::optional<core::Trajectories> response;
   std::optional<core::BoneLengthSignals> bones;
