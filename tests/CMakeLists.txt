@@ -129,7 +129,7 @@ if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
   set(SCENES ${PROJECT_SOURCE_DIR}/data/scenes)
   trajex_render_test(one_skeleton render ${DEMO} --frame 120 --size 640x360)
   trajex_render_test(two_characters render ${SCENES}/walk_with_child.json --frame 60 --size 640x360)
-  trajex_render_test(trajectories_ghosts render ${DEMO} --stretch 2 --stretch-frames 0:239
+  trajex_render_test(trajectories_ghosts render ${DEMO} --stretch 2 --stretch-frames 60:150
     --joints LeftWrist,RightAnkle --ik --show trajectories,ghosts --frame 120 --size 640x360)
   trajex_render_test(plot_trajectory plot ${DEMO} --kind trajectory --joints LeftWrist
     --mode cartoon --amount 0.03 --size 640x360)

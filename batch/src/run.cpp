@@ -191,10 +191,11 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.threads = o.ikThreads;
       const ops::ExaggerateResult r = ops::exaggerate(take, positions, request);
       core::io::writeBvh(outputs[0], r.skeleton, r.motion);
-      figures = {{"bone_change_before_ik", r.report.ik.boneChangeBeforeIk},
-                 {"bone_error_after_ik", r.report.ik.ik.boneLengthError},
-                 {"tracking_rms", r.report.ik.trackingRms},
-                 {"foot_skate_after", r.report.ik.ik.footSkateResult}};
+      figures = {
+          {"bone_change_before_ik", r.report.ik.boneChangeBeforeIk},
+          {"bone_error_after_ik", r.report.ik.ik.boneLengthError},
+          {"tracking_rms", r.report.ik.trackingRms},
+          {"foot_skate_after_m_per_s", r.report.ik.ik.footSkateResult * r.report.metresPerUnit}};
       break;
     }
     case Op::Retarget: {

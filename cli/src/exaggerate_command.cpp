@@ -72,6 +72,21 @@ Action addExaggerateCommand(CLI::App& app) {
         "{:.3g}\n",
         a->output, r.motion.frameCount(), 100 * r.report.ik.boneChangeBeforeIk,
         r.report.ik.ik.boneLengthError, r.report.ik.trackingRms);
+    if (!r.report.ik.endPoints.empty()) {
+      int reached = 0;
+      double worst = 0;
+      for (const ops::EndPointAfterIk& e : r.report.ik.endPoints) {
+        reached += e.reached ? 1 : 0;
+        worst = std::max(worst, e.errorMetres);
+      }
+      fmt::print("end points after IK: {} of {} within {:g} mm; largest miss {:.3g} mm\n", reached,
+                 r.report.ik.endPoints.size(), 1e3 * ops::kEndPointToleranceMetres, 1e3 * worst);
+    }
+    if (r.report.ik.keepFeet)
+      fmt::print("feet: skate {:.3g} m/s (input {:.3g}); fastest foot move {:.2f} x the input's\n",
+                 r.report.ik.ik.footSkateResult * r.report.metresPerUnit,
+                 r.report.ik.ik.footSkateInput * r.report.metresPerUnit,
+                 r.report.ik.ik.footMoveOverInput);
     return 0;
   };
 }

@@ -26,8 +26,8 @@ void addFitOptions(CLI::App& cmd, FitArgs& a) {
   cmd.add_option("--frames", a.frames,
                  "Frame ranges a:b (0-based, inclusive), comma separated (default: all)");
   cmd.add_option("--sigma-range", a.sigmaRange,
-                 "The two filter widths, e.g. 0.4f,1.0f (the paper's, in frames)")
-      ->capture_default_str();
+                 "Two filter widths to interpolate between, e.g. 0.4f,1.0f (the paper's); "
+                 "default: two chosen per joint to bracket its target");
   addChoiceOption<core::Boundary>(cmd, "--boundary", a.boundary, "Samples beyond the range ends:")
       ->capture_default_str();
   cmd.add_option("--extrapolation", a.extrapolation,
@@ -54,11 +54,14 @@ double parseDuration(const std::string& text, const std::string& option) {
 
 ops::FitRequest fitRequest(const FitArgs& a) {
   ops::FitRequest r;
-  const auto comma = a.sigmaRange.find(',');
-  if (comma == std::string::npos)
-    throw core::InputError("--sigma-range", 0, "expected two widths such as 0.4f,1.0f");
-  r.options.sigma1 = ops::parseSigma(a.sigmaRange.substr(0, comma), "--sigma-range");
-  r.options.sigma2 = ops::parseSigma(a.sigmaRange.substr(comma + 1), "--sigma-range");
+  if (!a.sigmaRange.empty()) {
+    const auto comma = a.sigmaRange.find(',');
+    if (comma == std::string::npos)
+      throw core::InputError("--sigma-range", 0, "expected two widths such as 0.4f,1.0f");
+    r.options.sigmaRange =
+        core::SigmaRange{ops::parseSigma(a.sigmaRange.substr(0, comma), "--sigma-range"),
+                         ops::parseSigma(a.sigmaRange.substr(comma + 1), "--sigma-range")};
+  }
   r.options.boundary = core::parseChoice<core::Boundary>(a.boundary, "--boundary");
   r.options.extrapolation = a.extrapolation;
   r.options.after = core::parseChoice<core::AfterEdit>(a.after, "--after");

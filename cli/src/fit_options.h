@@ -22,7 +22,7 @@ struct FitArgs {
   double factor = std::numeric_limits<double>::quiet_NaN();
   std::string joints;
   std::string frames;
-  std::string sigmaRange = "0.4f,1.0f";
+  std::string sigmaRange;  // empty: widths chosen to bracket each target
   std::string boundary = "hold";
   double extrapolation = 1.0;
   std::string after = "return";

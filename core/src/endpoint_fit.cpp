@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -21,6 +22,8 @@ const char* fitMethodName(FitMethod m) {
       return "extrapolate";
     case FitMethod::Fallback:
       return "fallback";
+    case FitMethod::Unchanged:
+      return "unchanged";
   }
   return "?";
 }
@@ -137,6 +140,37 @@ void applyOffset(Trajectories& out, const Trajectories& input, int joint, const 
   }
 }
 
+// One joint's seed filter over the range, translated to start at j(a), into an n × 3 buffer.
+// With `context`, the frames around the range within the kernel's reach are filtered with it
+// (the boundary rule applies at the take's ends only); without, the range is filtered alone.
+void seedOverRange(const Trajectories& positions, int joint, const Kernel& k,
+                   const FrameRange& range, Boundary boundary, bool context, Eigen::MatrixXd& f) {
+  const int n = range.count();
+  const int lo = context ? std::max(0, range.first - k.radius) : range.first;
+  const int hi = context ? std::min(positions.frameCount() - 1, range.last + k.radius) : range.last;
+  const int span = hi - lo + 1;
+  Eigen::VectorXd buffer(span);
+  for (int c = 0; c < 3; ++c) {
+    convolve(std::span<const double>(positions.channel(joint, c).data() + lo,
+                                     static_cast<std::size_t>(span)),
+             k, boundary, std::span<double>(buffer.data(), static_cast<std::size_t>(span)));
+    f.col(c) = buffer.segment(range.first - lo, n);
+  }
+  const Eigen::RowVector3d shift = positions.joint(joint).row(range.first) - f.row(0);
+  f.rowwise() += shift;
+}
+
+// The seed width whose gain on a smooth path is `gain`: √(2π)/σ, σ in frames (see the header).
+double sigmaForGain(double gain) {
+  return std::sqrt(2 * std::numbers::pi) / gain;
+}
+
+// Three significant digits, so the widths reported are the widths used.
+double threeDigits(double v) {
+  const double step = std::pow(10.0, std::floor(std::log10(v)) - 2);
+  return std::round(v / step) * step;
+}
+
 }  // namespace
 
 FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRange& range,
@@ -152,28 +186,21 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   }
   const int a = range.first;
   const int n = range.count();
-  checkFilterWidth(options.sigma1, fps, positions.frameCount());
-  checkFilterWidth(options.sigma2, fps, positions.frameCount());
-  const Kernel k1 = seedKernel(options.sigma1, fps);
-  const Kernel k2 = seedKernel(options.sigma2, fps);
+  const int frames = positions.frameCount();
+  std::optional<Kernel> given1, given2;
+  if (options.sigmaRange) {
+    checkFilterWidth(options.sigmaRange->first, fps, frames);
+    checkFilterWidth(options.sigmaRange->second, fps, frames);
+    given1 = seedKernel(options.sigmaRange->first, fps);
+    given2 = seedKernel(options.sigmaRange->second, fps);
+  }
 
   FitResult result;
   result.positions = positions;
   SegmentFit segment;
   segment.range = range;
   Trajectories& out = result.positions;
-
-  // One joint seed-filtered over the range and translated to start at j(a), into an n × 3 buffer.
-  auto filterJoint = [&](int joint, const Kernel& k, Eigen::MatrixXd& f) {
-    for (int c = 0; c < 3; ++c)
-      convolve(std::span<const double>(positions.channel(joint, c).data() + a,
-                                       static_cast<std::size_t>(n)),
-               k, options.boundary,
-               std::span<double>(f.col(c).data(), static_cast<std::size_t>(n)));
-    const Eigen::RowVector3d shift = positions.joint(joint).row(a) - f.row(0);
-    f.rowwise() += shift;
-  };
-  const EditWindow window = editWindow(options, fps, range, positions.frameCount());
+  const EditWindow window = editWindow(options, fps, range, frames);
   // f = start + scale·R·(blend − start) over the range, applied as an offset from the input
   // that eases in over the range's start and out after it (see FitOptions).
   auto write = [&](int joint, const Eigen::MatrixXd& blend, const Eigen::Quaterniond& rotation,
@@ -192,24 +219,65 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   Eigen::MatrixXd s1(n, 3), s2(n, 3), blended(n, 3);
 
   const double chordScale = 1e-12 * std::max(1.0, positions.data().cwiseAbs().maxCoeff());
-  double sumW = 0;
+  // Widths the bracketing may use: the smallest valid one up to the take's length.
+  const double narrowest = kMinSigmaFrames;
+  const double widest = std::max(narrowest, static_cast<double>(frames));
   for (const EndPointTarget& t : targets) {
     JointFit fit;
     fit.joint = t.joint;
     fit.target = t.point;
     const Eigen::Vector3d start = positions.position(t.joint, a);
-    filterJoint(t.joint, k1, s1);
-    filterJoint(t.joint, k2, s2);
-    const Eigen::Vector3d d1 = s1.row(n - 1).transpose() - start;
-    const Eigen::Vector3d d2 = s2.row(n - 1).transpose() - start;
+    const Eigen::Vector3d end = positions.position(t.joint, range.last);
     const Eigen::Vector3d goal = t.point - start;
-    const double chord = (positions.position(t.joint, range.last) - start).norm();
-    fit.gain1 = chord > chordScale ? d1.norm() / chord : 0;
-    fit.gain2 = chord > chordScale ? d2.norm() / chord : 0;
+    const double chord = (end - start).norm();
     if (goal.norm() <= chordScale)
       throw InputError("the target of " + jointLabel(options, t.joint) +
                        " is its start point; there is no path to exaggerate towards it");
-    const Blend blend = chooseWeight(d1, d2, goal.norm(), options.extrapolation);
+    fit.goalGain = chord > chordScale ? goal.norm() / chord : 0;
+    Eigen::Vector3d d1, d2;
+    if (options.sigmaRange) {
+      fit.sigma1 = options.sigmaRange->first;
+      fit.sigma2 = options.sigmaRange->second;
+      seedOverRange(positions, t.joint, *given1, range, options.boundary, false, s1);
+      seedOverRange(positions, t.joint, *given2, range, options.boundary, false, s2);
+    } else {
+      if ((t.point - end).norm() <= chordScale) {  // its own end point: nothing to change
+        fit.method = FitMethod::Unchanged;
+        fit.fromInput = true;
+        fit.gain1 = fit.gain2 = 1;
+        segment.joints.push_back(fit);
+        continue;
+      }
+      if (chord <= chordScale)
+        throw InputError(jointLabel(options, t.joint) +
+                         " does not move over the range; its end cannot be placed by rotation");
+      // The input is the first curve; the second is the seed at a width whose gain lies beyond
+      // the target's, found from the gain's 1/σ law and then checked on the joint itself.
+      fit.fromInput = true;
+      s1 = positions.joint(t.joint).middleRows(a, n);
+      const bool longer = fit.goalGain > 1;
+      double sigma =
+          std::clamp(threeDigits(sigmaForGain(longer ? 2 * fit.goalGain : fit.goalGain / 2)),
+                     narrowest, widest);
+      for (int attempt = 0;; ++attempt) {
+        fit.sigma2 = Sigma{sigma, SigmaUnit::Frames};
+        seedOverRange(positions, t.joint, seedKernel(fit.sigma2, fps), range, options.boundary,
+                      true, s2);
+        const double gain = (s2.row(n - 1).transpose() - start).norm() / chord;
+        const double next =
+            std::clamp(threeDigits(sigma * (longer ? 0.7 : 1.4)), narrowest, widest);
+        if ((longer ? gain >= fit.goalGain : gain <= fit.goalGain) || next == sigma ||
+            attempt == 12)
+          break;
+        sigma = next;
+      }
+    }
+    d1 = s1.row(n - 1).transpose() - start;
+    d2 = s2.row(n - 1).transpose() - start;
+    fit.gain1 = chord > chordScale ? d1.norm() / chord : 0;
+    fit.gain2 = chord > chordScale ? d2.norm() / chord : 0;
+    const Blend blend =
+        chooseWeight(d1, d2, goal.norm(), options.sigmaRange ? options.extrapolation : 0.0);
     const Eigen::Vector3d d = (1 - blend.w) * d1 + blend.w * d2;
     if (d.norm() <= chordScale)
       throw InputError(jointLabel(options, t.joint) +
@@ -224,26 +292,30 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
     blended = (1 - blend.w) * s1 + blend.w * s2;
     write(t.joint, blended, rotation, fit.scale);
     fit.endError = (out.position(t.joint, range.last) - t.point).norm();
-    sumW += blend.w;
     segment.joints.push_back(fit);
-  }
-  segment.bodyWeight = std::clamp(sumW / static_cast<double>(targets.size()),
-                                  -options.extrapolation, 1 + options.extrapolation);
-  // The rest of the body: one pass with the blended kernel, since the filter is linear.
-  Kernel body;
-  body.radius = std::max(k1.radius, k2.radius);
-  body.taps.assign(2 * body.radius + 1, 0.0);
-  for (int m = -k1.radius; m <= k1.radius; ++m)
-    body.taps[body.radius + m] += (1 - segment.bodyWeight) * k1.at(m);
-  for (int m = -k2.radius; m <= k2.radius; ++m)
-    body.taps[body.radius + m] += segment.bodyWeight * k2.at(m);
-  for (int j = 0; j < positions.jointCount(); ++j) {
-    if (seen.count(j)) continue;
-    filterJoint(j, body, blended);
-    write(j, blended, Eigen::Quaterniond::Identity(), 1.0);
   }
   result.segments.push_back(std::move(segment));
   return result;
+}
+
+void shiftEndPoint(Trajectories& positions, double fps, int joint, const FrameRange& range,
+                   const Eigen::Vector3d& shift, const FitOptions& options) {
+  checkRange(positions, range);
+  const EditWindow window = editWindow(options, fps, range, positions.frameCount());
+  const int frames = positions.frameCount();
+  const double span = range.last - range.first;
+  for (int f = range.first; f < frames; ++f) {
+    double amount = 0;
+    if (f <= range.last)
+      amount = smoothstep((f - range.first) / span);
+    else if (window.after == AfterEdit::Carry)
+      amount = 1;
+    else if (f - range.last < window.blend)
+      amount = 1 - smoothstep(static_cast<double>(f - range.last) / window.blend);
+    else
+      break;
+    positions.setPosition(joint, f, positions.position(joint, f) + amount * shift);
+  }
 }
 
 FitResult stretch(const Trajectories& positions, double fps, std::span<const FrameRange> ranges,

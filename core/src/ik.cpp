@@ -585,6 +585,124 @@ std::vector<int> contiguousRuns(const std::vector<char>& flags, std::vector<int>
   return starts;
 }
 
+// The largest distance a joint travels from one frame to the next.
+double largestFrameMove(const Trajectories& positions, int joint) {
+  const int frames = positions.frameCount();
+  if (frames < 2) return 0;
+  return (positions.joint(joint).bottomRows(frames - 1) -
+          positions.joint(joint).topRows(frames - 1))
+      .rowwise()
+      .norm()
+      .maxCoeff();
+}
+
+double smoothstep(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * (3 - 2 * u);
+}
+
+// Holds each planted foot still over its contact and, given a speed limit, keeps it from moving
+// faster than `speedLimit` × the joint's largest per-frame move in the input.
+//
+// Over a contact the foot's joints are pulled to the mean of their targets over it, with
+// contactWeight. The hold eases in before the contact and out after it (smoothstep on the offset
+// and on the weight) over as many frames as keep the hold's own speed within kHoldSpeedShare of
+// the input's largest per-frame move (at least kHoldBlendS, at most half the swing to the
+// neighbouring contact), so a released foot catches up with its target instead of popping to it.
+// Where a swing would still be too fast, that swing's edit (target − input) is scaled down by the
+// largest factor that keeps it within the limit; the factor changes only while the foot is held.
+constexpr double kHoldBlendS = 0.1;
+constexpr double kHoldSpeedShare = 0.25;
+void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
+                     const Trajectories& input, double fps, double contactWeight, double speedLimit,
+                     Trajectories& goal, std::vector<double>& weight) {
+  const int frames = targets.frameCount();
+  const int n = targets.jointCount();
+  for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
+    std::vector<int> ends;
+    const std::vector<int> starts = contiguousRuns(contacts.contact[i], ends);
+    const int runs = static_cast<int>(starts.size());
+    if (runs == 0) continue;
+    for (int j : contacts.feet[i]) {
+      const double fastest = std::max(largestFrameMove(input, j), 1e-12);
+      std::vector<Eigen::Vector3d> planted(runs);
+      std::vector<int> in(runs), out(runs);
+      for (int r = 0; r < runs; ++r) {
+        planted[r].setZero();
+        for (int f = starts[r]; f <= ends[r]; ++f) planted[r] += targets.position(j, f);
+        planted[r] /= ends[r] - starts[r] + 1;
+        // smoothstep's steepest slope is 1.5 × the offset over the blend's length.
+        auto blendFrames = [&](int frame, int room) {
+          const double offset = (planted[r] - targets.position(j, frame)).norm();
+          const double wanted =
+              std::max(kHoldBlendS * fps, 1.5 * offset / (kHoldSpeedShare * fastest));
+          return std::min(static_cast<int>(std::ceil(wanted)), room);
+        };
+        in[r] = blendFrames(starts[r], r == 0 ? starts[r] : (starts[r] - ends[r - 1] - 1) / 2);
+        out[r] = blendFrames(
+            ends[r], r + 1 == runs ? frames - 1 - ends[r] : (starts[r + 1] - ends[r] - 1) / 2);
+      }
+      // The goal of frame f with the swing's edit scaled by `scale`, and how much of a hold is
+      // on it; `next` is the contact at or after f (runs past the last).
+      auto goalAt = [&](int f, int next, double scale, double& held) -> Eigen::Vector3d {
+        const Eigen::Vector3d free =
+            input.position(j, f) + scale * (targets.position(j, f) - input.position(j, f));
+        held = 0;
+        int r = -1;
+        if (next < runs && f >= starts[next]) {
+          held = 1;
+          r = next;
+        } else if (next < runs && starts[next] - f <= in[next]) {
+          r = next;
+          held = smoothstep(1 - (starts[next] - f) / (in[next] + 1.0));
+        } else if (next > 0 && f - ends[next - 1] <= out[next - 1]) {
+          r = next - 1;
+          held = smoothstep(1 - (f - ends[r]) / (out[r] + 1.0));
+        }
+        return r < 0 ? free : Eigen::Vector3d(free + held * (planted[r] - free));
+      };
+      // Swings: the frames between contacts (and before the first, after the last).
+      for (int next = 0; next <= runs; ++next) {
+        const int first = next == 0 ? 0 : ends[next - 1] + 1;
+        const int last = next == runs ? frames - 1 : starts[next] - 1;
+        if (first > last) continue;
+        // Its fastest step, the steps into and out of the holds included.
+        auto fastestStep = [&](double scale) {
+          double held = 0, worst = 0;
+          const int from = std::max(0, first - 1), to = std::min(frames - 1, last + 1);
+          Eigen::Vector3d previous = goalAt(from, from < first ? next - 1 : next, scale, held);
+          for (int f = from + 1; f <= to; ++f) {
+            const Eigen::Vector3d p = goalAt(f, next, scale, held);
+            worst = std::max(worst, (p - previous).norm());
+            previous = p;
+          }
+          return worst;
+        };
+        double scale = 1;
+        const double limit = speedLimit * fastest;
+        if (speedLimit > 0 && fastestStep(1) > limit) {
+          double lo = 0, hi = 1;
+          for (int k = 0; k < 20; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            (fastestStep(mid) > limit ? hi : lo) = mid;
+          }
+          scale = lo;
+        }
+        for (int f = first; f <= last; ++f) {
+          double held = 0;
+          goal.setPosition(j, f, goalAt(f, next, scale, held));
+          weight[static_cast<std::size_t>(f) * n + j] *= 1 + held * (contactWeight - 1);
+        }
+      }
+      for (int r = 0; r < runs; ++r)
+        for (int f = starts[r]; f <= ends[r]; ++f) {
+          goal.setPosition(j, f, planted[r]);
+          weight[static_cast<std::size_t>(f) * n + j] *= contactWeight;
+        }
+    }
+  }
+}
+
 }  // namespace
 
 FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& positions, double fps,
@@ -631,7 +749,7 @@ double footSkate(const FootContacts& contacts, const Trajectories& positions, do
   for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
     const auto& c = contacts.contact[i];
     for (int f = 0; f + 1 < static_cast<int>(c.size()); ++f) {
-      if (!c[f] || !c[f + 1]) continue;
+      if (!c[f]) continue;  // a stance frame, and the step off the last one
       for (int j : contacts.feet[i]) {
         const Eigen::Vector3d d = positions.position(j, f + 1) - positions.position(j, f);
         total += std::hypot(d.x(), d.z()) * fps;
@@ -679,21 +797,9 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
       options.contacts.feet.empty()
           ? detectFootContacts(skeleton, originalPositions, original.fps())
           : options.contacts;
-  if (options.keepFeet) {
-    for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
-      std::vector<int> ends;
-      const std::vector<int> starts = contiguousRuns(contacts.contact[i], ends);
-      for (std::size_t r = 0; r < starts.size(); ++r)
-        for (int j : contacts.feet[i]) {
-          // The foot stays where the target puts it on the first frame of the contact.
-          const Eigen::Vector3d planted = targets.position(j, starts[r]);
-          for (int f = starts[r]; f <= ends[r]; ++f) {
-            goal.setPosition(j, f, planted);
-            weight[static_cast<std::size_t>(f) * n + j] *= options.contactWeight;
-          }
-        }
-    }
-  }
+  if (options.keepFeet)
+    holdPlantedFeet(contacts, targets, originalPositions, original.fps(), options.contactWeight,
+                    options.footSpeedLimit, goal, weight);
 
   // Frames whose goals are the input's own positions keep the input pose exactly (it is the
   // solution: no residual, no pull): an edit confined to a few frames leaves every other frame
@@ -800,8 +906,16 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
         report.boneLengthError =
             std::max(report.boneLengthError, std::abs(after[f] / before[f] - 1));
   }
+  report.footSkateInput = footSkate(contacts, originalPositions, original.fps());
   report.footSkateTargets = footSkate(contacts, targets, original.fps());
   report.footSkateResult = footSkate(contacts, result.positions, original.fps());
+  for (const auto& foot : contacts.feet)
+    for (int j : foot) {
+      const double input = largestFrameMove(originalPositions, j);
+      if (input > 1e-9 * model.scale)
+        report.footMoveOverInput =
+            std::max(report.footMoveOverInput, largestFrameMove(result.positions, j) / input);
+    }
   double sum = 0;
   for (int it : iterations) {
     sum += it;

@@ -127,6 +127,8 @@ FitResult stretchSteps(const Trajectories& positions, double fps, const FootCont
   FitOptions fit;
   // Each step starts where the previous one left the body: the stretched travel accumulates.
   fit.after = AfterEdit::Carry;
+  // The paper's two widths over each step alone, oddly reflected at its ends.
+  fit.sigmaRange = SigmaRange{};
   fit.boundary = Boundary::Reflect;
   fit.extrapolation = 2.0;
   return stretch(positions, fps, ranges, joints, factor, fit);

@@ -67,17 +67,19 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
   sigma1_ = new QDoubleSpinBox(this);
   sigma2_ = new QDoubleSpinBox(this);
   for (QDoubleSpinBox* b : {sigma1_, sigma2_}) {
-    b->setRange(0.1, 20);
+    // The lowest value reads "auto": two widths chosen per joint to bracket its target.
+    b->setRange(0, 20);
     b->setDecimals(2);
     b->setSingleStep(0.1);
     b->setSuffix(" frames");
+    b->setSpecialValueText("auto");
+    b->setValue(0);
     widths->addWidget(b);
   }
-  sigma1_->setValue(0.4);
-  sigma2_->setValue(1.0);
   sigma1_->setToolTip(
-      "The end points of the inverted-LoG filter for widths in this range lie "
-      "near one line; a target is reached by interpolating between the two.");
+      "The end points of the inverted-LoG filter for widths in this range lie near one line; a "
+      "target is reached by interpolating between the two. \"auto\" picks two that bracket "
+      "each target, so the end point is never extrapolated.");
   form->addRow("σ range", widths);
   auto* stretch = new QPushButton("Stretch end points", this);
   form->addRow(stretch);

@@ -47,8 +47,10 @@ std::optional<scene::Scene> withStretch(const scene::Scene& scene,
   scene::ExaggerateSpec e;
   e.keepFeet = options.keepFeet;
   e.stretch = factor;
-  e.sigma1 = width(options.sigma1Frames, 'f');
-  e.sigma2 = width(options.sigma2Frames, 'f');
+  if (options.sigma1Frames > 0 && options.sigma2Frames > 0) {
+    e.sigma1 = width(options.sigma1Frames, 'f');
+    e.sigma2 = width(options.sigma2Frames, 'f');
+  }
   e.joints = joints;
   e.first = first;
   e.last = last;
@@ -64,8 +66,10 @@ std::optional<scene::Scene> withTargets(const scene::Scene& scene, const Targets
   e.keepFeet = options.keepFeet;
   e.first = first;
   e.last = last;
-  e.sigma1 = width(options.sigma1Frames, 'f');
-  e.sigma2 = width(options.sigma2Frames, 'f');
+  if (options.sigma1Frames > 0 && options.sigma2Frames > 0) {
+    e.sigma1 = width(options.sigma1Frames, 'f');
+    e.sigma2 = width(options.sigma2Frames, 'f');
+  }
   for (const auto& [joint, p] : targets) e.targets.push_back({joint, {p.x(), p.y(), p.z()}});
   after.characters[0].exaggerate = e;
   return after;

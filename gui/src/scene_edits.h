@@ -27,7 +27,7 @@ std::optional<scene::Scene> withExaggeration(const scene::Scene& scene, const st
 
 // How the end points are moved: the two widths (frames) they interpolate between, the feet.
 struct EndPointOptions {
-  double sigma1Frames = 0.4, sigma2Frames = 1.0;
+  double sigma1Frames = 0, sigma2Frames = 0;  // 0: widths chosen to bracket each target
   bool keepFeet = true;
 };
 // The end points of `joints` over frames [first, last] moved to `factor` times their chord.

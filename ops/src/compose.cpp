@@ -162,8 +162,9 @@ ExaggerateRequest exaggerateRequest(const scene::ExaggerateSpec& e, const std::s
     return r;
   }
   FitRequest fit;
-  fit.options.sigma1 = parseSigma(e.sigma1, where + "/sigma_range");
-  fit.options.sigma2 = parseSigma(e.sigma2, where + "/sigma_range");
+  if (!e.sigma1.empty())
+    fit.options.sigmaRange = core::SigmaRange{parseSigma(e.sigma1, where + "/sigma_range"),
+                                              parseSigma(e.sigma2, where + "/sigma_range")};
   // Scenes stretch over one range; last −1 is the take's end (resolved by the operation).
   fit.ranges = {{e.first, e.last}};
   for (const auto& [name, p] : e.targets)
@@ -238,10 +239,20 @@ ComposeResult compose(const scene::Scene& scene, const std::function<bool(double
         take.motion = std::move(result.motion);
         c.targets = std::move(result.targets);
         c.exaggeration = std::move(result.report);
-        c.summary += e.movesEndPoints()
-                         ? "; end points moved (IK)"
-                         : "; exaggerated (" + std::string(core::choiceName(e.mode)) + ", sigma " +
-                               e.sigma + ")";
+        if (e.movesEndPoints()) {
+          int reached = 0;
+          double worst = 0;
+          for (const EndPointAfterIk& p : c.exaggeration->ik.endPoints) {
+            reached += p.reached ? 1 : 0;
+            worst = std::max(worst, p.errorMetres);
+          }
+          c.summary += "; end points moved (IK: " + std::to_string(reached) + " of " +
+                       std::to_string(c.exaggeration->ik.endPoints.size()) + " within 1 mm, " +
+                       "largest miss " + format(1e3 * worst) + " mm)";
+        } else {
+          c.summary += "; exaggerated (" + std::string(core::choiceName(e.mode)) + ", sigma " +
+                       e.sigma + ")";
+        }
       }
     } catch (const core::IkCancelled&) {
       throw;

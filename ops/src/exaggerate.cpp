@@ -1,5 +1,6 @@
 #include "trajex/ops/exaggerate.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "trajex/core/error.h"
@@ -38,38 +39,96 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   ExaggerationTargets t = exaggerationTargets(take, positions, request);
   core::IkOptions ik;
   ik.keepFeet = request.keepFeet;
+  ik.footSpeedLimit = core::kExaggeratedFootSpeedLimit;
   ik.jointLimits = request.jointLimits;
   ik.threads = request.threads;
   ik.progress = request.progress;
-  if (!t.movedJoints.empty()) {
-    // The joints whose end points were set matter most: the rest of the body gives way.
-    ik.jointWeights.assign(static_cast<std::size_t>(take.skeleton.jointCount()), 1.0);
-    for (int j : t.movedJoints) ik.jointWeights[j] = request.movedJointWeight;
+  if (t.fit) {
+    // The joints whose end points were set matter most: the rest of the body gives way. Around
+    // each end frame their weight swells smoothly by kEndPointWeightGain, so the end point
+    // itself is all but a constraint while the frames around it stay smooth.
+    const int n = take.skeleton.jointCount();
+    const int frames = take.motion.frameCount();
+    ik.frameWeights.assign(static_cast<std::size_t>(n) * frames, 1.0);
+    const int reach = std::max(
+        1, static_cast<int>(std::lround(request.fit->options.easeInS * take.motion.fps())));
+    for (const core::SegmentFit& seg : t.fit->segments)
+      for (const core::JointFit& j : seg.joints)
+        for (int f = 0; f < frames; ++f) {
+          double& w = ik.frameWeights[static_cast<std::size_t>(f) * n + j.joint];
+          w = std::max(w, request.movedJointWeight);
+          const double u = 1 - std::abs(f - seg.range.last) / static_cast<double>(reach);
+          if (u > 0) {
+            const double swell = u * u * (3 - 2 * u);
+            w = std::max(w, request.movedJointWeight * (1 + (kEndPointWeightGain - 1) * swell));
+          }
+        }
   }
-  core::IkResult solved;
-  try {
-    solved = core::solveIk(take.skeleton, take.motion, t.targets, ik);
-  } catch (const core::InputError& e) {
-    throw e.within(take.motionPath);
+  const double metresPerUnit = take.skeleton.lengthUnit().metresPerUnit;
+  auto solve = [&](const core::Trajectories& targets) {
+    try {
+      return core::solveIk(take.skeleton, take.motion, targets, ik);
+    } catch (const core::InputError& e) {
+      throw e.within(take.motionPath);
+    }
+  };
+  // The fitted end points, where the IK put them: the largest miss, file units.
+  auto worstMiss = [&](const core::IkResult& r) {
+    double worst = 0;
+    if (t.fit)
+      for (const core::SegmentFit& seg : t.fit->segments)
+        for (const core::JointFit& j : seg.joints)
+          worst =
+              std::max(worst, (r.positions.position(j.joint, seg.range.last) - j.target).norm());
+    return worst;
+  };
+  core::IkResult solved = solve(t.targets);
+  int passes = 1;
+  if (t.fit) {
+    // The body pulls a moved joint short of its end point. Each miss is handed back to the
+    // joint's curve (eased like the edit) and the edited frames solved again, while that helps.
+    const double tolerance = kEndPointToleranceMetres / metresPerUnit;
+    const core::FitOptions& fitOptions = request.fit->options;
+    core::Trajectories aimed = t.targets;
+    double worst = worstMiss(solved);
+    for (int pass = 1; pass < kEndPointPasses && worst > tolerance; ++pass) {
+      core::Trajectories next = aimed;
+      for (const core::SegmentFit& seg : t.fit->segments)
+        for (const core::JointFit& j : seg.joints)
+          core::shiftEndPoint(next, take.motion.fps(), j.joint, seg.range,
+                              j.target - solved.positions.position(j.joint, seg.range.last),
+                              fitOptions);
+      core::IkResult again = solve(next);
+      const double missed = worstMiss(again);
+      if (!(missed < 0.9 * worst)) break;  // no longer closing in: the rest is out of reach
+      solved = std::move(again);
+      aimed = std::move(next);
+      worst = missed;
+      passes = pass + 1;
+    }
   }
   ExaggerateResult out;
   ExaggerateReport& r = out.report;
   r.file = take.motionPath;
+  r.metresPerUnit = metresPerUnit;
   r.filter = t.filter;
   if (t.fit) r.fit = t.fit->report;
   IkSummary& s = r.ik;
   s.boneChangeBeforeIk = core::boneLengths(take.skeleton, positions, t.targets).maxRelative();
   s.ik = solved.report;
   s.keepFeet = request.keepFeet;
+  s.endPointPasses = passes;
   double sum = 0;
   for (double v : solved.report.trackingRms) sum += v * v;
   s.trackingRms = std::sqrt(sum / std::max(1, take.skeleton.jointCount()));
   if (t.fit)
     for (const core::SegmentFit& seg : t.fit->segments)
-      for (const core::JointFit& j : seg.joints)
-        s.endPoints.push_back(
-            {take.skeleton.name(j.joint), seg.range.last, j.target,
-             (solved.positions.position(j.joint, seg.range.last) - j.target).norm()});
+      for (const core::JointFit& j : seg.joints) {
+        const double error = (solved.positions.position(j.joint, seg.range.last) - j.target).norm();
+        s.endPoints.push_back({take.skeleton.name(j.joint), seg.range.last, j.target, error,
+                               error * metresPerUnit,
+                               error * metresPerUnit <= kEndPointToleranceMetres});
+      }
   out.skeleton = std::move(solved.skeleton);
   out.motion = std::move(solved.motion);
   out.positions = std::move(solved.positions);

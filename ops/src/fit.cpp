@@ -17,13 +17,15 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
   if (!request.given())
     throw core::InputError(
         "--target", 0, "give end points with --target JOINT=x,y,z or a factor with --stretch K");
-  if (request.options.sigma1.unit != request.options.sigma2.unit)
-    throw core::InputError("--sigma-range", 0, "give both widths in the same unit");
-  try {
-    for (const core::Sigma& s : {request.options.sigma1, request.options.sigma2})
-      core::checkFilterWidth(s, take.motion.fps(), frames);
-  } catch (const core::InputError& e) {
-    throw e.within("--sigma-range");
+  if (const auto& given = request.options.sigmaRange) {
+    if (given->first.unit != given->second.unit)
+      throw core::InputError("--sigma-range", 0, "give both widths in the same unit");
+    try {
+      for (const core::Sigma& s : {given->first, given->second})
+        core::checkFilterWidth(s, take.motion.fps(), frames);
+    } catch (const core::InputError& e) {
+      throw e.within("--sigma-range");
+    }
   }
   const std::vector<core::FrameRange> ranges =
       request.ranges.empty() ? std::vector<core::FrameRange>{{0, frames - 1}} : request.ranges;
@@ -77,13 +79,19 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
   out.segments = std::move(fit.segments);
   FitReport& r = out.report;
   r.options = request.options;
+  // The paper's claim (end points of a range of widths near one line) over the widths given, or
+  // the paper's own 0.4 to 1.0 frames.
+  const core::SigmaRange claim = request.options.sigmaRange.value_or(core::SigmaRange{});
   for (const core::SegmentFit& s : out.segments) {
-    FitSegmentReport seg{s.range, s.bodyWeight, {}};
+    FitSegmentReport seg{s.range, {}};
     for (const core::JointFit& j : s.joints) {
-      const core::EndPointLine line =
-          core::measureEndPointLine(positions, fps, j.joint, s.range, request.options.sigma1,
-                                    request.options.sigma2, 7, request.options.boundary);
-      seg.joints.push_back({take.skeleton.name(j.joint), j, line.maxDistanceOverChord});
+      const double stray =
+          j.method == core::FitMethod::Unchanged
+              ? 0.0
+              : core::measureEndPointLine(positions, fps, j.joint, s.range, claim.first,
+                                          claim.second, 7, request.options.boundary)
+                    .maxDistanceOverChord;
+      seg.joints.push_back({take.skeleton.name(j.joint), j, stray});
       r.maxEndError = std::max(r.maxEndError, j.endError);
     }
     r.segments.push_back(std::move(seg));

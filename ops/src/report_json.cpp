@@ -29,32 +29,37 @@ json toJson(const FilterReport& r) {
 json toJson(const FitReport& r) {
   json segments = json::array();
   for (const FitSegmentReport& s : r.segments) {
-    json seg = {{"first_frame", s.range.first},
-                {"last_frame", s.range.last},
-                {"body_sigma_weight", s.bodyWeight},
-                {"joints", json::array()}};
+    json seg = {
+        {"first_frame", s.range.first}, {"last_frame", s.range.last}, {"joints", json::array()}};
     for (const JointFitReport& j : s.joints)
-      seg["joints"].push_back({{"joint", j.joint},
-                               {"target", vec(j.fit.target)},
-                               {"method", core::fitMethodName(j.fit.method)},
-                               {"sigma_weight", j.fit.weight},
-                               {"rotation_deg", j.fit.rotationDeg},
-                               {"rotation_axis", vec(j.fit.rotationAxis)},
-                               {"scale", j.fit.scale},
-                               {"end_point_error", j.fit.endError},
-                               {"gains_along_chord", {j.fit.gain1, j.fit.gain2}},
-                               {"end_point_line_max_distance_over_chord", j.lineStray}});
+      seg["joints"].push_back(
+          {{"joint", j.joint},
+           {"target", vec(j.fit.target)},
+           {"method", core::fitMethodName(j.fit.method)},
+           {"target_over_chord", j.fit.goalGain},
+           {"widths",
+            {j.fit.fromInput ? "input" : j.fit.sigma1.toString(), j.fit.sigma2.toString()}},
+           {"sigma_weight", j.fit.weight},
+           {"rotation_deg", j.fit.rotationDeg},
+           {"rotation_axis", vec(j.fit.rotationAxis)},
+           {"scale", j.fit.scale},
+           {"end_point_error", j.fit.endError},
+           {"gains_along_chord", {j.fit.gain1, j.fit.gain2}},
+           {"end_point_line_max_distance_over_chord", j.lineStray}});
     segments.push_back(seg);
   }
   return {{"mode", "end-point fit"},
-          {"sigma_range", {r.options.sigma1.toString(), r.options.sigma2.toString()}},
+          {"sigma_range", r.options.sigmaRange ? json{r.options.sigmaRange->first.toString(),
+                                                      r.options.sigmaRange->second.toString()}
+                                               : json("bracketing each target")},
           {"boundary", core::choiceName(r.options.boundary)},
           {"segments", segments},
           {"max_end_point_error", r.maxEndError}};
 }
 
 json toJson(const ExaggerateReport& r, const core::Skeleton& skeleton) {
-  json j = {{"file", r.file}, {"frames_are_zero_based", true}};
+  json j = {
+      {"file", r.file}, {"metres_per_unit", r.metresPerUnit}, {"frames_are_zero_based", true}};
   if (r.filter) {
     j["filter"] = toJson(*r.filter);
     if (!std::isnan(r.filter->amount)) j["amount_s2"] = r.filter->amount;
@@ -71,16 +76,24 @@ json toJson(const ExaggerateReport& r, const core::Skeleton& skeleton) {
     perJoint[skeleton.name(k)] = {{"rms", s.ik.trackingRms[k]}, {"max", s.ik.trackingMax[k]}};
   json targets = json::array();
   for (const EndPointAfterIk& e : s.endPoints)
-    targets.push_back(
-        {{"joint", e.joint}, {"frame", e.frame}, {"end_point_error_after_ik", e.error}});
+    targets.push_back({{"joint", e.joint},
+                       {"frame", e.frame},
+                       {"end_point_error_after_ik", e.error},
+                       {"end_point_error_after_ik_m", e.errorMetres},
+                       {"reached", e.reached}});
   j["ik"] = {{"bone_length_change_before_ik_max_relative", s.boneChangeBeforeIk},
              {"bone_length_error_after_ik_max_relative", s.ik.boneLengthError},
              {"tracking_rms", s.trackingRms},
              {"tracking_per_joint", perJoint},
              {"target_end_points", targets},
-             {"foot_skate_before", s.ik.footSkateTargets},
-             {"foot_skate_after", s.ik.footSkateResult},
-             {"foot_skate_unit", "file units per second while in contact"},
+             {"end_point_tolerance_m", kEndPointToleranceMetres},
+             {"end_point_ik_passes", s.endPointPasses},
+             {"foot_skate_before_m_per_s", s.ik.footSkateTargets * r.metresPerUnit},
+             {"foot_skate_after_m_per_s", s.ik.footSkateResult * r.metresPerUnit},
+             {"foot_skate_input_m_per_s", s.ik.footSkateInput * r.metresPerUnit},
+             {"foot_skate_measured_over",
+              "the input's stance frames and the step off each, horizontal speed"},
+             {"foot_move_max_over_input_max", s.ik.footMoveOverInput},
              {"keep_feet", s.keepFeet},
              {"iterations_mean", s.ik.meanIterations},
              {"iterations_max", s.ik.maxIterationsUsed}};

@@ -9,6 +9,7 @@
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/joint_names.h"
 #include "trajex/ops/compose.h"
+#include "trajex/ops/exaggerate.h"
 #include "trajex/ops/fit.h"
 #include "trajex/ops/options.h"
 #include "trajex/ops/segment.h"
@@ -48,9 +49,15 @@ ShownCharacter fromTake(const core::io::Take& take, const ShowRequest& r,
   const bool stretching = !std::isnan(r.stretch);
   if (r.filter && stretching)
     throw core::InputError("--stretch", 0, "choose a whole-take --mode filter or --stretch");
+  if (!r.filter && !stretching) {
+    if (r.ik)
+      throw core::InputError("--ik", 0, "there is nothing to repair: give --mode or --stretch");
+    return c;
+  }
+  ExaggerateRequest request;
   if (r.filter) {
-    c.shown = filter(take, p, *r.filter).filtered;
-  } else if (stretching) {
+    request.filter = *r.filter;
+  } else {
     if (r.stretchRanges.empty())
       throw core::InputError("--stretch-frames", 0, "give the frames a:b to stretch over");
     checkFrameRanges(r.stretchRanges, p.frameCount(), "--stretch-frames");
@@ -58,23 +65,27 @@ ShownCharacter fromTake(const core::io::Take& take, const ShowRequest& r,
     fit.stretch = r.stretch;
     fit.joints = c.trajectoryJoints;
     fit.ranges = r.stretchRanges;
-    const FitResult result = fitEndPoints(take, p, fit);
-    c.shown = result.positions;
+    request.fit = fit;
     c.pathFirst = r.stretchRanges.front().first;
     c.pathLast = r.stretchRanges.back().last;
-    for (const auto& segment : result.segments)
-      for (const auto& j : segment.joints) c.targets.push_back(j.target);
-  } else {
-    if (r.ik)
-      throw core::InputError("--ik", 0, "there is nothing to repair: give --mode or --stretch");
-    return c;
   }
   c.original = p;
+  // With --ik, the same operation as `trajex exaggerate` (end points met after IK); without,
+  // the trajectories it would follow.
+  std::optional<FitReport> fitted;
   if (r.ik) {
-    const core::IkResult solved = core::solveIk(take.skeleton, take.motion, c.shown);
-    c.skeleton = solved.skeleton;
-    c.shown = solved.positions;
+    ExaggerateResult solved = exaggerate(take, p, request);
+    c.skeleton = std::move(solved.skeleton);
+    c.shown = std::move(solved.positions);
+    fitted = solved.report.fit;
+  } else {
+    ExaggerationTargets t = exaggerationTargets(take, p, request);
+    c.shown = std::move(t.targets);
+    if (t.fit) fitted = t.fit->report;
   }
+  if (fitted)
+    for (const auto& segment : fitted->segments)
+      for (const auto& j : segment.joints) c.targets.push_back(j.fit.target);
   return c;
 }
 

@@ -315,6 +315,52 @@ TEST_F(Cli, StretchReportsTheFitAndReachesTheTarget) {
   EXPECT_TRUE(found);
 }
 
+// End points are met after IK: the punch stretched ×3 and an off-line point the arm can reach
+// (7.3 units from the shoulder, the arm is 8.4) end within 1 mm of their targets; a point 2.8 m
+// above the ground with the feet held is reported with its shortfall in metres (4 cm: the end
+// point outweighs the feet, so the body is lifted towards it). The same from a
+// scene, which runs the same operation. Measured: 0.14 mm and 0.41 mm.
+TEST_F(Cli, EndPointsAreMetAfterIk) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_05.amc";
+  const fs::path out = dir / "e.bvh", report = dir / "e.json", csv = dir / "e.csv";
+  auto endPoint = [&](const std::string& edit) {
+    const Result r = run("exaggerate " + amc + " " + edit + " --frames 300:420 -o " + out.string() +
+                         " --report " + report.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("end points after IK"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(slurp(report));
+    EXPECT_EQ(j["ik"]["end_point_tolerance_m"], 1e-3);
+    EXPECT_GT(j["metres_per_unit"].get<double>(), 0.05);
+    return j["ik"]["target_end_points"].at(0);
+  };
+  for (const std::string edit :
+       {"--stretch 3 --joints rwrist", "--target rwrist=1.3178,23.8183,2.1640"}) {
+    SCOPED_TRACE(edit);
+    const auto e = endPoint(edit);
+    EXPECT_TRUE(e["reached"].get<bool>());
+    EXPECT_LE(e["end_point_error_after_ik_m"].get<double>(), 1e-3);
+    // What the BVH holds, read back: the wrist at frame 420.
+    ASSERT_EQ(run("positions " + out.string() + " --units m -o " + csv.string()).code, 0);
+    EXPECT_NE(slurp(csv).find("420,"), std::string::npos);
+  }
+  const auto far = endPoint("--target rwrist=6,80,-3 --keep-feet");
+  EXPECT_FALSE(far["reached"].get<bool>());
+  EXPECT_GT(far["end_point_error_after_ik_m"].get<double>(), 1e-3);
+  EXPECT_NEAR(far["end_point_error_after_ik_m"].get<double>(),
+              far["end_point_error_after_ik"].get<double>() * 0.056444, 1e-3);
+  // A scene's stretch goes through the same operation.
+  const fs::path scene = dir / "stretch.json";
+  {
+    std::ofstream f(scene);
+    f << R"({"characters": [{"name": "a", "file": ")" << amc
+      << R"(", "exaggerate": {"stretch": 3, "joints": ["rwrist"], "frames": [300, 420]}}]})";
+  }
+  const Result c = run("compose " + scene.string() + " -o " + (dir / "scene").string());
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("IK: 1 of 1 within 1 mm"), std::string::npos) << c.out;
+}
+
 TEST_F(Cli, StretchReadsTargetsFromJson) {
   TRAJEX_REQUIRE_REAL_DATA(data);
   const std::string amc = data + "/asf-amc/02/02_05.amc";
@@ -369,7 +415,8 @@ TEST_F(Cli, ExaggerateWritesARigidBvhThatReadsBack) {
   const auto& ik = j["ik"];
   EXPECT_GT(ik["bone_length_change_before_ik_max_relative"].get<double>(), 0.05);
   EXPECT_LE(ik["bone_length_error_after_ik_max_relative"].get<double>(), 1e-9);
-  EXPECT_LT(ik["foot_skate_after"].get<double>(), ik["foot_skate_before"].get<double>());
+  EXPECT_LT(ik["foot_skate_after_m_per_s"].get<double>(),
+            ik["foot_skate_before_m_per_s"].get<double>());
   EXPECT_TRUE(ik.contains("tracking_rms"));
   // The BVH reads back with the same skeleton size and frame count.
   r = run("info --json " + out.string());

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <vector>
 
 #include "test_data.h"
@@ -123,6 +125,58 @@ TEST(PaperClaim, StretchOfThePunchIsLocalAndEasesInAndOut) {
     const Eigen::Vector3d target =
         start + k * (punch.positions.position(wrist, range.last) - start);
     EXPECT_LT((out.position(wrist, range.last) - target).norm(), 1e-9);
+  }
+}
+
+// Largest residual of the best-fitting similarity (rotation, uniform scale, translation) that
+// maps the input's curve onto the result's, frames [first, last].
+double shapeError(const Trajectories& input, const Trajectories& result, int joint, int first,
+                  int last) {
+  const int n = last - first + 1;
+  const Eigen::Matrix3Xd from = input.joint(joint).middleRows(first, n).transpose();
+  const Eigen::Matrix3Xd to = result.joint(joint).middleRows(first, n).transpose();
+  const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
+  const Eigen::Matrix3Xd mapped =
+      (t.topLeftCorner<3, 3>() * from).colwise() + t.topRightCorner<3, 1>();
+  return (mapped - to).colwise().norm().maxCoeff();
+}
+
+// Squash and stretch by interpolation: K = 1 gives the punch back; every K from 1/4 to 10 is
+// reached between two widths that bracket it (the input and one seed width), and the stretched
+// curve stays a scaled copy of the input to 2 % of the stretched chord for K from 1/2 to 5
+// (after the ease-in's first 0.1 s). Measured: 0.01–1.5 %.
+TEST(PaperClaim, SquashAndStretchOfThePunchInterpolateBetweenBracketingWidths) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
+  const int wrist = punch.joint("rwrist");
+  const FrameRange range{300, 420};
+  const std::vector<FrameRange> ranges{range};
+  const std::vector<int> joints{wrist};
+  const FitResult same = stretch(punch.positions, punch.fps, ranges, joints, 1.0);
+  EXPECT_LT((same.positions.data() - punch.positions.data()).cwiseAbs().maxCoeff(), 1e-9);
+  const double chord =
+      (punch.positions.position(wrist, range.last) - punch.positions.position(wrist, range.first))
+          .norm();
+  const int easeIn = static_cast<int>(std::round(FitOptions{}.easeInS * punch.fps));
+  for (const double k : {0.25, 0.5, 0.75, 1.5, 2.0, 3.0, 5.0, 10.0}) {
+    SCOPED_TRACE(k);
+    const FitResult r = stretch(punch.positions, punch.fps, ranges, joints, k);
+    const JointFit& fit = r.segments[0].joints[0];
+    EXPECT_EQ(fit.method, FitMethod::Interpolate);
+    EXPECT_TRUE(fit.fromInput);
+    EXPECT_GE(fit.weight, 0);
+    EXPECT_LE(fit.weight, 1);
+    // The seed width lies beyond K: gain 1 (the input) and gain2 bracket it.
+    EXPECT_LE(std::min(1.0, fit.gain2), k + 1e-12);
+    EXPECT_GE(std::max(1.0, fit.gain2), k - 1e-12);
+    EXPECT_LT(fit.endError, 1e-9);
+    const double error =
+        shapeError(punch.positions, r.positions, wrist, range.first + easeIn, range.last);
+    std::cout << "K " << k << ": widths input, " << fit.sigma2.toString() << ", w " << fit.weight
+              << ", shape error " << 100 * error / (k * chord) << " % of K x chord\n";
+    if (k >= 0.5 && k <= 5) {
+      EXPECT_LE(error, 0.02 * k * chord) << "width " << fit.sigma2.toString();
+    }
   }
 }
 

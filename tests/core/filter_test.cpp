@@ -227,11 +227,12 @@ TEST(SeedFilter, StartsWhereTheJointStarts) {
   for (int j = 0; j < 4; ++j) EXPECT_LT((s.position(j, 0) - t.position(j, 50)).norm(), 1e-12);
 }
 
-TEST(EndPointFit, RandomTargetsAreReachedExactly) {
+// Random targets over random takes, with the paper's two widths or with widths chosen per
+// target; methods[] counts how each was reached.
+void reachRandomTargets(const FitOptions& given, int (&methods)[4]) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> factor(-1.0, 25.0);
   std::normal_distribution<double> jitter(0, 1);
-  int methods[3] = {0, 0, 0};
   for (int trial = 0; trial < 200; ++trial) {
     const Trajectories t = randomTake(3, 90, 100 + trial);
     const FrameRange range{10, 80};
@@ -242,7 +243,7 @@ TEST(EndPointFit, RandomTargetsAreReachedExactly) {
         start + factor(rng) * chord +
         0.3 * chord.norm() * Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
     const EndPointTarget goal{1, target};
-    const FitResult r = fitEndPoints(t, 120, range, std::span(&goal, 1));
+    const FitResult r = fitEndPoints(t, 120, range, std::span(&goal, 1), given);
     const JointFit& fit = r.segments[0].joints[0];
     ++methods[static_cast<int>(fit.method)];
     const double tol = 1e-9 * std::max(1.0, target.norm());
@@ -254,7 +255,7 @@ TEST(EndPointFit, RandomTargetsAreReachedExactly) {
     // last frame (the blend is cut to the frames there are) or, asked to, carry the end shift.
     EXPECT_EQ(r.positions.position(1, 5), t.position(1, 5));
     EXPECT_LT((r.positions.position(1, 89) - t.position(1, 89)).norm(), tol);
-    FitOptions carry;
+    FitOptions carry = given;
     carry.after = AfterEdit::Carry;
     const FitResult c = fitEndPoints(t, 120, range, std::span(&goal, 1), carry);
     const Eigen::Vector3d shift = c.positions.position(1, range.last) - t.position(1, range.last);
@@ -264,11 +265,26 @@ TEST(EndPointFit, RandomTargetsAreReachedExactly) {
       EXPECT_LE(fit.weight, 1);
       EXPECT_DOUBLE_EQ(fit.scale, 1);
     }
+    // Chosen widths bracket every target up to 10 chords away: no extrapolation.
+    if (!given.sigmaRange && fit.goalGain >= 0.25 && fit.goalGain <= 10) {
+      EXPECT_EQ(fit.method, FitMethod::Interpolate) << trial << " K " << fit.goalGain;
+    }
   }
-  // The random factors cover all three methods.
+}
+
+TEST(EndPointFit, RandomTargetsAreReachedExactly) {
+  FitOptions paper;
+  paper.sigmaRange = SigmaRange{};
+  int methods[4] = {0, 0, 0, 0};
+  reachRandomTargets(paper, methods);
+  // With the paper's fixed widths the random factors need all three methods.
   EXPECT_GT(methods[0], 0);
   EXPECT_GT(methods[1], 0);
   EXPECT_GT(methods[2], 0);
+  int chosen[4] = {0, 0, 0, 0};
+  reachRandomTargets(FitOptions{}, chosen);
+  EXPECT_EQ(chosen[1], 0);  // never extrapolated
+  EXPECT_GT(chosen[0], 180);
 }
 
 TEST(EndPointFit, ShapeChangesOnlyByBlendAndRotation) {
@@ -277,12 +293,13 @@ TEST(EndPointFit, ShapeChangesOnlyByBlendAndRotation) {
   const Eigen::Vector3d start = t.position(0, 0);
   const Eigen::Vector3d target = start + 4.0 * (t.position(0, 119) - start);
   const EndPointTarget goal{0, target};
-  const FitOptions options;
+  FitOptions options;
+  options.sigmaRange = SigmaRange{};
   const FitResult r = fitEndPoints(t, 120, range, std::span(&goal, 1), options);
   const JointFit& fit = r.segments[0].joints[0];
   ASSERT_EQ(fit.method, FitMethod::Interpolate);
-  const Trajectories s1 = seedFilter(t, options.sigma1, 120, options.boundary);
-  const Trajectories s2 = seedFilter(t, options.sigma2, 120, options.boundary);
+  const Trajectories s1 = seedFilter(t, options.sigmaRange->first, 120, options.boundary);
+  const Trajectories s2 = seedFilter(t, options.sigmaRange->second, 120, options.boundary);
   const Eigen::Matrix3d rot =
       Eigen::AngleAxisd(degToRad(fit.rotationDeg), fit.rotationAxis).toRotationMatrix();
   for (int f = 0; f < 120; f += 13) {
@@ -290,13 +307,21 @@ TEST(EndPointFit, ShapeChangesOnlyByBlendAndRotation) {
         (1 - fit.weight) * (s1.position(0, f) - start) + fit.weight * (s2.position(0, f) - start);
     EXPECT_LT((r.positions.position(0, f) - (start + rot * blend)).norm(), 1e-9);
   }
-  // The untargeted joint uses the same blend weight without rotation.
-  const double w = r.segments[0].bodyWeight;
-  EXPECT_DOUBLE_EQ(w, fit.weight);
-  const Eigen::Vector3d start1 = t.position(1, 0);
-  const Eigen::Vector3d expected =
-      start1 + (1 - w) * (s1.position(1, 60) - start1) + w * (s2.position(1, 60) - start1);
-  EXPECT_LT((r.positions.position(1, 60) - expected).norm(), 1e-9);
+  // The untargeted joint keeps its trajectory: the IK lets the body follow.
+  EXPECT_EQ(r.positions.joint(1), t.joint(1));
+}
+
+TEST(EndPointFit, ItsOwnEndPointGivesTheInputBack) {
+  const Trajectories t = randomTake(2, 120, 9);
+  const std::vector<FrameRange> ranges{{10, 100}};
+  const std::vector<int> joints{0, 1};
+  const FitResult r = stretch(t, 120, ranges, joints, 1.0);
+  EXPECT_LT((r.positions.data() - t.data()).cwiseAbs().maxCoeff(), 1e-9);
+  for (const JointFit& j : r.segments[0].joints) EXPECT_EQ(j.method, FitMethod::Unchanged);
+  // Close to 1 it is close to the input: the family is continuous through K = 1.
+  const FitResult near = stretch(t, 120, ranges, joints, 1.001);
+  const double chord = (t.position(0, 100) - t.position(0, 10)).norm();
+  EXPECT_LT((near.positions.joint(0) - t.joint(0)).rowwise().norm().maxCoeff(), 0.01 * chord);
 }
 
 TEST(EndPointFit, StretchChainsSegments) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -157,8 +158,64 @@ TEST(IkRealData, KeepingFeetPlantedReducesFootSkate) {
   feet.keepFeet = true;
   const IkResult loose = solveIk(take.skeleton, take.motion, targets, free);
   const IkResult held = solveIk(take.skeleton, take.motion, targets, feet);
-  EXPECT_LT(held.report.footSkateResult, 0.1 * loose.report.footSkateResult);
+  // The skate counts each release step, where a held foot starts to move again: 0.27 × loose.
+  EXPECT_LT(held.report.footSkateResult, 0.4 * loose.report.footSkateResult);
+  EXPECT_LT(held.report.footSkateResult, held.report.footSkateInput);
   EXPECT_LE(held.report.boneLengthError, 1e-9);
+}
+
+// Largest distance a joint moves from one frame to the next.
+double largestStep(const Trajectories& p, int joint) {
+  double worst = 0;
+  for (int f = 1; f < p.frameCount(); ++f)
+    worst = std::max(worst, (p.position(joint, f) - p.position(joint, f - 1)).norm());
+  return worst;
+}
+
+// Held feet ease out of their hold: on the exaggerated walks no foot joint moves faster from one
+// frame to the next than 1.2 × the input's fastest move of that joint (before the blended hold, a
+// released toe jumped 2.1 units in one frame on 02_01 against the input's 0.64), and the skate
+// over the stance frames, release steps included, stays below the input's. Measured: 1.14–1.18 ×,
+// skate 0.009–0.059 m/s against the input's 0.041–0.093.
+TEST(IkRealData, HeldFeetAreReleasedWithoutAPop) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const char* path : {"asf-amc/02/02_01.amc", "bvh/cmu-cgspeed/131_01.bvh",
+                           "bvh/bandai-namco/dataset-1_walk_normal_001.bvh"}) {
+    SCOPED_TRACE(path);
+    const io::Take take = io::readTake(dir + "/" + path);
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    const Trajectories targets =
+        cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+    IkOptions feet;
+    feet.keepFeet = true;
+    feet.footSpeedLimit = kExaggeratedFootSpeedLimit;
+    const IkResult held = solveIk(take.skeleton, take.motion, targets, feet);
+    const FootContacts contacts = detectFootContacts(take.skeleton, p, take.motion.fps());
+    ASSERT_EQ(contacts.feet.size(), 2u);
+    double worst = 0;
+    for (const auto& foot : contacts.feet)
+      for (int j : foot) {
+        SCOPED_TRACE(take.skeleton.name(j));
+        const double ratio = largestStep(held.positions, j) / largestStep(p, j);
+        EXPECT_LE(ratio, 1.2);
+        worst = std::max(worst, ratio);
+      }
+    EXPECT_NEAR(held.report.footMoveOverInput, worst, 1e-9);
+    EXPECT_LT(held.report.footSkateResult, held.report.footSkateInput);
+    EXPECT_NEAR(held.report.footSkateInput, footSkate(contacts, p, take.motion.fps()), 1e-12);
+    EXPECT_LE(held.report.boneLengthError, 1e-9);
+  }
+}
+
+// The skate counts the step off each contact's last frame: a foot that slides away on release
+// is seen.
+TEST(IkRealData, FootSkateCountsTheReleaseStep) {
+  Trajectories p(1, 4);
+  for (int f = 0; f < 4; ++f) p.setPosition(0, f, {f == 3 ? 1.0 : 0.0, 0, 0});
+  FootContacts c;
+  c.feet = {{0}};
+  c.contact = {{1, 1, 1, 0}};
+  EXPECT_DOUBLE_EQ(footSkate(c, p, 10), 10.0 / 3);  // one unit in a tenth of a second, of three
 }
 
 TEST(IkRealData, JointLimitsKeepAsfDofs) {

@@ -278,7 +278,7 @@ std::string formatScene(const Scene& scene, const std::string& path) {
       if (c.exaggerate->stretch > 0) e["stretch"] = c.exaggerate->stretch;
       if (!c.exaggerate->joints.empty()) e["joints"] = c.exaggerate->joints;
       if (c.exaggerate->last >= 0) e["frames"] = {c.exaggerate->first, c.exaggerate->last};
-      if (c.exaggerate->sigma1 != "0.4f" || c.exaggerate->sigma2 != "1.0f")
+      if (!c.exaggerate->sigma1.empty())
         e["sigma_range"] = {c.exaggerate->sigma1, c.exaggerate->sigma2};
       if (!c.exaggerate->targets.empty()) {
         json t = json::object();

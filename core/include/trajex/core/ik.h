@@ -44,10 +44,12 @@ struct FootContacts {
 FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& positions, double fps,
                                 double heightMetres = 0.05, double speedMetresPerSecond = 0.3);
 
-// Mean horizontal speed (file units per second) of the feet while in contact.
+// Mean horizontal speed (file units per second) of the feet over their contact frames, the step
+// off each contact's last frame (the release) included.
 double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps);
 
 inline constexpr int kDenseIkUnknowns = 240;
+inline constexpr double kExaggeratedFootSpeedLimit = 1.15;  // within the 1.2 the tests check
 
 enum class IkLinearSolver {
   Auto,       // dense up to kDenseIkUnknowns unknowns, iterative above
@@ -62,8 +64,13 @@ struct IkOptions {
   std::vector<double> frameWeights;  // per frame and joint (frame-major); replaces jointWeights
   double poseWeight = 1e-2;  // pull towards the original rotations, relative to the bone scale
   bool jointLimits = false;  // clamp to the skeleton's channel limits (ASF `limits`)
-  bool keepFeet = false;     // hold planted feet where they land, with contactWeight
+  bool keepFeet = false;     // hold planted feet still over each contact, with contactWeight
   double contactWeight = 20;
+  // With keepFeet and above 0: no foot joint's target moves faster from frame to frame than this
+  // × the input's fastest move of that joint (a swing's edit is scaled down where it would).
+  // Exaggerations use kExaggeratedFootSpeedLimit; a retargeting that speeds the steps up on
+  // purpose uses none.
+  double footSpeedLimit = 0;
   FootContacts contacts;  // used with keepFeet; detected from the original when empty
   int threads = 0;        // 0 = TBB's default
   IkLinearSolver linearSolver = IkLinearSolver::Auto;
@@ -82,8 +89,12 @@ struct IkReport {
   double boneLengthError = 0;       // max relative bone-length change after IK
   std::vector<double> trackingRms;  // per joint, file units
   std::vector<double> trackingMax;  // per joint
-  double footSkateTargets = 0;      // of the targets (before IK), file units per second
+  double footSkateInput = 0;        // of the input take, file units per second (footSkate)
+  double footSkateTargets = 0;      // of the targets (before IK)
   double footSkateResult = 0;       // of the result
+  // The largest per-frame move of a foot joint in the result over the input's largest of the
+  // same joint (1: no faster than the input ever moves it).
+  double footMoveOverInput = 0;
   double meanIterations = 0;
   int maxIterationsUsed = 0;
 };

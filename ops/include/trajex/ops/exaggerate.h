@@ -30,11 +30,20 @@ struct ExaggerateRequest {
   std::function<bool(int done, int total)> progress;
 };
 
+// A reachable end point is met after IK within this distance; the IK is run again on the
+// edited frames, with the miss handed back to the curve, up to kEndPointPasses times in all.
+inline constexpr double kEndPointToleranceMetres = 1e-3;
+inline constexpr int kEndPointPasses = 6;
+// How much more an end point weighs on its own frame than the moved joint elsewhere.
+inline constexpr double kEndPointWeightGain = 100;
+
 struct EndPointAfterIk {
   std::string joint;
   int frame = 0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
-  double error = 0;  // file units
+  double error = 0;        // file units
+  double errorMetres = 0;  // the shortfall, when not reached
+  bool reached = false;    // within kEndPointToleranceMetres
 };
 
 struct IkSummary {
@@ -42,11 +51,13 @@ struct IkSummary {
   core::IkReport ik;
   double trackingRms = 0;  // over all joints, file units
   std::vector<EndPointAfterIk> endPoints;
+  int endPointPasses = 0;  // IK solves run to meet the end points
   bool keepFeet = false;
 };
 
 struct ExaggerateReport {
   std::string file;
+  double metresPerUnit = 1;
   std::optional<FilterReport> filter;
   std::optional<FitReport> fit;
   IkSummary ik;

@@ -24,7 +24,7 @@ struct FitRequest {
   double stretch = std::numeric_limits<double>::quiet_NaN();  // K × the chord
   std::vector<std::string> joints;                            // for the stretch; empty: every joint
   std::vector<core::FrameRange> ranges;                       // empty: the whole take
-  core::FitOptions options;                                   // σ1, σ2, boundary, extrapolation
+  core::FitOptions options;  // widths, boundary, extrapolation, ease-in and return
   bool given() const { return !targets.empty() || !std::isnan(stretch); }
 };
 
@@ -35,7 +35,6 @@ struct JointFitReport {
 };
 struct FitSegmentReport {
   core::FrameRange range;
-  double bodyWeight = 0;
   std::vector<JointFitReport> joints;
 };
 struct FitReport {

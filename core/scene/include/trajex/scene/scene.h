@@ -46,7 +46,7 @@ struct ExaggerateSpec {
   std::vector<std::string> joints;
   int first = 0, last = -1;
   std::vector<std::pair<std::string, std::array<double, 3>>> targets;
-  std::string sigma1 = "0.4f", sigma2 = "1.0f";  // the widths the end points interpolate between
+  std::string sigma1, sigma2;  // widths the end points interpolate between; empty: chosen
   bool movesEndPoints() const { return stretch > 0 || !targets.empty(); }
 };
 
