@@ -12,6 +12,7 @@
 #include "trajex/core/io/csv.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/ops/compose.h"
+#include "trajex/ops/report_json.h"
 
 namespace trajex::cli {
 
@@ -22,11 +23,15 @@ Action addComposeCommand(CLI::App& app) {
       "compose", "Build a scene of several characters and write their BVHs and positions");
   auto scenePath = std::make_shared<std::string>();
   auto outDir = std::make_shared<std::string>();
+  auto report = std::make_shared<std::string>();
   cmd->add_option("SCENE", *scenePath, "Scene JSON (see docs/scene.schema.json)")->required();
   cmd->add_option("-o,--output", *outDir,
                   "Folder for <name>.bvh of every character and positions.csv")
       ->required();
-  return [scenePath, outDir] {
+  cmd->add_option("--report", *report,
+                  "JSON report: every character, and every contact's gap over its held and its "
+                  "blend frames (file units and metres)");
+  return [scenePath, outDir, report] {
     const scene::Scene s = scene::readScene(*scenePath);
     // Every output is named before anything is built: character names become one file name
     // each, inside the folder, none the same as another or as an input.
@@ -44,6 +49,8 @@ Action addComposeCommand(CLI::App& app) {
     }
     const std::string positions = (fs::path(*outDir) / "positions.csv").string();
     outputs.push_back({positions, core::io::OutputKind::Trajectories, "--output"});
+    if (!report->empty())
+      outputs.push_back(output(*report, core::io::OutputKind::Report, "--report"));
     std::vector<std::string> inputs{*scenePath};
     for (const scene::CharacterSpec& c : s.characters) {
       inputs.push_back(c.file);
@@ -74,9 +81,43 @@ Action addComposeCommand(CLI::App& app) {
       fmt::print("{}: {} ({} frames) -> {}\n", c.name, c.summary, c.take.motion.frameCount(), bvh);
     }
     core::io::writeFileAtomically(positions, csv);
-    for (const ops::ContactReport& c : result.contacts)
-      fmt::print("contact {}: gap {:.3g} mean, {:.3g} max (before: {:.3g} mean, {:.3g} max)\n",
-                 c.description, c.gapAfterMean, c.gapAfterMax, c.gapBeforeMean, c.gapBeforeMax);
+    for (const ops::ContactReport& c : result.contacts) {
+      const double cm = 100 * c.metresPerUnit;
+      fmt::print(
+          "contact {}: held frames {}..{} ({}): gap {:.3g} mean, {:.3g} max units = {:.3g} cm "
+          "mean, {:.3g} cm max ({} {:g} cm after {} IK pass{}; before: {:.3g} mean, {:.3g} max "
+          "units)\n",
+          c.description, c.first, c.last, c.held.frames, c.held.mean, c.held.max, c.held.mean * cm,
+          c.held.max * cm, c.within ? "within" : "NOT within", 100 * c.toleranceMetres, c.ikPasses,
+          c.ikPasses == 1 ? "" : "es", c.before.mean, c.before.max);
+      if (!c.blend.frames) {
+        fmt::print("  blend: none (the contact reaches both ends of the take)\n");
+        continue;
+      }
+      std::string frames;
+      if (c.blendInFirst < c.first) frames += fmt::format("{}..{}", c.blendInFirst, c.first - 1);
+      if (c.blendOutLast > c.last)
+        frames += fmt::format("{}{}..{}", frames.empty() ? "" : ", ", c.last + 1, c.blendOutLast);
+      fmt::print(
+          "  blend frames {} ({}): gap {:.3g} mean, {:.3g} max units = {:.3g} cm mean, "
+          "{:.3g} cm max\n",
+          frames, c.blend.frames, c.blend.mean, c.blend.max, c.blend.mean * cm, c.blend.max * cm);
+    }
+    if (!report->empty()) {
+      nlohmann::json characters = nlohmann::json::array(), contacts = nlohmann::json::array();
+      for (std::size_t i = 0; i < result.characters.size(); ++i) {
+        const ops::ComposedCharacter& c = result.characters[i];
+        characters.push_back({{"name", c.name},
+                              {"summary", c.summary},
+                              {"frames", c.take.motion.frameCount()},
+                              {"bvh", outputs[i].path}});
+      }
+      for (const ops::ContactReport& c : result.contacts) contacts.push_back(ops::toJson(c));
+      core::io::writeFileAtomically(*report, ops::dump({{"scene", *scenePath},
+                                                        {"characters", characters},
+                                                        {"contacts", contacts},
+                                                        {"frames_are_zero_based", true}}));
+    }
     fmt::print("wrote {} ({} characters)\n", positions, result.characters.size());
     return 0;
   };

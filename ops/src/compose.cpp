@@ -54,8 +54,24 @@ core::io::Take place(const core::io::Take& take, const scene::CharacterSpec& spe
   return out;
 }
 
-// Solves every contact: each joint pulled to the midpoint of the pair, blended in and out, then
-// IK on each character that takes part.
+// Pull of a blend frame `k` frames outside a contact's range of `blend` frames: smoothstep from 1
+// next to the range down to 0 just beyond the blend, so the pull and its rate are continuous.
+double blendPull(int k, int blend) {
+  const double s = static_cast<double>(blend + 1 - k) / (blend + 1);
+  return s * s * (3 - 2 * s);
+}
+
+// The IK passes aim well under the tolerance (a tenth of it) so that the held gap is not left
+// just under it, and stop after kMaxContactPasses.
+constexpr int kMaxContactPasses = 6;
+constexpr double kContactAim = 0.1;
+
+// Solves every contact. Over the contact's range both joints are pulled, with the contact's full
+// weight, to one shared point (the midpoint of the pair); the blend frames outside the range ramp
+// that pull in and out. IK then runs on each character that takes part. Where the body holds
+// back (the rest of it and the planted feet pull the other way), the joints stop short of each
+// other: each further pass re-aims the targets by half the remaining gap on each side and solves
+// again from the placed motion, until the held gap is well under the tolerance on every contact.
 void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& characters,
                   std::vector<ContactReport>& reports) {
   if (scene.contacts.empty()) return;
@@ -64,22 +80,40 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
       if (characters[i].name == name) return static_cast<int>(i);
     return -1;
   };
+  const std::size_t count = characters.size();
   std::vector<core::Trajectories> positions;
-  for (const ComposedCharacter& c : characters)
+  std::vector<core::Motion> placed;
+  for (const ComposedCharacter& c : characters) {
     positions.push_back(core::jointPositions(c.take.skeleton, c.take.motion));
+    placed.push_back(c.take.motion);
+  }
   std::vector<core::Trajectories> targets = positions;
-  std::vector<std::vector<double>> weights(characters.size());  // per character: frames × joints
-  for (std::size_t i = 0; i < characters.size(); ++i)
-    weights[i].assign(
-        static_cast<std::size_t>(positions[i].frameCount()) * positions[i].jointCount(), 1.0);
-  std::vector<char> involved(characters.size(), 0);
+  // Per character, frame-major over frames × joints: the IK weight, the pull (0..1) and the
+  // contact that sets it (where two contacts reach one joint on a frame, the stronger pull wins).
+  std::vector<std::vector<double>> weights(count), pulls(count);
+  std::vector<std::vector<int>> owners(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t cells =
+        static_cast<std::size_t>(positions[i].frameCount()) * positions[i].jointCount();
+    weights[i].assign(cells, 1.0);
+    pulls[i].assign(cells, 0.0);
+    owners[i].assign(cells, -1);
+  }
+  std::vector<char> involved(count, 0);
   struct Resolved {
-    int a, ja, b, jb, first, last;
+    int a, ja, b, jb, first, last, blendIn, blendOut, blend;
+    double tolerance;  // file units
+    double pull(int f) const {
+      if (f < first) return blendPull(first - f, blend);
+      if (f > last) return blendPull(f - last, blend);
+      return 1.0;
+    }
   };
   std::vector<Resolved> resolved;
   for (std::size_t k = 0; k < scene.contacts.size(); ++k) {
     const scene::ContactSpec& c = scene.contacts[k];
-    const std::string where = "/contacts/" + std::to_string(k);
+    std::string where = "/contacts/";
+    where.append(std::to_string(k));
     const int a = indexOf(c.a), b = indexOf(c.b);
     const auto ja = characters[a].take.skeleton.find(c.jointA);
     const auto jb = characters[b].take.skeleton.find(c.jointB);
@@ -94,55 +128,108 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
     if (c.first > last)
       throw core::InputError(scene.path, 0, where + "/frames: outside both characters' frames");
     const double fps = characters[a].take.motion.fps();
-    const double ramp = std::max(1.0, c.blendS * fps);
-    for (int f = c.first; f <= last; ++f) {
-      const double alpha = std::min({1.0, (f - c.first + 1) / ramp, (last - f + 1) / ramp});
-      const Eigen::Vector3d pa = positions[a].position(*ja, f);
-      const Eigen::Vector3d pb = positions[b].position(*jb, f);
-      const Eigen::Vector3d mid = 0.5 * (pa + pb);
-      targets[a].setPosition(*ja, f, pa + alpha * (mid - pa));
-      targets[b].setPosition(*jb, f, pb + alpha * (mid - pb));
-      weights[a][static_cast<std::size_t>(f) * positions[a].jointCount() + *ja] =
-          1 + alpha * (c.weight - 1);
-      weights[b][static_cast<std::size_t>(f) * positions[b].jointCount() + *jb] =
-          1 + alpha * (c.weight - 1);
+    const int blend = static_cast<int>(std::lround(c.blendS * fps));
+    Resolved r{a,
+               *ja,
+               b,
+               *jb,
+               c.first,
+               last,
+               std::max(0, c.first - blend),
+               std::min(frames - 1, last + blend),
+               blend,
+               0.01 / characters[a].take.skeleton.lengthUnit().metresPerUnit};
+    for (int f = r.blendIn; f <= r.blendOut; ++f) {
+      const double alpha = r.pull(f);
+      for (const auto& [i, j] : {std::pair{a, *ja}, std::pair{b, *jb}}) {
+        const std::size_t cell = static_cast<std::size_t>(f) * positions[i].jointCount() + j;
+        if (alpha <= pulls[i][cell]) continue;
+        pulls[i][cell] = alpha;
+        owners[i][cell] = static_cast<int>(k);
+        weights[i][cell] = 1 + alpha * (c.weight - 1);
+        // Half the pair's gap each: both meet at the midpoint where the pull is full.
+        const Eigen::Vector3d pa = positions[a].position(*ja, f);
+        const Eigen::Vector3d pb = positions[b].position(*jb, f);
+        const Eigen::Vector3d mid = 0.5 * (pa + pb);
+        const Eigen::Vector3d p = positions[i].position(j, f);
+        targets[i].setPosition(j, f, p + alpha * (mid - p));
+      }
     }
     involved[a] = involved[b] = 1;
-    resolved.push_back({a, *ja, b, *jb, c.first, last});
+    resolved.push_back(r);
   }
-  for (std::size_t i = 0; i < characters.size(); ++i) {
-    if (!involved[i]) continue;
-    core::IkOptions ik;
-    ik.frameWeights = weights[i];
-    ik.keepFeet = true;
-    core::IkResult solved =
-        core::solveIk(characters[i].take.skeleton, characters[i].take.motion, targets[i], ik);
-    characters[i].take.motion = std::move(solved.motion);
-    characters[i].summary += "; held in contact";
+  std::vector<core::Trajectories> solvedPositions = positions;
+  auto gap = [&](const std::vector<core::Trajectories>& p, const Resolved& r, int f) {
+    return Eigen::Vector3d(p[r.a].position(r.ja, f) - p[r.b].position(r.jb, f));
+  };
+  int passes = 0;
+  for (;;) {
+    ++passes;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!involved[i]) continue;
+      core::IkOptions ik;
+      ik.frameWeights = weights[i];
+      ik.keepFeet = true;
+      // A contact over the first frame starts the solve cold with the full pull; twice the
+      // usual iterations converge it, so that re-aiming moves the result where it should.
+      ik.maxIterations = 8;
+      core::IkResult solved = core::solveIk(characters[i].take.skeleton, placed[i], targets[i], ik);
+      characters[i].take.motion = std::move(solved.motion);
+      solvedPositions[i] = std::move(solved.positions);
+    }
+    bool held = true;
+    for (const Resolved& r : resolved)
+      for (int f = r.first; f <= r.last && held; ++f)
+        held = gap(solvedPositions, r, f).norm() <= kContactAim * r.tolerance;
+    if (held || passes == kMaxContactPasses) break;
+    // Re-aim: what is left of the gap beyond what the pull asks for (none on held frames,
+    // (1 − pull) of the placed gap on blend frames), half moved onto each side's target.
+    for (std::size_t k = 0; k < resolved.size(); ++k) {
+      const Resolved& r = resolved[k];
+      for (int f = r.blendIn; f <= r.blendOut; ++f) {
+        const Eigen::Vector3d e =
+            gap(solvedPositions, r, f) - (1 - r.pull(f)) * gap(positions, r, f);
+        const std::size_t ca = static_cast<std::size_t>(f) * positions[r.a].jointCount() + r.ja;
+        const std::size_t cb = static_cast<std::size_t>(f) * positions[r.b].jointCount() + r.jb;
+        if (owners[r.a][ca] == static_cast<int>(k))
+          targets[r.a].setPosition(r.ja, f, targets[r.a].position(r.ja, f) - 0.5 * e);
+        if (owners[r.b][cb] == static_cast<int>(k))
+          targets[r.b].setPosition(r.jb, f, targets[r.b].position(r.jb, f) + 0.5 * e);
+      }
+    }
   }
+  for (std::size_t i = 0; i < count; ++i)
+    if (involved[i]) characters[i].summary += "; held in contact";
+  auto add = [](GapStats& s, double v) {
+    s.max = std::max(s.max, v);
+    s.mean += v;
+    ++s.frames;
+  };
   for (std::size_t k = 0; k < resolved.size(); ++k) {
     const Resolved& r = resolved[k];
-    const core::Trajectories pa =
-        core::jointPositions(characters[r.a].take.skeleton, characters[r.a].take.motion);
-    const core::Trajectories pb =
-        core::jointPositions(characters[r.b].take.skeleton, characters[r.b].take.motion);
+    const scene::ContactSpec& c = scene.contacts[k];
     ContactReport rep;
-    rep.description = scene.contacts[k].a + "." + scene.contacts[k].jointA + " - " +
-                      scene.contacts[k].b + "." + scene.contacts[k].jointB;
-    int n = 0;
-    for (int f = r.first; f <= r.last; ++f, ++n) {
-      const double before =
-          (positions[r.a].position(r.ja, f) - positions[r.b].position(r.jb, f)).norm();
-      const double after = (pa.position(r.ja, f) - pb.position(r.jb, f)).norm();
-      rep.gapBeforeMax = std::max(rep.gapBeforeMax, before);
-      rep.gapAfterMax = std::max(rep.gapAfterMax, after);
-      rep.gapBeforeMean += before;
-      rep.gapAfterMean += after;
+    rep.description = c.a + "." + c.jointA + " - " + c.b + "." + c.jointB;
+    rep.first = r.first;
+    rep.last = r.last;
+    rep.blendInFirst = r.blendIn;
+    rep.blendOutLast = r.blendOut;
+    const core::LengthUnit& unit = characters[r.a].take.skeleton.lengthUnit();
+    rep.metresPerUnit = unit.metresPerUnit;
+    rep.unit = unit.description;
+    rep.ikPasses = passes;
+    for (int f = r.blendIn; f <= r.blendOut; ++f) {
+      const double after = gap(solvedPositions, r, f).norm();
+      if (f < r.first || f > r.last) {
+        add(rep.blend, after);
+        continue;
+      }
+      add(rep.before, gap(positions, r, f).norm());
+      add(rep.held, after);
     }
-    if (n) {
-      rep.gapBeforeMean /= n;
-      rep.gapAfterMean /= n;
-    }
+    for (GapStats* s : {&rep.before, &rep.held, &rep.blend})
+      if (s->frames) s->mean /= s->frames;
+    rep.within = rep.held.max <= r.tolerance;
     reports.push_back(rep);
   }
 }

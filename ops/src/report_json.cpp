@@ -138,12 +138,34 @@ json toJson(const EvaluateReport& r) {
           {"frames_are_zero_based", true}};
 }
 
+namespace {
+
+json gapJson(const GapStats& s, double metresPerUnit) {
+  return {{"frames", s.frames},
+          {"gap_max", s.max},
+          {"gap_mean", s.mean},
+          {"gap_max_m", s.max * metresPerUnit},
+          {"gap_mean_m", s.mean * metresPerUnit}};
+}
+
+}  // namespace
+
 json toJson(const ContactReport& c) {
+  auto range = [](int from, int to) { return from <= to ? json{from, to} : json(nullptr); };
   return {{"contact", c.description},
-          {"gap_before_max", c.gapBeforeMax},
-          {"gap_before_mean", c.gapBeforeMean},
-          {"gap_after_max", c.gapAfterMax},
-          {"gap_after_mean", c.gapAfterMean}};
+          {"frames", {c.first, c.last}},
+          {"blend_in_frames", range(c.blendInFirst, c.first - 1)},
+          {"blend_out_frames", range(c.last + 1, c.blendOutLast)},
+          {"metres_per_unit", c.metresPerUnit},
+          {"length_unit", c.unit},
+          {"gap_unit", "file units; *_m in metres"},
+          {"before_ik", gapJson(c.before, c.metresPerUnit)},
+          {"held", gapJson(c.held, c.metresPerUnit)},
+          {"blend", gapJson(c.blend, c.metresPerUnit)},
+          {"tolerance_m", c.toleranceMetres},
+          {"held_within_tolerance", c.within},
+          {"ik_passes", c.ikPasses},
+          {"frames_are_zero_based", true}};
 }
 
 }  // namespace trajex::ops

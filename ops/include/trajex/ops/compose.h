@@ -30,11 +30,29 @@ struct ComposedCharacter {
   Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
 };
 
-// How well a contact holds: the distance between the two joints over its frames.
+// The distance between the two joints of a contact over some frames, in file units.
+struct GapStats {
+  int frames = 0;
+  double max = 0, mean = 0;
+};
+
+// How well a contact holds. The held frames are the contact's own range [first, last]: full
+// weight, both joints pulled to one shared point on every frame. The blend lies outside it,
+// [blendInFirst, first − 1] ramping the pull in and [last + 1, blendOutLast] ramping it out
+// (smoothstep), clamped at the ends of the take; a side without blend frames has
+// blendInFirst == first or blendOutLast == last. Frames are 0-based.
 struct ContactReport {
   std::string description;
-  double gapBeforeMax = 0, gapBeforeMean = 0;  // placed characters, before the contact IK
-  double gapAfterMax = 0, gapAfterMean = 0;
+  int first = 0, last = 0;
+  int blendInFirst = 0, blendOutLast = 0;
+  double metresPerUnit = 1.0;     // of character a's skeleton (the scene's length unit)
+  std::string unit;               // how that unit is known, e.g. "CMU units ... (guessed ...)"
+  double toleranceMetres = 0.01;  // the held gap the IK passes aim under
+  GapStats before;                // held frames, placed characters before the contact IK
+  GapStats held;                  // held frames, after
+  GapStats blend;                 // blend frames (both sides), after; frames 0 when there are none
+  int ikPasses = 0;               // IK passes run (each re-aims the targets by the remaining gap)
+  bool within = false;            // held.max ≤ toleranceMetres
 };
 
 struct ComposeResult {
