@@ -158,6 +158,20 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
     involved[a] = involved[b] = 1;
     resolved.push_back(r);
   }
+  // Planted feet are held only on the frames a contact pulls the character: every other frame
+  // keeps the character's own motion exactly (the IK leaves frames whose targets are unchanged).
+  std::vector<core::FootContacts> feet(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!involved[i]) continue;
+    feet[i] = core::detectFootContacts(characters[i].take.skeleton, positions[i],
+                                       characters[i].take.motion.fps());
+    const int joints = positions[i].jointCount();
+    for (std::vector<char>& planted : feet[i].contact)
+      for (int f = 0; f < static_cast<int>(planted.size()); ++f) {
+        const auto cells = pulls[i].begin() + static_cast<std::ptrdiff_t>(f) * joints;
+        if (std::all_of(cells, cells + joints, [](double p) { return p == 0; })) planted[f] = 0;
+      }
+  }
   std::vector<core::Trajectories> solvedPositions = positions;
   auto gap = [&](const std::vector<core::Trajectories>& p, const Resolved& r, int f) {
     return Eigen::Vector3d(p[r.a].position(r.ja, f) - p[r.b].position(r.jb, f));
@@ -170,6 +184,7 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
       core::IkOptions ik;
       ik.frameWeights = weights[i];
       ik.keepFeet = true;
+      ik.contacts = feet[i];
       // A contact over the first frame starts the solve cold with the full pull; twice the
       // usual iterations converge it, so that re-aiming moves the result where it should.
       ik.maxIterations = 8;
