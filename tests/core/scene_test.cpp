@@ -189,7 +189,20 @@ TEST(Scene, ContactsNameCharactersThatExist) {
             "/contacts/0/joint_a: missing (expected a string)");
 }
 
-TEST(Scene, HandInHandClosesTheGap) {
+// The gap between a contact's joints on frame f of the composed characters, in file units.
+double contactGap(const ops::ComposeResult& composed, const std::string& ja, const std::string& jb,
+                  int f) {
+  const ops::ComposedCharacter& a = composed.characters[0];
+  const ops::ComposedCharacter& b = composed.characters[1];
+  const core::Trajectories pa = core::jointPositions(a.take.skeleton, a.take.motion);
+  const core::Trajectories pb = core::jointPositions(b.take.skeleton, b.take.motion);
+  return (pa.position(*a.take.skeleton.find(ja), f) - pb.position(*b.take.skeleton.find(jb), f))
+      .norm();
+}
+
+// A contact over the whole take (the default range) is held on every frame, the first and the
+// last included, and has no blend at all.
+TEST(Scene, HandInHandIsHeldOnEveryFrame) {
   const std::string walk = test::projectDataDir() + "/demo/walk.bvh";
   const Scene s =
       parseScene(R"({"characters": [{"name": "adult", "file": ")" + walk + R"("},
@@ -201,15 +214,120 @@ TEST(Scene, HandInHandClosesTheGap) {
   const std::vector<ops::ComposedCharacter>& c = composed.characters;
   const std::vector<ops::ContactReport>& reports = composed.contacts;
   ASSERT_EQ(reports.size(), 1u);
-  EXPECT_GT(reports[0].gapBeforeMean, 5.0);  // about 40 cm apart when walking side by side
-  EXPECT_LT(reports[0].gapAfterMean, 0.1 * reports[0].gapBeforeMean);
+  const ops::ContactReport& r = reports[0];
+  const int last = c[0].take.motion.frameCount() - 1;
+  EXPECT_EQ(r.first, 0);
+  EXPECT_EQ(r.last, last);
+  EXPECT_EQ(r.blendInFirst, 0);
+  EXPECT_EQ(r.blendOutLast, last);
+  EXPECT_EQ(r.blend.frames, 0);
+  EXPECT_EQ(r.held.frames, last + 1);
+  // The demo walk is in CMU units (inches / 0.45).
+  EXPECT_NEAR(r.metresPerUnit, 0.0254 / 0.45, 1e-12);
+  EXPECT_GT(r.before.mean, 5.0);  // about 40 cm apart when walking side by side
+  EXPECT_LE(r.held.max * r.metresPerUnit, 0.01);
+  EXPECT_TRUE(r.within);
+  EXPECT_GE(r.ikPasses, 1);
+  // What the report says is what the characters do, at both ends too.
+  for (int f : {0, 1, last / 2, last - 1, last})
+    EXPECT_LE(contactGap(composed, "LeftWrist", "RightWrist", f) * r.metresPerUnit, 0.01)
+        << "frame " << f;
   // Both stay rigid and keep walking: the child's root still covers the adult's path.
   const core::Trajectories a = core::jointPositions(c[0].take.skeleton, c[0].take.motion);
   const core::Trajectories b = core::jointPositions(c[1].take.skeleton, c[1].take.motion);
-  const int last = a.frameCount() - 1;
   EXPECT_LT(std::abs((a.position(0, last) - a.position(0, 0)).z() -
                      (b.position(0, last) - b.position(0, 0)).z()),
             1.0);
+}
+
+// A contact over part of the take: held over [first, last], the blend_s ramp before first and
+// after last, and the characters' own motion beyond the blend.
+TEST(Scene, ContactBlendsInAndOutOutsideItsRange) {
+  const std::string walk = test::projectDataDir() + "/demo/walk.bvh";
+  const std::string people = R"({"characters": [{"name": "adult", "file": ")" + walk +
+                             R"("}, {"name": "child", "file": ")" + walk +
+                             R"(", "offset": [11, 0, 0], "retarget": {"to": "child", "age": 6}}])";
+  const ops::ComposeResult apart = ops::compose(parseScene(people + "}", "apart.json"));
+  const ops::ComposeResult composed = ops::compose(
+      parseScene(people + R"(, "contacts": [{"a": "adult", "joint_a": "LeftWrist", "b": "child",
+      "joint_b": "RightWrist", "frames": [200, 700], "blend_s": 0.25}]})",
+                 "scene.json"));
+  ASSERT_EQ(composed.contacts.size(), 1u);
+  const ops::ContactReport& r = composed.contacts[0];
+  EXPECT_EQ(r.first, 200);
+  EXPECT_EQ(r.last, 700);
+  EXPECT_EQ(r.blendInFirst, 170);  // 0.25 s at 120 fps
+  EXPECT_EQ(r.blendOutLast, 730);
+  EXPECT_EQ(r.held.frames, 501);
+  EXPECT_EQ(r.blend.frames, 60);
+  EXPECT_TRUE(r.within);
+  EXPECT_LE(r.held.max * r.metresPerUnit, 0.01);
+  for (int f : {200, 201, 450, 699, 700})
+    EXPECT_LE(contactGap(composed, "LeftWrist", "RightWrist", f) * r.metresPerUnit, 0.01)
+        << "frame " << f;
+  // The blend closes the gap smoothly: nearly shut next to the range, nearly the placed gap at
+  // its far end, and in between about (1 − smoothstep) of it.
+  auto placedGap = [&](int f) { return contactGap(apart, "LeftWrist", "RightWrist", f); };
+  auto gap = [&](int f) { return contactGap(composed, "LeftWrist", "RightWrist", f); };
+  EXPECT_LT(gap(199), 0.05 * placedGap(199));
+  EXPECT_LT(gap(701), 0.05 * placedGap(701));
+  EXPECT_GT(gap(170), 0.9 * placedGap(170));
+  EXPECT_GT(gap(730), 0.9 * placedGap(730));
+  EXPECT_NEAR(gap(185), 0.5 * placedGap(185), 0.1 * placedGap(185));  // smoothstep(½) = ½
+  EXPECT_NEAR(gap(715), 0.5 * placedGap(715), 0.1 * placedGap(715));
+  EXPECT_LT(r.blend.max, r.before.max + 1e-9);
+  // Beyond the blend, both characters move exactly as they would without the contact.
+  for (std::size_t i = 0; i < 2; ++i) {
+    const core::Trajectories p = core::jointPositions(composed.characters[i].take.skeleton,
+                                                      composed.characters[i].take.motion);
+    const core::Trajectories q =
+        core::jointPositions(apart.characters[i].take.skeleton, apart.characters[i].take.motion);
+    for (int f : {0, 100, 169, 731, 800, 959})
+      for (int j = 0; j < p.jointCount(); ++j)
+        EXPECT_LT((p.position(j, f) - q.position(j, f)).norm(), 1e-9) << i << " " << f << " " << j;
+  }
+}
+
+// A blend is clamped at the take's ends: a contact from frame 10 ramps in over frames 0..9 only.
+TEST(Scene, ContactBlendIsClampedAtTheTakesEnds) {
+  const std::string walk = test::projectDataDir() + "/demo/walk.bvh";
+  const ops::ComposeResult composed = ops::compose(parseScene(
+      R"({"characters": [{"name": "a", "file": ")" + walk + R"("}, {"name": "b", "file": ")" +
+          walk + R"(", "offset": [11, 0, 0]}], "contacts": [{"a": "a", "joint_a": "LeftWrist",
+      "b": "b", "joint_b": "RightWrist", "frames": [10, 940], "blend_s": 0.5}]})",
+      "scene.json"));
+  ASSERT_EQ(composed.contacts.size(), 1u);
+  const ops::ContactReport& r = composed.contacts[0];
+  EXPECT_EQ(r.blendInFirst, 0);
+  EXPECT_EQ(r.blendOutLast, 959);
+  EXPECT_EQ(r.blend.frames, 10 + 19);
+  EXPECT_TRUE(r.within);
+  EXPECT_LE(contactGap(composed, "LeftWrist", "RightWrist", 10) * r.metresPerUnit, 0.01);
+  EXPECT_LE(contactGap(composed, "LeftWrist", "RightWrist", 940) * r.metresPerUnit, 0.01);
+}
+
+// On a real take whose unit is known (CMU ASF: inches × 0.45), a walk hand in hand with a
+// synchronised 6-year-old: the held gap is under 1 cm on every frame of the range.
+TEST(Scene, RealWalkHandInHandIsHeldWithinOneCentimetre) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const std::string amc = data + "/asf-amc/02/02_01.amc", asf = data + "/asf-amc/02/02.asf";
+  const std::string take = R"("file": ")" + amc + R"(", "skeleton": ")" + asf + R"(")";
+  const ops::ComposeResult composed = ops::compose(parseScene(
+      R"({"characters": [{"name": "adult", )" + take + R"(}, {"name": "child", )" + take +
+          R"(, "offset": [8, 0, 0], "retarget": {"to": "child", "age": 6, "method": "sync"}}],
+      "contacts": [{"a": "adult", "joint_a": "lwrist", "b": "child", "joint_b": "rwrist",
+      "frames": [60, 240]}]})",
+      "scene.json"));
+  ASSERT_EQ(composed.contacts.size(), 1u);
+  const ops::ContactReport& r = composed.contacts[0];
+  EXPECT_NEAR(r.metresPerUnit, 0.0254 / 0.45, 1e-12);
+  EXPECT_GT(r.before.mean * r.metresPerUnit, 0.3);  // 41 cm apart before the contact
+  EXPECT_EQ(r.held.frames, 181);
+  EXPECT_LE(r.held.max * r.metresPerUnit, 0.01);
+  EXPECT_TRUE(r.within);
+  EXPECT_EQ(r.blend.frames, 60);
+  for (int f = 60; f <= 240; ++f)
+    ASSERT_LE(contactGap(composed, "lwrist", "rwrist", f) * r.metresPerUnit, 0.01) << f;
 }
 
 TEST(Scene, PlacementTurnsShiftsAndDelaysTheCharacter) {
