@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -457,6 +459,59 @@ TEST_F(Cli, ComposeWritesEveryCharacterAndOnePositionsFile) {
   r = run("compose " + bad.string() + " -o " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/characters/0/offset: expected three numbers"), std::string::npos) << r.err;
+}
+
+// The bundled hand-in-hand scene, as a user runs it: the summary and the report give the held
+// gap in units and in centimetres, and the written BVHs hold it on every frame.
+TEST_F(Cli, ComposeReportsTheHeldContactGap) {
+  const std::string scene = trajex::test::projectDataDir() + "/scenes/hand_in_hand.json";
+  const fs::path out = dir / "out", report = dir / "report.json";
+  Result r = run("compose " + scene + " -o " + out.string() + " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("contact adult.LeftWrist - child.RightWrist: held frames 0..959 (960)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("within 1 cm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("blend: none"), std::string::npos) << r.out;
+  const auto json = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(json["contacts"].size(), 1u);
+  const auto& c = json["contacts"][0];
+  EXPECT_EQ(c["frames"], nlohmann::json({0, 959}));
+  EXPECT_TRUE(c["blend_in_frames"].is_null());
+  EXPECT_TRUE(c["blend_out_frames"].is_null());
+  EXPECT_EQ(c["held"]["frames"], 960);
+  EXPECT_EQ(c["blend"]["frames"], 0);
+  EXPECT_LE(c["held"]["gap_max_m"].get<double>(), 0.01);
+  EXPECT_NEAR(c["held"]["gap_max_m"].get<double>(),
+              c["held"]["gap_max"].get<double>() * c["metres_per_unit"].get<double>(), 1e-12);
+  EXPECT_GT(c["before_ik"]["gap_mean_m"].get<double>(), 0.3);
+  EXPECT_TRUE(c["held_within_tolerance"].get<bool>());
+  EXPECT_EQ(json["characters"].size(), 2u);
+  // The wrists in the written files, in metres, first and last frames included.
+  for (const char* name : {"adult", "child"}) {
+    r = run("positions " + (out / (std::string(name) + ".bvh")).string() + " --units m -o " +
+            (dir / (std::string(name) + ".csv")).string());
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  auto wrist = [&](const char* name, const std::string& joint) {
+    std::vector<std::array<double, 3>> p;
+    std::istringstream in(slurp(dir / (std::string(name) + ".csv")));
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+      if (f.size() == 6 && f[2] == joint)
+        p.push_back({std::stod(f[3]), std::stod(f[4]), std::stod(f[5])});
+    }
+    return p;
+  };
+  const auto a = wrist("adult", "LeftWrist"), b = wrist("child", "RightWrist");
+  ASSERT_EQ(a.size(), 960u);
+  ASSERT_EQ(b.size(), 960u);
+  for (std::size_t f = 0; f < a.size(); ++f)
+    ASSERT_LE(std::hypot(a[f][0] - b[f][0], a[f][1] - b[f][1], a[f][2] - b[f][2]), 0.01)
+        << "frame " << f;
 }
 
 TEST_F(Cli, SegmentAndEvaluateAgainstTheLabels) {
