@@ -62,10 +62,11 @@ struct CharacterSpec {
   std::optional<ExaggerateSpec> exaggerate;
 };
 
-// A joint of one character held to a joint of another over frames [first, last] (an adult and a
-// child hand in hand). Both characters give way half each: each joint is pulled to the midpoint
-// with `weight` times the weight of the other joints, blended in and out over `blend_s`, and IK
-// keeps both bodies rigid and otherwise as close to their own motion as the contact allows.
+// A joint of one character held to a joint of another on every frame of [first, last] (an adult
+// and a child hand in hand). Both characters give way half each: each joint is pulled to the
+// midpoint with `weight` times the weight of the other joints, and IK keeps both bodies rigid and
+// otherwise as close to their own motion as the contact allows. The pull eases in over the
+// `blend_s` seconds before `first` and out over those after `last` (clamped at the take's ends).
 struct ContactSpec {
   std::string a, jointA;
   std::string b, jointB;
