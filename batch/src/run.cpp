@@ -206,8 +206,9 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       core::io::writeBvh(outputs[0], r.skeleton, r.motion);
       const core::RetargetReport& c = r.report.child;
       figures = {{"child_stature_m", c.targetStature},
-                 {"foot_skate", c.footSkate},
-                 {"progress_gap_end", c.progressGapEnd},
+                 {"foot_skate_m_per_s", c.child.footSkate},
+                 {"source_foot_skate_m_per_s", c.source.footSkate},
+                 {"progress_gap_end_m", c.progressGapEnd},
                  {"bone_error_after_ik", c.boneLengthError}};
       break;
     }

@@ -69,10 +69,16 @@ Action addRetargetCommand(CLI::App& app) {
     }
     const core::RetargetReport& p = r.report.child;
     fmt::print(
-        "wrote {} (child {:.2f} m, leg ratio {:.3f}, {}): foot skate {:.3g} (source {:.3g}), "
-        "root progress gap at the end {:.3g}\n",
-        a->output, p.targetStature, p.legRatio, core::choiceName(request.method), p.footSkate,
-        p.sourceFootSkate, p.progressGapEnd);
+        "wrote {} (child {:.3f} m, leg ratio {:.3f}, {}, speed x{:.3f}, time x{:.3f})\n"
+        "  stance-foot slide {:.3f} m/s (source {:.3f}), stance feet {:+.3f} m off the floor\n"
+        "  contact onsets {} (source {}; {} unmatched, offset max {:.1f} mean {:.1f} frames)\n"
+        "  progress gap at the end {:.3f} m (max {:.3f})",
+        a->output, p.childStandingStature, p.legRatio, core::choiceName(request.method),
+        p.velocityRatio, p.timeScale, p.child.footSkate, p.source.footSkate, p.stanceHover,
+        p.child.contactOnsets, p.source.contactOnsets, p.onsetsUnmatched, p.onsetOffsetMaxFrames,
+        p.onsetOffsetMeanFrames, p.progressGapEnd, p.progressGapMax);
+    if (p.progressGap10s >= 0) fmt::print(", after 10 s {:.3f} m", p.progressGap10s);
+    fmt::print("\n");
     return 0;
   };
 }

@@ -156,29 +156,91 @@ double ratioOf(const BodyProportions& p, BodyPart part) {
   return 1;
 }
 
-// The actor's stature in metres: the vertical extent of the body (joints and end sites, so the
-// top of the head counts) on the take's frames, 90th percentile so that a jump does not inflate
-// it. Uses the motion rather than the rest pose, which some files (Bandai Namco) lay along an axis.
-double measuredStature(const Skeleton& s, const Motion& m) {
-  const WorldMotion w = forwardKinematics(s, m, {.rotations = true});
-  const Trajectories ends = endSitePositions(s, m, w);
-  std::vector<double> extents(m.frameCount());
-  for (int f = 0; f < m.frameCount(); ++f) {
-    double lo = 1e300, hi = -1e300;
-    for (int j = 0; j < s.jointCount(); ++j) {
-      lo = std::min(lo, w.positions.position(j, f).y());
-      hi = std::max(hi, w.positions.position(j, f).y());
-    }
-    for (int e = 0; e < ends.jointCount(); ++e) {
-      lo = std::min(lo, ends.position(e, f).y());
-      hi = std::max(hi, ends.position(e, f).y());
-    }
-    extents[f] = hi - lo;
+// Winter 2009 (after Drillis & Contini 1966): thigh + shank and ankle height as fractions of
+// stature.
+constexpr double kThighShank = 0.245 + 0.246;
+constexpr double kAnkleHeight = 0.039;
+// From the head's end site (CMU, cgspeed: the forehead) or, without one, from the head joint
+// (Bandai Namco: at the neck) to the vertex, as fractions of stature.
+constexpr double kHeadTopFromEndSite = 0.045;
+constexpr double kHeadTopFromJoint = 0.16;
+
+double boneLength(const Skeleton& s, int j) { return s.joint(j).offset.norm(); }
+
+// A leg: hip joint, knee, ankle (the topmost foot joint), found by name as classify does.
+struct LegChain {
+  int hip = -1, knee = -1, ankle = -1;
+};
+std::vector<LegChain> legChains(const Skeleton& s) {
+  std::vector<LegChain> legs;
+  for (int j = 0; j < s.jointCount(); ++j) {
+    const int p = s.parent(j);
+    if (has(s.name(j), {"foot", "ankle"}) && p >= 0 && !has(s.name(p), {"foot", "ankle"}) &&
+        s.parent(p) >= 0)
+      legs.push_back({s.parent(p), p, j});
   }
-  if (extents.empty()) return 0;
-  std::sort(extents.begin(), extents.end());
-  return extents[static_cast<std::size_t>(0.9 * static_cast<double>(extents.size() - 1))] *
-         s.lengthUnit().metresPerUnit;
+  return legs;
+}
+double thighShank(const Skeleton& s) {
+  const std::vector<LegChain> legs = legChains(s);
+  double sum = 0;
+  for (const LegChain& l : legs) sum += boneLength(s, l.knee) + boneLength(s, l.ankle);
+  return legs.empty() ? 0.0 : sum / static_cast<double>(legs.size());
+}
+int headJoint(const Skeleton& s) {
+  if (const auto h = landmarkJoint(s, "head")) return *h;
+  for (int j = 0; j < s.jointCount(); ++j)
+    if (has(s.name(j), {"head"})) return j;
+  return -1;
+}
+double headEndSite(const Skeleton& s, int head) {
+  const auto& e = s.joint(head).endSite;
+  return e ? e->norm() : 0.0;
+}
+bool isAncestor(const Skeleton& s, int a, int j) {
+  for (int p = j; p >= 0; p = s.parent(p))
+    if (p == a) return true;
+  return false;
+}
+// The joints whose bones lie on the path from the hip joint to the head joint.
+std::vector<int> hipToHead(const Skeleton& s, int hip, int head) {
+  std::vector<int> path;
+  int common = hip;
+  while (common >= 0 && !isAncestor(s, common, head)) {
+    path.push_back(common);
+    common = s.parent(common);
+  }
+  for (int j = head; j >= 0 && j != common; j = s.parent(j)) path.push_back(j);
+  return path;
+}
+
+// Horizontal distance (x, z) of two points.
+double horizontal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::hypot(a.x() - b.x(), a.z() - b.z());
+}
+
+// The source's stature from the top of its head above the floor (the lowest foot point of the
+// take), 90th percentile of the frames so that a crouch or a jump does not decide it.
+double headTopStature(const Skeleton& s, const Motion& m, const Trajectories& positions) {
+  const int head = headJoint(s);
+  if (head < 0 || m.frameCount() == 0) return 0;
+  const WorldMotion w = forwardKinematics(s, m, {.rotations = true});
+  const double end = headEndSite(s, head);
+  const double allowance = end > 0 ? kHeadTopFromEndSite : kHeadTopFromJoint;
+  double floor = 1e300;
+  for (int j = 0; j < s.jointCount(); ++j)
+    if (isFootName(s.name(j))) floor = std::min(floor, positions.channel(j, 1).minCoeff());
+  if (!(floor < 1e300)) floor = positions.data().minCoeff();
+  std::vector<double> tops(m.frameCount());
+  for (int f = 0; f < m.frameCount(); ++f) {
+    Eigen::Vector3d top = w.positions.position(head, f);
+    if (end > 0) top += w.rotations[static_cast<std::size_t>(head) * m.frameCount() + f] *
+                        *s.joint(head).endSite;
+    tops[f] = top.y() - floor;
+  }
+  std::sort(tops.begin(), tops.end());
+  return tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))] /
+         (1 - allowance) * s.lengthUnit().metresPerUnit;
 }
 
 }  // namespace
@@ -261,6 +323,76 @@ const char* bodyPartName(BodyPart p) {
   return "?";
 }
 
+double standingStature(const Skeleton& s) {
+  const std::vector<LegChain> legs = legChains(s);
+  const int head = headJoint(s);
+  if (legs.empty() || head < 0) return 0;
+  double up = thighShank(s);
+  for (int j : hipToHead(s, legs.front().hip, head)) up += boneLength(s, j);
+  const double end = headEndSite(s, head);
+  up += end;
+  const double allowance = kAnkleHeight + (end > 0 ? kHeadTopFromEndSite : kHeadTopFromJoint);
+  return up / (1 - allowance) * s.lengthUnit().metresPerUnit;
+}
+
+namespace {
+
+// Contact onsets per foot: frames where the foot becomes planted.
+std::vector<std::vector<int>> onsetsOf(const FootContacts& c) {
+  std::vector<std::vector<int>> out;
+  for (const auto& flags : c.contact) {
+    std::vector<int> on;
+    for (int f = 1; f < static_cast<int>(flags.size()); ++f)
+      if (flags[f] && !flags[f - 1]) on.push_back(f);
+    out.push_back(std::move(on));
+  }
+  return out;
+}
+
+GaitReport gaitOf(const Skeleton& s, const FootContacts& c, const Trajectories& p, double fps,
+                  double floor) {
+  GaitReport g;
+  const double unit = s.lengthUnit().metresPerUnit;
+  g.footSkate = footSkate(c, p, fps) * unit;
+  double sum = 0;
+  long count = 0;
+  for (std::size_t i = 0; i < c.feet.size(); ++i)
+    for (int f = 0; f < p.frameCount(); ++f)
+      if (c.contact[i][f]) {
+        double low = 1e300;
+        for (int j : c.feet[i]) low = std::min(low, p.position(j, f).y());
+        sum += low - floor;
+        ++count;
+      }
+  g.stanceHeight = count ? sum / static_cast<double>(count) * unit : 0.0;
+  for (const auto& on : onsetsOf(c)) g.contactOnsets += static_cast<int>(on.size());
+  return g;
+}
+
+// Linear resampling of a pose sequence in time: frame i of the result is the source at frame
+// i / timeScale (slerp for rotations).
+void resample(std::vector<Eigen::Quaterniond>& rotations, std::vector<Eigen::Vector3d>& translations,
+              int joints, int frames, int outFrames, double timeScale) {
+  std::vector<Eigen::Quaterniond> r(static_cast<std::size_t>(joints) * outFrames);
+  std::vector<Eigen::Vector3d> t(r.size());
+  for (int i = 0; i < outFrames; ++i) {
+    const double u = std::min(static_cast<double>(frames - 1), i / timeScale);
+    const int f0 = std::min(frames - 1, static_cast<int>(std::floor(u)));
+    const int f1 = std::min(frames - 1, f0 + 1);
+    const double w = u - f0;
+    for (int j = 0; j < joints; ++j) {
+      const std::size_t a = static_cast<std::size_t>(j) * frames;
+      const std::size_t o = static_cast<std::size_t>(j) * outFrames + i;
+      r[o] = rotations[a + f0].slerp(w, rotations[a + f1]);
+      t[o] = (1 - w) * translations[a + f0] + w * translations[a + f1];
+    }
+  }
+  rotations = std::move(r);
+  translations = std::move(t);
+}
+
+}  // namespace
+
 RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& motion,
                                      const BodyProportions& target,
                                      const RetargetOptions& options) {
@@ -268,41 +400,72 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
   const Skeleton& s = source.skeleton;
   const int n = s.jointCount();
   const int frames = source.motion.frameCount();
+  const double unit = s.lengthUnit().metresPerUnit;
+  const double fps = source.motion.fps();
+  if (frames < 2) throw InputError("retargeting needs a take of at least two frames");
   RetargetReport report;
-  report.sourceStature = options.sourceStatureMetres > 0 ? options.sourceStatureMetres
-                                                         : measuredStature(s, source.motion);
+  const Trajectories sourcePositions = jointPositions(s, source.motion);
+  report.sourceStature = options.sourceStatureMetres > 0
+                             ? options.sourceStatureMetres
+                             : headTopStature(s, source.motion, sourcePositions);
+  report.sourceStandingStature = standingStature(s);
   report.targetStature = target.statureMetres;
-  if (!(report.sourceStature > 0.3))
-    throw InputError("cannot measure the source skeleton's stature");
-  const BodyProportions adult = adultProportions(report.sourceStature);
-  const std::vector<BodyPart> parts = classify(s);
-  auto scaleOf = [&](BodyPart p) {
-    return ratioOf(target, p) / ratioOf(adult, p) * target.statureMetres / report.sourceStature;
-  };
-  report.legRatio = scaleOf(BodyPart::Leg);
+  report.sourceLegLength = thighShank(s) * unit;
+  if (!(report.sourceLegLength > 0.1) || headJoint(s) < 0)
+    throw InputError("cannot measure the source skeleton: it needs legs (hip, knee, ankle) and a head");
 
-  // The child's skeleton: every bone scaled by its body part's ratio. An end site continues the
-  // bone of its joint's part, or the part below it.
+  // The child's bones. Legs: Winter's thigh + shank fraction scaled by the child's leg/H over
+  // the adult's; every other part by its table ratio relative to the legs'; then the trunk so
+  // that the standing stature is the table's. Each chain keeps the source's own split.
+  const BodyProportions adult = adultProportions(1);
+  const std::vector<BodyPart> parts = classify(s);
+  report.childLegLength = kThighShank * target.leg / adult.leg * target.statureMetres;
+  const double k = report.childLegLength / report.sourceLegLength;
+  report.legRatio = k;
+  auto partScale = [&](BodyPart p) {
+    if (p == BodyPart::Other) p = BodyPart::Trunk;
+    if (p == BodyPart::Leg) return k;
+    return k * (ratioOf(target, p) / ratioOf(adult, p)) / (target.leg / adult.leg);
+  };
+  std::vector<double> scale(n);
+  for (int j = 0; j < n; ++j) scale[j] = partScale(parts[j]);
+  {
+    // Trunk factor: standing height (in file units, without allowances) made the table's.
+    const int head = headJoint(s);
+    const std::vector<LegChain> legs = legChains(s);
+    double fixed = k * thighShank(s), trunk = 0;
+    for (int j : hipToHead(s, legs.front().hip, head))
+      (parts[j] == BodyPart::Trunk || parts[j] == BodyPart::Other ? trunk : fixed) +=
+          scale[j] * boneLength(s, j);
+    const double end = headEndSite(s, head);
+    fixed += end * partScale(BodyPart::Head);
+    const double allowance = kAnkleHeight + (end > 0 ? kHeadTopFromEndSite : kHeadTopFromJoint);
+    const double wanted = target.statureMetres * (1 - allowance) / unit;
+    if (!(trunk > 0) || !(wanted > fixed))
+      throw InputError("cannot fit the child's trunk to the source skeleton");
+    const double t = (wanted - fixed) / trunk;
+    for (int j = 0; j < n; ++j)
+      if (parts[j] == BodyPart::Trunk || parts[j] == BodyPart::Other) scale[j] *= t;
+  }
   std::vector<Joint> joints(s.joints().begin(), s.joints().end());
   for (int j = 0; j < n; ++j) {
-    joints[j].offset *= parts[j] == BodyPart::Other ? scaleOf(BodyPart::Trunk) : scaleOf(parts[j]);
+    joints[j].offset *= scale[j];
     if (joints[j].endSite) {
+      // An end site continues the bone of its joint's part, or the part below it.
       BodyPart p = parts[j];
       if (p == BodyPart::Leg) p = BodyPart::Foot;
       if (p == BodyPart::Arm) p = BodyPart::Hand;
-      *joints[j].endSite *= scaleOf(p == BodyPart::Other ? BodyPart::Trunk : p);
+      *joints[j].endSite *= p == parts[j] ? scale[j] : partScale(p);
     }
   }
   const Skeleton child(std::move(joints), s.lengthUnit(), AngleUnit::Degrees);
+  report.childStandingStature = standingStature(child);
 
-  // Root travel: horizontal displacement from the start scaled by k (naive) or R (velocity); the
-  // height above the lowest foot point scaled by k.
-  const Trajectories sourcePositions = jointPositions(s, source.motion);
-  double ground = sourcePositions.data().col(1).minCoeff();
-  for (int j = 0; j < n; ++j) ground = std::min(ground, sourcePositions.channel(j, 1).minCoeff());
-  const double k = report.legRatio;
-  report.velocityRatio = options.velocityRatio > 0 ? options.velocityRatio : std::sqrt(k);
-  const double horizontal = options.method == RetargetMethod::Velocity ? report.velocityRatio : k;
+  // The floor: the lowest foot point of the take. Heights above it scale by k.
+  double floor = 1e300;
+  for (int j = 0; j < n; ++j)
+    if (isFootName(s.name(j))) floor = std::min(floor, sourcePositions.channel(j, 1).minCoeff());
+  if (!(floor < 1e300)) floor = sourcePositions.data().minCoeff();
   // Which joint carries the travel: the root, or — when the root stays put, as Bandai Namco's
   // ground-level joint_Root does — its child with animated translation (their Hips).
   const int root = s.roots().front();
@@ -315,61 +478,205 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
   auto carriesTravel = [&](int j) {
     return s.parent(j) < 0 || (rootStays && s.parent(j) == root && s.hasAnimatedTranslation(j));
   };
+  int mover = root;  // the joint whose travel is compared: the root or the joint carrying it
+  for (int j = 0; j < n; ++j)
+    if (j != root && carriesTravel(j)) mover = j;
+
+  // The miniature: rotations copied, travel and height scaled by k (naive: travel kept).
+  const double travel = options.method == RetargetMethod::Naive ? 1.0 : k;
   std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
   std::vector<Eigen::Vector3d> translations(rotations.size());
   for (int j = 0; j < n; ++j) {
     const Eigen::Vector3d start = source.motion.localTranslation(j, 0);
-    const double base =
-        s.parent(j) < 0 ? ground : 0.0;  // height measured from the ground or the root
-    const double partScale =
-        parts[j] == BodyPart::Other ? scaleOf(BodyPart::Trunk) : scaleOf(parts[j]);
+    const double base = s.parent(j) < 0 ? floor : 0.0;  // height from the floor or the root
     for (int f = 0; f < frames; ++f) {
       const std::size_t i = static_cast<std::size_t>(j) * frames + f;
       rotations[i] = source.motion.localRotation(j, f);
       const Eigen::Vector3d t = source.motion.localTranslation(j, f);
       if (carriesTravel(j))
         translations[i] =
-            Eigen::Vector3d(start.x() + horizontal * (t.x() - start.x()), base + k * (t.y() - base),
-                            start.z() + horizontal * (t.z() - start.z()));
+            Eigen::Vector3d(start.x() + travel * (t.x() - start.x()), base + k * (t.y() - base),
+                            start.z() + travel * (t.z() - start.z()));
       else
-        translations[i] =
-            s.hasAnimatedTranslation(j) ? Eigen::Vector3d(partScale * t) : child.joint(j).offset;
+        translations[i] = s.hasAnimatedTranslation(j) ? Eigen::Vector3d(scale[j] * t)
+                                                      : child.joint(j).offset;
     }
   }
+  report.velocityRatio = options.method == RetargetMethod::Naive ? 1.0 : k;
+  int childFrames = frames;
+  if (options.method == RetargetMethod::Velocity) {
+    // Dynamic similarity: lengths × k, time × k / R (√k by default: equal Froude numbers).
+    report.velocityRatio = options.velocityRatio > 0 ? options.velocityRatio : std::sqrt(k);
+    report.timeScale = k / report.velocityRatio;
+    childFrames =
+        std::max(2, static_cast<int>(std::floor((frames - 1) * report.timeScale + 1e-9)) + 1);
+    resample(rotations, translations, n, frames, childFrames, report.timeScale);
+  }
+  if (options.method == RetargetMethod::Sync) report.velocityRatio = 1;
   RetargetResult result;
   result.skeleton = child;
   result.motion = Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
 
+  const FootContacts sourceContacts = detectFootContacts(s, sourcePositions, fps);
   if (options.method == RetargetMethod::Sync) {
-    // Exaggerate the miniature so it covers the adult's path: each step (between successive
-    // foot strikes) stretched by 1/k with the end-point fit, then IK with planted feet.
-    const Trajectories small = jointPositions(child, result.motion);
-    const FootContacts contacts = detectFootContacts(child, small, result.motion.fps());
-    const FitResult stretched =
-        stretchSteps(small, result.motion.fps(), contacts, std::vector<int>{}, 1.0 / k);
+    const Trajectories mini = jointPositions(child, result.motion);
+    // The body follows the adult's travel: shift d(f), horizontal.
+    std::vector<Eigen::Vector3d> shift(frames);
+    for (int f = 0; f < frames; ++f) {
+      shift[f] = sourcePositions.position(mover, f) - mini.position(mover, f);
+      shift[f].y() = 0;
+    }
+    // Each foot: held through the adult's stance at the miniature's footprint moved on by the
+    // body's shift at mid-stance; in the swing carried from one footprint to the next as the
+    // adult's foot travels its step, so the swing covers the adult's stride.
+    const std::vector<LegChain> legs = legChains(child);
+    std::vector<std::vector<Eigen::Vector3d>> footShift;
+    std::vector<int> footOf(n, -1);  // leg whose ankle subtree holds the joint
+    for (std::size_t i = 0; i < legs.size(); ++i)
+      for (int j = 0; j < n; ++j)
+        if (isAncestor(child, legs[i].ankle, j)) footOf[j] = static_cast<int>(i);
+    for (const LegChain& leg : legs) {
+      // The contact flags of this leg's foot (the foot list holding its ankle).
+      std::vector<char> flags(frames, 0);
+      for (std::size_t c = 0; c < sourceContacts.feet.size(); ++c)
+        for (int j : sourceContacts.feet[c])
+          if (j == leg.ankle) flags = sourceContacts.contact[c];
+      std::vector<std::pair<int, int>> stances;
+      for (int f = 0; f < frames; ++f)
+        if (flags[f] && (f == 0 || !flags[f - 1])) stances.push_back({f, f});
+        else if (flags[f]) stances.back().second = f;
+      std::vector<Eigen::Vector3d> d(frames);
+      if (stances.empty()) d = shift;
+      std::vector<Eigen::Vector3d> anchor;
+      for (const auto& [b, e] : stances) anchor.push_back(shift[(b + e) / 2]);
+      for (std::size_t r = 0; r < stances.size(); ++r) {
+        const auto [b, e] = stances[r];
+        for (int f = b; f <= e; ++f) d[f] = anchor[r];
+        if (r == 0)
+          for (int f = 0; f < b; ++f) d[f] = anchor[0] + shift[f] - shift[b];
+        if (r + 1 == stances.size()) {
+          for (int f = e + 1; f < frames; ++f) d[f] = anchor[r] + shift[f] - shift[e];
+          continue;
+        }
+        const int next = stances[r + 1].first;
+        const Eigen::Vector3d from = sourcePositions.position(leg.ankle, e);
+        Eigen::Vector3d step = sourcePositions.position(leg.ankle, next) - from;
+        step.y() = 0;
+        double progress = 0;
+        for (int f = e + 1; f < next; ++f) {
+          double p = static_cast<double>(f - e) / (next - e);
+          if (step.norm() * unit > 0.01) {
+            Eigen::Vector3d moved = sourcePositions.position(leg.ankle, f) - from;
+            moved.y() = 0;
+            p = std::clamp(moved.dot(step) / step.squaredNorm(), 0.0, 1.0);
+          }
+          progress = std::max(progress, p);
+          d[f] = anchor[r] + progress * (anchor[r + 1] - anchor[r]);
+        }
+      }
+      footShift.push_back(std::move(d));
+    }
+    // Lower the body where a leg cannot reach its foot (98 % of its length), smoothly.
+    std::vector<double> drop(frames, 0.0);
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      const double length = boneLength(child, legs[i].knee) + boneLength(child, legs[i].ankle);
+      const double reach = 0.98 * length;
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Vector3d hip = mini.position(legs[i].hip, f) + shift[f];
+        const Eigen::Vector3d ankle = mini.position(legs[i].ankle, f) + footShift[i][f];
+        const double h = horizontal(hip, ankle);
+        const double v = hip.y() - ankle.y();
+        const double need = h < reach ? v - std::sqrt(reach * reach - h * h) : v;
+        drop[f] = std::max(drop[f], need);
+      }
+    }
+    {
+      const int w = std::max(1, static_cast<int>(std::lround(0.08 * fps)));
+      std::vector<double> wide(frames, 0.0), smooth(frames, 0.0);
+      for (int f = 0; f < frames; ++f)
+        for (int g = std::max(0, f - w); g <= std::min(frames - 1, f + w); ++g)
+          wide[f] = std::max(wide[f], drop[g]);
+      for (int f = 0; f < frames; ++f) {
+        double sum = 0;
+        int count = 0;
+        for (int g = std::max(0, f - w); g <= std::min(frames - 1, f + w); ++g, ++count)
+          sum += wide[g];
+        smooth[f] = sum / count;
+      }
+      drop = std::move(smooth);
+    }
+    // Targets and a start pose: the body shifted and lowered, the feet on their footprints.
+    Trajectories targets(n, frames);
+    std::vector<double> weights(static_cast<std::size_t>(n) * frames, 1.0);
+    std::vector<char> isKnee(n, 0);
+    for (const LegChain& l : legs) isKnee[l.knee] = 1;
+    for (int f = 0; f < frames; ++f)
+      for (int j = 0; j < n; ++j) {
+        const std::size_t w = static_cast<std::size_t>(f) * n + j;
+        if (footOf[j] >= 0) {
+          targets.setPosition(j, f, mini.position(j, f) + footShift[footOf[j]][f]);
+          weights[w] = 30;
+        } else {
+          targets.setPosition(j, f,
+                              mini.position(j, f) + shift[f] - Eigen::Vector3d(0, drop[f], 0));
+          if (isKnee[j]) weights[w] = 0;
+        }
+      }
+    for (int f = 0; f < frames; ++f) {
+      const std::size_t i = static_cast<std::size_t>(mover) * frames + f;
+      translations[i] += shift[f] - Eigen::Vector3d(0, drop[f], 0);
+    }
+    const Motion start = Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
     IkOptions ik;
-    ik.keepFeet = true;
-    ik.contacts = contacts;
-    IkResult solved = solveIk(child, result.motion, stretched.positions, ik);
+    ik.frameWeights = std::move(weights);
+    ik.maxIterations = 10;
+    IkResult solved = solveIk(child, start, targets, ik);
     result.motion = std::move(solved.motion);
     report.boneLengthError = solved.report.boneLengthError;
   }
 
+  // How the child walks against the adult.
   const Trajectories childPositions = jointPositions(child, result.motion);
-  const FootContacts childContacts = detectFootContacts(child, childPositions, result.motion.fps());
-  const FootContacts sourceContacts = detectFootContacts(s, sourcePositions, source.motion.fps());
-  report.footSkate = footSkate(childContacts, childPositions, result.motion.fps());
-  report.sourceFootSkate = footSkate(sourceContacts, sourcePositions, source.motion.fps());
-  int mover = root;  // the joint whose travel is compared: the root or the joint carrying it
-  for (int j = 0; j < n; ++j)
-    if (j != root && carriesTravel(j)) mover = j;
-  for (int f = 0; f < frames; ++f) {
+  const FootContacts childContacts = detectFootContacts(child, childPositions, fps);
+  report.child = gaitOf(child, childContacts, childPositions, fps, floor);
+  report.source = gaitOf(s, sourceContacts, sourcePositions, fps, floor);
+  report.stanceHover = report.child.stanceHeight - k * report.source.stanceHeight;
+  {
+    const auto a = onsetsOf(sourceContacts);
+    const auto c = onsetsOf(childContacts);
+    double sum = 0;
+    int matched = 0;
+    for (std::size_t i = 0; i < a.size() && i < c.size(); ++i) {
+      // Pair each adult onset with the nearest child onset (mapped back to the adult's time).
+      std::vector<char> used(c[i].size(), 0);
+      for (int fa : a[i]) {
+        int best = -1;
+        double bestOffset = 1e300;
+        for (std::size_t m = 0; m < c[i].size(); ++m) {
+          const double o = std::abs(c[i][m] / report.timeScale - fa);
+          if (!used[m] && o < bestOffset) bestOffset = o, best = static_cast<int>(m);
+        }
+        // A pair further apart than half a stride is no pair.
+        if (best < 0 || bestOffset > 0.5 * fps) continue;
+        used[best] = 1;
+        ++matched;
+        sum += bestOffset;
+        report.onsetOffsetMaxFrames = std::max(report.onsetOffsetMaxFrames, bestOffset);
+      }
+    }
+    report.onsetsUnmatched = report.source.contactOnsets + report.child.contactOnsets - 2 * matched;
+    report.onsetOffsetMeanFrames = matched ? sum / matched : 0.0;
+  }
+  const int common = std::min(frames, result.motion.frameCount());
+  const int tenSeconds = static_cast<int>(std::lround(10 * fps));
+  for (int f = 0; f < common; ++f) {
     const Eigen::Vector3d a =
         sourcePositions.position(mover, f) - sourcePositions.position(mover, 0);
     const Eigen::Vector3d c = childPositions.position(mover, f) - childPositions.position(mover, 0);
-    const double gap = std::hypot(a.x() - c.x(), a.z() - c.z());
+    const double gap = std::hypot(a.x() - c.x(), a.z() - c.z()) * unit;
     report.progressGapMax = std::max(report.progressGapMax, gap);
-    if (f == frames - 1) report.progressGapEnd = gap;
+    if (f == common - 1) report.progressGapEnd = gap;
+    if (f == tenSeconds) report.progressGap10s = gap;
   }
   result.report = report;
   return result;

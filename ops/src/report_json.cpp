@@ -102,22 +102,38 @@ json toJson(const RetargetReport& r) {
             {"bone_length_error_after_ik_max_relative", r.skeleton.boneLengthError}};
   }
   const core::RetargetReport& p = r.child;
+  auto gait = [](const core::GaitReport& g) {
+    return json{{"foot_skate_m_per_s", g.footSkate},
+                {"stance_foot_height_m", g.stanceHeight},
+                {"contact_onsets", g.contactOnsets}};
+  };
   return {{"file", r.file},
           {"method", core::choiceName(r.method)},
           {"child_age_years", r.childAge},
           {"child_stature_m", p.targetStature},
+          {"child_standing_stature_m", p.childStandingStature},
+          {"child_leg_m", p.childLegLength},
           {"source_stature_m", p.sourceStature},
+          {"source_standing_stature_m", p.sourceStandingStature},
+          {"source_leg_m", p.sourceLegLength},
           {"leg_ratio", p.legRatio},
           {"velocity_ratio", p.velocityRatio},
-          {"foot_skate", p.footSkate},
-          {"source_foot_skate", p.sourceFootSkate},
-          {"foot_skate_unit", "file units per second while in contact"},
-          {"root_progress_gap_max", p.progressGapMax},
-          {"root_progress_gap_end", p.progressGapEnd},
+          {"time_scale", p.timeScale},
+          {"child", gait(p.child)},
+          {"source", gait(p.source)},
+          {"stance_hover_m", p.stanceHover},
+          {"contact_onsets_unmatched", p.onsetsUnmatched},
+          {"contact_onset_offset_max_frames", p.onsetOffsetMaxFrames},
+          {"contact_onset_offset_mean_frames", p.onsetOffsetMeanFrames},
+          {"progress_gap_max_m", p.progressGapMax},
+          {"progress_gap_end_m", p.progressGapEnd},
+          {"progress_gap_10s_m", p.progressGap10s >= 0 ? json(p.progressGap10s) : json(nullptr)},
           {"bone_length_error_after_ik_max_relative", p.boneLengthError},
+          {"frames_are_zero_based", true},
           {"sources",
-           "proportions: Snyder et al. 1977, Fredriks et al. 2005, Drillis & Contini 1966; "
-           "statures: CDC 2000; speed ratio: Froude scaling (Alexander 1984)"}};
+           "proportions: Snyder et al. 1977, Fredriks et al. 2005, Drillis & Contini 1966 "
+           "(Winter 2009); statures: CDC 2000; speed ratio: Froude scaling (Alexander 1984, "
+           "Minetti 2001), checked against Hausdorff et al. 1999"}};
 }
 
 json toJson(const EvaluateReport& r) {

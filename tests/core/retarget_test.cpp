@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "test_data.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
@@ -58,40 +61,105 @@ TEST_F(RetargetWalk, BodyPartsOfTheCmuSkeleton) {
   EXPECT_EQ(part("thorax"), BodyPart::Trunk);
 }
 
-TEST_F(RetargetWalk, SameProportionsGiveTheSameTake) {
-  RetargetOptions o;
-  o.method = RetargetMethod::Naive;
-  o.sourceStatureMetres = 1.7;
-  const RetargetResult r =
-      retargetToProportions(take.skeleton, take.motion, adultProportions(1.7), o);
-  EXPECT_DOUBLE_EQ(r.report.legRatio, 1.0);
-  const Trajectories a = jointPositions(take.skeleton, take.motion);
-  const Trajectories b = jointPositions(r.skeleton, r.motion);
-  EXPECT_LT((a.data() - b.data()).cwiseAbs().maxCoeff(), 1e-9);
+TEST_F(RetargetWalk, NaiveKeepsTheAdultsTravel) {
+  const RetargetResult naive = run(RetargetMethod::Naive, childProportions(6));
+  // The child's leg is Winter's thigh + shank scaled by the table's leg/H, whatever the source.
+  EXPECT_NEAR(naive.report.childLegLength, 0.491 * 0.459 / 0.476 * 1.157, 1e-9);
+  EXPECT_NEAR(naive.report.legRatio, naive.report.childLegLength / naive.report.sourceLegLength,
+              1e-12);
+  const Trajectories adult = jointPositions(take.skeleton, take.motion);
+  const Trajectories child = jointPositions(naive.skeleton, naive.motion);
+  const int root = *take.skeleton.find("root");
+  ASSERT_EQ(child.frameCount(), adult.frameCount());
+  for (int f = 0; f < adult.frameCount(); ++f) {
+    EXPECT_NEAR(child.position(root, f).x(), adult.position(root, f).x(), 1e-9);
+    EXPECT_NEAR(child.position(root, f).z(), adult.position(root, f).z(), 1e-9);
+  }
+  EXPECT_LT(naive.report.progressGapEnd, 1e-9);
 }
 
-TEST_F(RetargetWalk, SyncKeepsPaceWithoutSliding) {
-  const BodyProportions child = childProportions(6);
-  const RetargetResult naive = run(RetargetMethod::Naive, child);
-  const RetargetResult velocity = run(RetargetMethod::Velocity, child);
-  const RetargetResult sync = run(RetargetMethod::Sync, child);
-  // The child's bones follow the table: its leg is leg/H · H_child.
-  EXPECT_NEAR(naive.report.legRatio, 0.459 * 1.157 / (0.476 * naive.report.sourceStature), 1e-12);
-  EXPECT_NEAR(naive.report.velocityRatio, std::sqrt(naive.report.legRatio), 1e-12);
-  const Trajectories adult = jointPositions(take.skeleton, take.motion);
-  const int root = *take.skeleton.find("root");
-  const double travel =
-      (adult.position(root, adult.frameCount() - 1) - adult.position(root, 0)).norm();
-  // The miniature falls behind by about (1 − k) of the distance; sync stays within 2 %.
-  EXPECT_GT(naive.report.progressGapEnd, 0.2 * travel);
-  EXPECT_LT(velocity.report.progressGapEnd, naive.report.progressGapEnd);
-  EXPECT_LT(sync.report.progressGapEnd, 0.02 * travel);
-  EXPECT_LT(sync.report.progressGapMax, 0.05 * travel);
-  // Speeding the miniature up makes it slide; the synchronised child slides least.
-  EXPECT_GT(velocity.report.footSkate, naive.report.footSkate);
-  EXPECT_LT(sync.report.footSkate, naive.report.footSkate);
+// The three methods on takes of three actors (CMU 02 as ASF/AMC, CMU 131 as cgspeed BVH, Bandai
+// Namco), retargeted to a 6-year-old: what each must show.
+class RetargetMethods : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RetargetMethods, MeetTheirGoals) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const io::Take take = io::readTake(dir + "/" + GetParam());
+  auto run = [&](RetargetMethod m) {
+    RetargetOptions o;
+    o.method = m;
+    return retargetToProportions(take.skeleton, take.motion, childProportions(6), o);
+  };
+  const RetargetResult naive = run(RetargetMethod::Naive);
+  const RetargetResult velocity = run(RetargetMethod::Velocity);
+  const RetargetResult sync = run(RetargetMethod::Sync);
+  for (const RetargetResult* r : {&naive, &velocity, &sync}) {
+    const RetargetReport& p = r->report;
+    std::printf(
+        "[%s] %-8s k %.3f time x%.3f | slide %.3f m/s (adult %.3f) | hover %+.4f m | onsets %d "
+        "(adult %d, %d unmatched, max %.1f mean %.2f frames) | gap end %.3f m max %.3f m\n",
+        GetParam(), r == &naive ? "naive" : r == &velocity ? "velocity" : "sync", p.legRatio,
+        p.timeScale, p.child.footSkate, p.source.footSkate, p.stanceHover, p.child.contactOnsets,
+        p.source.contactOnsets, p.onsetsUnmatched, p.onsetOffsetMaxFrames,
+        p.onsetOffsetMeanFrames, p.progressGapEnd, p.progressGapMax);
+  }
+  const double adultSlide = sync.report.source.footSkate;
+  // naive: the baseline that slides.
+  EXPECT_GT(naive.report.child.footSkate, 1.5 * adultSlide);
+  EXPECT_LT(naive.report.progressGapEnd, 1e-6);
+  // velocity: the child's usual speed, √k of the adult's, in √k of the time per step.
+  EXPECT_NEAR(velocity.report.velocityRatio, std::sqrt(velocity.report.legRatio), 1e-12);
+  EXPECT_NEAR(velocity.report.timeScale, std::sqrt(velocity.report.legRatio), 1e-12);
+  EXPECT_LE(velocity.report.child.footSkate, 1.2 * adultSlide);
+  // sync: the adult's step timing and place.
+  EXPECT_LE(sync.report.child.footSkate, 1.2 * adultSlide);
+  EXPECT_EQ(sync.report.child.contactOnsets, sync.report.source.contactOnsets);
+  EXPECT_EQ(sync.report.onsetsUnmatched, 0);
+  EXPECT_LE(sync.report.onsetOffsetMaxFrames, 2);
+  EXPECT_LE(std::abs(sync.report.stanceHover), 0.01);
+  EXPECT_LE(sync.report.progressGapEnd, 0.05);
   EXPECT_LE(sync.report.boneLengthError, 1e-9);
   EXPECT_EQ(sync.motion.frameCount(), take.motion.frameCount());
+}
+
+INSTANTIATE_TEST_SUITE_P(RealTakes, RetargetMethods,
+                         ::testing::Values("asf-amc/02/02_01.amc", "bvh/cmu-cgspeed/131_01.bvh",
+                                           "bvh/bandai-namco/dataset-1_walk_normal_001.bvh"),
+                         [](const auto& param) {
+                           return std::string(param.index == 0   ? "Cmu02_01"
+                                              : param.index == 1 ? "Cmu131_01"
+                                                                : "Bandai");
+                         });
+
+// Same age, same child: the child's stature and proportions come from the tables, not from the
+// actor of the take.
+TEST(RetargetChild, SameAgeGivesTheSameChildWhateverTheActor) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  std::vector<double> statures, legs;
+  for (const char* path : {"asf-amc/02/02_01.amc", "bvh/cmu-cgspeed/131_01.bvh",
+                           "bvh/bandai-namco/dataset-1_walk_normal_001.bvh"}) {
+    SCOPED_TRACE(path);
+    const io::Take take = io::readTake(dir + "/" + path);
+    RetargetOptions o;
+    o.method = RetargetMethod::Naive;
+    const RetargetResult r =
+        retargetToProportions(take.skeleton, take.motion, childProportions(6), o);
+    // Measured on the child's rest skeleton the same way as on any other.
+    statures.push_back(standingStature(r.skeleton));
+    legs.push_back(r.report.childLegLength);
+    std::printf(
+        "[%s] source stature %.3f m (head top), %.3f m (standing, bones); child %.4f m, leg "
+        "%.4f m, k %.3f\n",
+        path, r.report.sourceStature, r.report.sourceStandingStature, statures.back(),
+        legs.back(), r.report.legRatio);
+    EXPECT_NEAR(statures.back(), 1.157, 0.01 * 1.157);
+    EXPECT_GT(r.report.sourceStature, 1.4);
+    EXPECT_LT(r.report.sourceStature, 2.0);
+  }
+  const auto [lo, hi] = std::minmax_element(statures.begin(), statures.end());
+  EXPECT_LE(*hi / *lo - 1, 0.01);
+  const auto [llo, lhi] = std::minmax_element(legs.begin(), legs.end());
+  EXPECT_LE(*lhi / *llo - 1, 0.01);
 }
 
 TEST_F(RetargetWalk, OntoItsOwnSkeletonTheLandmarksStayPut) {
