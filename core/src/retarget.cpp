@@ -165,7 +165,9 @@ constexpr double kAnkleHeight = 0.039;
 constexpr double kHeadTopFromEndSite = 0.045;
 constexpr double kHeadTopFromJoint = 0.16;
 
-double boneLength(const Skeleton& s, int j) { return s.joint(j).offset.norm(); }
+double boneLength(const Skeleton& s, int j) {
+  return s.joint(j).offset.norm();
+}
 
 // A leg: hip joint, knee, ankle (the topmost foot joint), found by name as classify does.
 struct LegChain {
@@ -234,8 +236,9 @@ double headTopStature(const Skeleton& s, const Motion& m, const Trajectories& po
   std::vector<double> tops(m.frameCount());
   for (int f = 0; f < m.frameCount(); ++f) {
     Eigen::Vector3d top = w.positions.position(head, f);
-    if (end > 0) top += w.rotations[static_cast<std::size_t>(head) * m.frameCount() + f] *
-                        *s.joint(head).endSite;
+    if (end > 0)
+      top +=
+          w.rotations[static_cast<std::size_t>(head) * m.frameCount() + f] * *s.joint(head).endSite;
     tops[f] = top.y() - floor;
   }
   std::sort(tops.begin(), tops.end());
@@ -337,10 +340,26 @@ double standingStature(const Skeleton& s) {
 
 namespace {
 
-// Contact onsets per foot: frames where the foot becomes planted.
-std::vector<std::vector<int>> onsetsOf(const FootContacts& c) {
+// Contact onsets per foot: frames where the foot becomes planted. The detector's flags are
+// first cleared of chatter: gaps and then contacts shorter than 0.02 s (two frames at 120 fps,
+// none at 30 fps) are not steps.
+std::vector<std::vector<int>> onsetsOf(const FootContacts& c, double fps) {
+  const int shortest = static_cast<int>(std::ceil(0.02 * fps - 1e-9));
+  auto clearRuns = [shortest](std::vector<char>& flags, char value) {
+    const int frames = static_cast<int>(flags.size());
+    for (int f = 0; f < frames;) {
+      int e = f;
+      while (e < frames && flags[e] == flags[f]) ++e;
+      // Only runs inside the take: one cut by its start or end may be longer.
+      if (flags[f] == value && f > 0 && e < frames && e - f < shortest)
+        std::fill(flags.begin() + f, flags.begin() + e, static_cast<char>(!value));
+      f = e;
+    }
+  };
   std::vector<std::vector<int>> out;
-  for (const auto& flags : c.contact) {
+  for (std::vector<char> flags : c.contact) {
+    clearRuns(flags, 0);
+    clearRuns(flags, 1);
     std::vector<int> on;
     for (int f = 1; f < static_cast<int>(flags.size()); ++f)
       if (flags[f] && !flags[f - 1]) on.push_back(f);
@@ -365,14 +384,15 @@ GaitReport gaitOf(const Skeleton& s, const FootContacts& c, const Trajectories& 
         ++count;
       }
   g.stanceHeight = count ? sum / static_cast<double>(count) * unit : 0.0;
-  for (const auto& on : onsetsOf(c)) g.contactOnsets += static_cast<int>(on.size());
+  for (const auto& on : onsetsOf(c, fps)) g.contactOnsets += static_cast<int>(on.size());
   return g;
 }
 
 // Linear resampling of a pose sequence in time: frame i of the result is the source at frame
 // i / timeScale (slerp for rotations).
-void resample(std::vector<Eigen::Quaterniond>& rotations, std::vector<Eigen::Vector3d>& translations,
-              int joints, int frames, int outFrames, double timeScale) {
+void resample(std::vector<Eigen::Quaterniond>& rotations,
+              std::vector<Eigen::Vector3d>& translations, int joints, int frames, int outFrames,
+              double timeScale) {
   std::vector<Eigen::Quaterniond> r(static_cast<std::size_t>(joints) * outFrames);
   std::vector<Eigen::Vector3d> t(r.size());
   for (int i = 0; i < outFrames; ++i) {
@@ -412,7 +432,8 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
   report.targetStature = target.statureMetres;
   report.sourceLegLength = thighShank(s) * unit;
   if (!(report.sourceLegLength > 0.1) || headJoint(s) < 0)
-    throw InputError("cannot measure the source skeleton: it needs legs (hip, knee, ankle) and a head");
+    throw InputError(
+        "cannot measure the source skeleton: it needs legs (hip, knee, ankle) and a head");
 
   // The child's bones. Legs: Winter's thigh + shank fraction scaled by the child's leg/H over
   // the adult's; every other part by its table ratio relative to the legs'; then the trunk so
@@ -498,8 +519,8 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
             Eigen::Vector3d(start.x() + travel * (t.x() - start.x()), base + k * (t.y() - base),
                             start.z() + travel * (t.z() - start.z()));
       else
-        translations[i] = s.hasAnimatedTranslation(j) ? Eigen::Vector3d(scale[j] * t)
-                                                      : child.joint(j).offset;
+        translations[i] =
+            s.hasAnimatedTranslation(j) ? Eigen::Vector3d(scale[j] * t) : child.joint(j).offset;
     }
   }
   report.velocityRatio = options.method == RetargetMethod::Naive ? 1.0 : k;
@@ -526,53 +547,53 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
       shift[f] = sourcePositions.position(mover, f) - mini.position(mover, f);
       shift[f].y() = 0;
     }
-    // Each foot: held through the adult's stance at the miniature's footprint moved on by the
-    // body's shift at mid-stance; in the swing carried from one footprint to the next as the
-    // adult's foot travels its step, so the swing covers the adult's stride.
+    // Each foot steps where the adult's steps: its ankle follows the adult's ankle over the
+    // floor (so it is planted exactly when the adult's is, and its swing covers the adult's
+    // stride, 1/k of its own: the exaggeration), at the miniature's height; the rest of the foot
+    // keeps the miniature's pose about the ankle.
     const std::vector<LegChain> legs = legChains(child);
-    std::vector<std::vector<Eigen::Vector3d>> footShift;
     std::vector<int> footOf(n, -1);  // leg whose ankle subtree holds the joint
     for (std::size_t i = 0; i < legs.size(); ++i)
       for (int j = 0; j < n; ++j)
         if (isAncestor(child, legs[i].ankle, j)) footOf[j] = static_cast<int>(i);
+    std::vector<std::vector<Eigen::Vector3d>> footShift;  // per leg: target − miniature
     for (const LegChain& leg : legs) {
-      // The contact flags of this leg's foot (the foot list holding its ankle).
-      std::vector<char> flags(frames, 0);
-      for (std::size_t c = 0; c < sourceContacts.feet.size(); ++c)
-        for (int j : sourceContacts.feet[c])
-          if (j == leg.ankle) flags = sourceContacts.contact[c];
-      std::vector<std::pair<int, int>> stances;
-      for (int f = 0; f < frames; ++f)
-        if (flags[f] && (f == 0 || !flags[f - 1])) stances.push_back({f, f});
-        else if (flags[f]) stances.back().second = f;
+      // Heights: the miniature's near the floor (a child's foot joints sit k times lower), rising
+      // to the adult's at the contact detector's 5 cm (the child lifts its feet as high), so
+      // the foot leaves and reaches the floor when the adult's does:
+      // g(h) = h (k + (1 − k) s(2h/h₀ − 1)) with s the smootherstep (0 below h₀/2, rising to 1
+      // at h₀, flat at both ends), h above h₀: monotone, exactly the miniature's k h for a planted
+      // foot (below 2.5 cm), g(h₀) = h₀ and g'(h₀) = 1.
+      const double h0 = 0.05 / unit;
+      std::vector<int> foot;
+      for (int j = 0; j < n; ++j)
+        if (isAncestor(s, leg.ankle, j) && isFootName(s.name(j))) foot.push_back(j);
+      int toe = -1;
+      for (int j : s.children(leg.ankle))
+        if (isFootName(s.name(j)) && toe < 0) toe = j;
+      const double footScale =
+          toe >= 0 && boneLength(s, toe) > 0 ? boneLength(child, toe) / boneLength(s, toe) : 1.0;
       std::vector<Eigen::Vector3d> d(frames);
-      if (stances.empty()) d = shift;
-      std::vector<Eigen::Vector3d> anchor;
-      for (const auto& [b, e] : stances) anchor.push_back(shift[(b + e) / 2]);
-      for (std::size_t r = 0; r < stances.size(); ++r) {
-        const auto [b, e] = stances[r];
-        for (int f = b; f <= e; ++f) d[f] = anchor[r];
-        if (r == 0)
-          for (int f = 0; f < b; ++f) d[f] = anchor[0] + shift[f] - shift[b];
-        if (r + 1 == stances.size()) {
-          for (int f = e + 1; f < frames; ++f) d[f] = anchor[r] + shift[f] - shift[e];
-          continue;
+      for (int f = 0; f < frames; ++f) {
+        d[f] = sourcePositions.position(leg.ankle, f) - mini.position(leg.ankle, f);
+        if (toe >= 0) {
+          // Toe on the adult's toe, ankle on the line to the adult's ankle (the child's foot is
+          // the adult's in the same world orientation, scaled about the toe).
+          const Eigen::Vector3d at = sourcePositions.position(toe, f);
+          const Eigen::Vector3d aa = sourcePositions.position(leg.ankle, f);
+          d[f] = at - footScale * (at - aa) - mini.position(leg.ankle, f);
         }
-        const int next = stances[r + 1].first;
-        const Eigen::Vector3d from = sourcePositions.position(leg.ankle, e);
-        Eigen::Vector3d step = sourcePositions.position(leg.ankle, next) - from;
-        step.y() = 0;
-        double progress = 0;
-        for (int f = e + 1; f < next; ++f) {
-          double p = static_cast<double>(f - e) / (next - e);
-          if (step.norm() * unit > 0.01) {
-            Eigen::Vector3d moved = sourcePositions.position(leg.ankle, f) - from;
-            moved.y() = 0;
-            p = std::clamp(moved.dot(step) / step.squaredNorm(), 0.0, 1.0);
-          }
-          progress = std::max(progress, p);
-          d[f] = anchor[r] + progress * (anchor[r + 1] - anchor[r]);
+        double adultLow = 1e300, miniLow = 1e300;
+        for (int j : foot) {
+          adultLow = std::min(adultLow, sourcePositions.position(j, f).y() - floor);
+          miniLow = std::min(miniLow, mini.position(j, f).y() - floor);
         }
+        const double h = std::max(0.0, adultLow);
+        const double u = std::min(1.0, h / h0);
+        const double v = std::clamp(2 * u - 1, 0.0, 1.0);
+        const double rise = v * v * v * (10 - 15 * v + 6 * v * v);  // smootherstep
+        const double g = h * (k + (1 - k) * rise);
+        d[f].y() = foot.empty() ? 0.0 : g - miniLow;
       }
       footShift.push_back(std::move(d));
     }
@@ -619,14 +640,17 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
         } else {
           targets.setPosition(j, f,
                               mini.position(j, f) + shift[f] - Eigen::Vector3d(0, drop[f], 0));
-          if (isKnee[j]) weights[w] = 0;
+          // Knees follow the legs; a root that stays put under the joint carrying the travel
+          // (Bandai Namco's joint_Root) is not a target.
+          if (isKnee[j] || (j != mover && isAncestor(child, j, mover))) weights[w] = 0;
         }
       }
     for (int f = 0; f < frames; ++f) {
       const std::size_t i = static_cast<std::size_t>(mover) * frames + f;
       translations[i] += shift[f] - Eigen::Vector3d(0, drop[f], 0);
     }
-    const Motion start = Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
+    const Motion start =
+        Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
     IkOptions ik;
     ik.frameWeights = std::move(weights);
     ik.maxIterations = 10;
@@ -642,8 +666,8 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
   report.source = gaitOf(s, sourceContacts, sourcePositions, fps, floor);
   report.stanceHover = report.child.stanceHeight - k * report.source.stanceHeight;
   {
-    const auto a = onsetsOf(sourceContacts);
-    const auto c = onsetsOf(childContacts);
+    const auto a = onsetsOf(sourceContacts, fps);
+    const auto c = onsetsOf(childContacts, fps);
     double sum = 0;
     int matched = 0;
     for (std::size_t i = 0; i < a.size() && i < c.size(); ++i) {

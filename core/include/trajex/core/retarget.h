@@ -66,7 +66,8 @@ enum class BodyPart { Trunk, Head, Leg, Foot, Arm, Hand, Shoulders, Hips, Other 
 // (Winter's 0.039 H) + thigh + shank (mean of both legs) + every bone from the hip joint up to the
 // head joint + the head's end site + the head top allowance (0.045 H with a head end site, which
 // in CMU and cgspeed skeletons ends at the forehead; 0.16 H without one: the head joint of such
-// skeletons, as in Bandai Namco's, sits at the neck). Metres; 0 for a skeleton without legs or head.
+// skeletons, as in Bandai Namco's, sits at the neck). Metres; 0 for a skeleton without legs or
+// head.
 double standingStature(const Skeleton& skeleton);
 
 BodyPart bodyPartOf(const Skeleton& skeleton, int joint);  // of the bone ending at `joint`
@@ -97,9 +98,9 @@ struct RetargetOptions {
 // How a take walks: its feet's contacts, compared between the child and the adult. Lengths in
 // metres, speeds in metres per second, frames 0-based at the take's frame rate.
 struct GaitReport {
-  double footSkate = 0;          // mean horizontal speed of planted feet (footSkate), m/s
-  double stanceHeight = 0;       // mean height of a planted foot's lowest joint above the floor
-  int contactOnsets = 0;         // frames where a foot becomes planted (both feet)
+  double footSkate = 0;     // mean horizontal speed of planted feet (footSkate), m/s
+  double stanceHeight = 0;  // mean height of a planted foot's lowest joint above the floor
+  int contactOnsets = 0;    // frames where a foot becomes planted (both feet)
 };
 
 struct RetargetReport {
@@ -107,9 +108,9 @@ struct RetargetReport {
   double velocityRatio = 0;  // child's speed of travel / adult's (velocity: R; naive, sync: 1)
   double timeScale = 1;      // child's duration / adult's (velocity: k / R)
   double sourceStature = 0;  // metres, from the head top on the take (or given)
-  double sourceStandingStature = 0;  // metres, standingStature of the source skeleton
-  double targetStature = 0;          // the table's (or given) stature of the child
-  double childStandingStature = 0;   // standingStature of the child skeleton
+  double sourceStandingStature = 0;                // metres, standingStature of the source skeleton
+  double targetStature = 0;                        // the table's (or given) stature of the child
+  double childStandingStature = 0;                 // standingStature of the child skeleton
   double childLegLength = 0, sourceLegLength = 0;  // thigh + shank, metres
   GaitReport child, source;
   // The child's stance feet height above the floor minus k × the adult's (a child's foot joints
