@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -412,10 +413,34 @@ TEST_F(Cli, RetargetToAChildWritesABvhAndAReport) {
   const auto j = nlohmann::json::parse(slurp(report));
   EXPECT_DOUBLE_EQ(j["child_stature_m"].get<double>(), 1.157);
   EXPECT_LT(j["leg_ratio"].get<double>(), 1.0);
-  EXPECT_LT(j["foot_skate"].get<double>(), j["source_foot_skate"].get<double>());
+  // The synchronised child keeps the adult's step timing and place without sliding.
+  const double adultSlide = j["source"]["foot_skate_m_per_s"].get<double>();
+  EXPECT_LE(j["child"]["foot_skate_m_per_s"].get<double>(), 1.2 * adultSlide);
+  EXPECT_EQ(j["child"]["contact_onsets"], j["source"]["contact_onsets"]);
+  EXPECT_LE(j["contact_onset_offset_max_frames"].get<double>(), 2);
+  EXPECT_LE(std::abs(j["stance_hover_m"].get<double>()), 0.01);
+  EXPECT_LE(j["progress_gap_end_m"].get<double>(), 0.05);
+  EXPECT_TRUE(j["progress_gap_10s_m"].is_null());  // a 2.9 s take
+  EXPECT_NE(r.out.find("stance-foot slide"), std::string::npos) << r.out;
   r = run("info --json " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 343);
+  // Velocity: the child's own pace, √k of the adult's in √k of the time; naive slides.
+  r = run("retarget " + amc + " --to child --age 6 --method velocity -o " + out.string() +
+          " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto v = nlohmann::json::parse(slurp(report));
+  EXPECT_NEAR(v["time_scale"].get<double>(), std::sqrt(v["leg_ratio"].get<double>()), 1e-12);
+  EXPECT_LE(v["child"]["foot_skate_m_per_s"].get<double>(), 1.2 * adultSlide);
+  r = run("info --json " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"],
+            static_cast<int>(std::floor(342 * v["time_scale"].get<double>() + 1e-9)) + 1);
+  r = run("retarget " + amc + " --to child --age 6 --method naive -o " + out.string() +
+          " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(slurp(report))["child"]["foot_skate_m_per_s"].get<double>(),
+            2 * adultSlide);
   EXPECT_EQ(run("retarget " + amc + " --to child --age 1 -o " + out.string()).code, 2);
   EXPECT_EQ(run("retarget " + amc + " --to child -o " + out.string()).code, 2);
   EXPECT_EQ(run("retarget " + amc + " --to child --age 6 --height 1.2 -o " + out.string()).code, 2);
