@@ -38,14 +38,17 @@ Action addRetargetCommand(CLI::App& app) {
   addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->method, "How the child keeps pace:")
       ->capture_default_str();
   cmd->add_option("--velocity-ratio", a->request.velocityRatio,
-                  "v_child / v_adult for --method velocity (default: Froude, the square root of "
-                  "the leg ratio)")
+                  "v_child / v_adult for --method velocity; time is scaled by leg ratio / R "
+                  "(default: Froude, R = the square root of the leg ratio)")
       ->check(numberFrom(1e-3, 10.0));
-  cmd->add_option("--source-height", a->request.sourceHeight,
-                  "The source actor's stature in metres (default: measured)")
+  cmd->add_option(
+         "--source-height", a->request.sourceHeight,
+         "The source actor's stature in metres, for the report (default: measured from the "
+         "head top; the motion is scaled by the ratio of the legs' bones)")
       ->check(numberFrom(0.3, 3.0));
   cmd->add_option("-o,--output", a->output, "BVH to write")->required();
-  cmd->add_option("--report", a->report, "JSON report: proportions, foot skate, root progress gap");
+  cmd->add_option("--report", a->report,
+                  "JSON report: proportions, stance-foot slide, contact onsets, progress gap");
   return [a] {
     ops::RetargetRequest request = a->request;
     request.method = core::parseChoice<core::RetargetMethod>(a->method, "--method");

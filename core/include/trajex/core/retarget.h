@@ -158,9 +158,10 @@ struct SkeletonRetargetResult {
   Motion motion;
   SkeletonRetargetReport report;
 };
-// `options.method` acts as for a child: naive scales the whole motion by the leg ratio; velocity
-// then moves the travel on by the speed ratio; sync stretches each step so the target covers the
-// source's path, with planted feet.
+// `options.method` onto a skeleton file (not the child's meanings above): naive scales the whole
+// motion by the leg ratio, a miniature that falls behind; velocity then moves the travel on by
+// the speed ratio; sync stretches each step so the target covers the source's path, with planted
+// feet.
 SkeletonRetargetResult retargetToSkeleton(
     const Skeleton& source, const Motion& motion, const Skeleton& target,
     const std::vector<std::pair<std::string, std::string>>& jointMap = {},

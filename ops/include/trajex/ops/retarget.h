@@ -21,7 +21,7 @@ struct RetargetRequest {
   std::string mapFile;
   core::RetargetMethod method = core::RetargetMethod::Sync;
   double velocityRatio = 0;  // 0: Froude
-  double sourceHeight = 0;   // metres; 0: measured
+  double sourceHeight = 0;   // metres, reported; 0: measured from the head top
   bool toSkeleton() const { return !skeletonFile.empty(); }
 };
 
