@@ -38,14 +38,17 @@ Action addRetargetCommand(CLI::App& app) {
   addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->method, "How the child keeps pace:")
       ->capture_default_str();
   cmd->add_option("--velocity-ratio", a->request.velocityRatio,
-                  "v_child / v_adult for --method velocity (default: Froude, the square root of "
-                  "the leg ratio)")
+                  "v_child / v_adult for --method velocity; time is scaled by leg ratio / R "
+                  "(default: Froude, R = the square root of the leg ratio)")
       ->check(numberFrom(1e-3, 10.0));
-  cmd->add_option("--source-height", a->request.sourceHeight,
-                  "The source actor's stature in metres (default: measured)")
+  cmd->add_option(
+         "--source-height", a->request.sourceHeight,
+         "The source actor's stature in metres, for the report (default: measured from the "
+         "head top; the motion is scaled by the ratio of the legs' bones)")
       ->check(numberFrom(0.3, 3.0));
   cmd->add_option("-o,--output", a->output, "BVH to write")->required();
-  cmd->add_option("--report", a->report, "JSON report: proportions, foot skate, root progress gap");
+  cmd->add_option("--report", a->report,
+                  "JSON report: proportions, stance-foot slide, contact onsets, progress gap");
   return [a] {
     ops::RetargetRequest request = a->request;
     request.method = core::parseChoice<core::RetargetMethod>(a->method, "--method");
@@ -69,10 +72,16 @@ Action addRetargetCommand(CLI::App& app) {
     }
     const core::RetargetReport& p = r.report.child;
     fmt::print(
-        "wrote {} (child {:.2f} m, leg ratio {:.3f}, {}): foot skate {:.3g} (source {:.3g}), "
-        "root progress gap at the end {:.3g}\n",
-        a->output, p.targetStature, p.legRatio, core::choiceName(request.method), p.footSkate,
-        p.sourceFootSkate, p.progressGapEnd);
+        "wrote {} (child {:.3f} m, leg ratio {:.3f}, {}, speed x{:.3f}, time x{:.3f})\n"
+        "  stance-foot slide {:.3f} m/s (source {:.3f}), stance feet {:+.3f} m off the floor\n"
+        "  contact onsets {} (source {}; {} unmatched, offset max {:.1f} mean {:.1f} frames)\n"
+        "  progress gap at the end {:.3f} m (max {:.3f})",
+        a->output, p.childStandingStature, p.legRatio, core::choiceName(request.method),
+        p.velocityRatio, p.timeScale, p.child.footSkate, p.source.footSkate, p.stanceHover,
+        p.child.contactOnsets, p.source.contactOnsets, p.onsetsUnmatched, p.onsetOffsetMaxFrames,
+        p.onsetOffsetMeanFrames, p.progressGapEnd, p.progressGapMax);
+    if (p.progressGap10s >= 0) fmt::print(", after 10 s {:.3f} m", p.progressGap10s);
+    fmt::print("\n");
     return 0;
   };
 }
