@@ -615,22 +615,36 @@ constexpr double kHoldBlendS = 0.1;
 constexpr double kHoldSpeedShare = 0.25;
 void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
                      const Trajectories& input, double fps, double contactWeight, double speedLimit,
-                     Trajectories& goal, std::vector<double>& weight) {
+                     const std::vector<double>& holdScale, Trajectories& goal,
+                     std::vector<double>& weight) {
   const int frames = targets.frameCount();
+  auto scaleAt = [&](int f) { return holdScale.empty() ? 1.0 : holdScale[f]; };
   const int n = targets.jointCount();
   for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
     std::vector<int> ends;
-    const std::vector<int> starts = contiguousRuns(contacts.contact[i], ends);
+    std::vector<int> starts = contiguousRuns(contacts.contact[i], ends);
+    // A foot that leaves the ground for less than kHoldBlendS is still on it (the detector's
+    // chatter): one hold, not two with no room to pass from one to the other.
+    for (std::size_t r = 1; r < starts.size();)
+      if (starts[r] - ends[r - 1] - 1 < kHoldBlendS * fps) {
+        ends[r - 1] = ends[r];
+        starts.erase(starts.begin() + static_cast<std::ptrdiff_t>(r));
+        ends.erase(ends.begin() + static_cast<std::ptrdiff_t>(r));
+      } else {
+        ++r;
+      }
     const int runs = static_cast<int>(starts.size());
     if (runs == 0) continue;
     for (int j : contacts.feet[i]) {
       const double fastest = std::max(largestFrameMove(input, j), 1e-12);
       std::vector<Eigen::Vector3d> planted(runs);
-      std::vector<int> in(runs), out(runs);
+      std::vector<int> in(runs), out(runs), roomIn(runs), roomOut(runs);
       for (int r = 0; r < runs; ++r) {
         planted[r].setZero();
         for (int f = starts[r]; f <= ends[r]; ++f) planted[r] += targets.position(j, f);
         planted[r] /= ends[r] - starts[r] + 1;
+      }
+      for (int r = 0; r < runs; ++r) {
         // smoothstep's steepest slope is 1.5 × the offset over the blend's length.
         auto blendFrames = [&](int frame, int room) {
           const double offset = (planted[r] - targets.position(j, frame)).norm();
@@ -638,9 +652,10 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
               std::max(kHoldBlendS * fps, 1.5 * offset / (kHoldSpeedShare * fastest));
           return std::min(static_cast<int>(std::ceil(wanted)), room);
         };
-        in[r] = blendFrames(starts[r], r == 0 ? starts[r] : (starts[r] - ends[r - 1] - 1) / 2);
-        out[r] = blendFrames(
-            ends[r], r + 1 == runs ? frames - 1 - ends[r] : (starts[r + 1] - ends[r] - 1) / 2);
+        roomIn[r] = r == 0 ? starts[r] : (starts[r] - ends[r - 1] - 1) / 2;
+        roomOut[r] = r + 1 == runs ? frames - 1 - ends[r] : (starts[r + 1] - ends[r] - 1) / 2;
+        in[r] = blendFrames(starts[r], roomIn[r]);
+        out[r] = blendFrames(ends[r], roomOut[r]);
       }
       // The goal of frame f with the swing's edit scaled by `scale`, and how much of a hold is
       // on it; `next` is the contact at or after f (runs past the last).
@@ -659,6 +674,7 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
           r = next - 1;
           held = smoothstep(1 - (f - ends[r]) / (out[r] + 1.0));
         }
+        held *= scaleAt(f);
         return r < 0 ? free : Eigen::Vector3d(free + held * (planted[r] - free));
       };
       // Swings: the frames between contacts (and before the first, after the last).
@@ -696,9 +712,25 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
       }
       for (int r = 0; r < runs; ++r)
         for (int f = starts[r]; f <= ends[r]; ++f) {
-          goal.setPosition(j, f, planted[r]);
-          weight[static_cast<std::size_t>(f) * n + j] *= contactWeight;
+          const double held = scaleAt(f);
+          goal.setPosition(j, f,
+                           targets.position(j, f) + held * (planted[r] - targets.position(j, f)));
+          weight[static_cast<std::size_t>(f) * n + j] *= 1 + held * (contactWeight - 1);
         }
+      // Whatever the holds and the swing's edit add up to, the goal never moves faster than the
+      // limit: where it would, it follows at the limit and catches up. (Its weight stays: a
+      // goal that lags in a jump, held hard, would wrench the leg.)
+      if (speedLimit > 0) {
+        const double limit = speedLimit * fastest;
+        Eigen::Vector3d previous = goal.position(j, 0);
+        for (int f = 1; f < frames; ++f) {
+          Eigen::Vector3d step = goal.position(j, f) - previous;
+          const double length = step.norm();
+          if (length > limit) step *= limit / length;
+          previous += step;
+          goal.setPosition(j, f, previous);
+        }
+      }
     }
   }
 }
@@ -769,6 +801,9 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   if (!options.jointWeights.empty() &&
       static_cast<int>(options.jointWeights.size()) != skeleton.jointCount())
     throw std::logic_error("IK joint weights: one per joint");
+  if (!options.footHoldScale.empty() &&
+      static_cast<int>(options.footHoldScale.size()) != original.frameCount())
+    throw std::logic_error("IK foot hold scale: one per frame");
 
   // Work on the BVH layout of the take (identical world motion); limits come from the original.
   const SkeletalMotion bvh = toBvhLayout(skeleton, original);
@@ -799,7 +834,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
           : options.contacts;
   if (options.keepFeet)
     holdPlantedFeet(contacts, targets, originalPositions, original.fps(), options.contactWeight,
-                    options.footSpeedLimit, goal, weight);
+                    options.footSpeedLimit, options.footHoldScale, goal, weight);
 
   // Frames whose goals are the input's own positions keep the input pose exactly (it is the
   // solution: no residual, no pull): an edit confined to a few frames leaves every other frame

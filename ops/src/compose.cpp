@@ -160,9 +160,18 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
   }
   // Planted feet are held only on the frames a contact pulls the character: every other frame
   // keeps the character's own motion exactly (the IK leaves frames whose targets are unchanged).
+  // The hold follows the pull's own ramp, so the feet ease into it with the contact.
   std::vector<core::FootContacts> feet(count);
+  std::vector<std::vector<double>> holdScale(count);
   for (std::size_t i = 0; i < count; ++i) {
     if (!involved[i]) continue;
+    const int frameCount = positions[i].frameCount();
+    const int jointCount = positions[i].jointCount();
+    holdScale[i].assign(static_cast<std::size_t>(frameCount), 0.0);
+    for (int f = 0; f < frameCount; ++f)
+      for (int j = 0; j < jointCount; ++j)
+        holdScale[i][f] =
+            std::max(holdScale[i][f], pulls[i][static_cast<std::size_t>(f) * jointCount + j]);
     feet[i] = core::detectFootContacts(characters[i].take.skeleton, positions[i],
                                        characters[i].take.motion.fps());
     const int joints = positions[i].jointCount();
@@ -185,6 +194,7 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
       ik.frameWeights = weights[i];
       ik.keepFeet = true;
       ik.contacts = feet[i];
+      ik.footHoldScale = holdScale[i];
       // A contact over the first frame starts the solve cold with the full pull; twice the
       // usual iterations converge it, so that re-aiming moves the result where it should.
       ik.maxIterations = 8;

@@ -175,8 +175,8 @@ double largestStep(const Trajectories& p, int joint) {
 // Held feet ease out of their hold: on the exaggerated walks no foot joint moves faster from one
 // frame to the next than 1.2 × the input's fastest move of that joint (before the blended hold, a
 // released toe jumped 2.1 units in one frame on 02_01 against the input's 0.64), and the skate
-// over the stance frames, release steps included, stays below the input's. Measured: 1.14–1.18 ×,
-// skate 0.009–0.059 m/s against the input's 0.041–0.093.
+// over the stance frames, release steps included, stays below the input's. Measured: 1.14–1.17 ×,
+// skate 0.002–0.012 m/s against the input's 0.041–0.088.
 TEST(IkRealData, HeldFeetAreReleasedWithoutAPop) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   for (const char* path : {"asf-amc/02/02_01.amc", "bvh/cmu-cgspeed/131_01.bvh",

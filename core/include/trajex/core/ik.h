@@ -71,6 +71,9 @@ struct IkOptions {
   // Exaggerations use kExaggeratedFootSpeedLimit; a retargeting that speeds the steps up on
   // purpose uses none.
   double footSpeedLimit = 0;
+  // Per frame, 0 to 1: how much of the feet's hold applies there (empty: all of it). Frames at 0
+  // keep the targets' own foot motion, so a hold confined to some frames eases in with them.
+  std::vector<double> footHoldScale;
   FootContacts contacts;  // used with keepFeet; detected from the original when empty
   int threads = 0;        // 0 = TBB's default
   IkLinearSolver linearSolver = IkLinearSolver::Auto;
