@@ -45,7 +45,7 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   ik.progress = request.progress;
   if (t.fit) {
     // The joints whose end points were set matter most: the rest of the body gives way. Around
-    // each end frame their weight swells smoothly by kEndPointWeightGain, so the end point
+    // each end frame their weight swells smoothly by up to kEndPointWeightGain, so the end point
     // itself is all but a constraint while the frames around it stay smooth.
     const int n = take.skeleton.jointCount();
     const int frames = take.motion.frameCount();
@@ -58,10 +58,10 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
           double& w = ik.frameWeights[static_cast<std::size_t>(f) * n + j.joint];
           w = std::max(w, request.movedJointWeight);
           const double u = 1 - std::abs(f - seg.range.last) / static_cast<double>(reach);
-          if (u > 0) {
-            const double swell = u * u * (3 - 2 * u);
-            w = std::max(w, request.movedJointWeight * (1 + (kEndPointWeightGain - 1) * swell));
-          }
+          // Geometric, so the weight grows by the same ratio each frame: a jump from 2 to 40
+          // in one frame would make the IK's solution jump too.
+          if (u > 0) w = std::max(w, request.movedJointWeight *
+                                         std::pow(kEndPointWeightGain, u * u * (3 - 2 * u)));
         }
   }
   const double metresPerUnit = take.skeleton.lengthUnit().metresPerUnit;

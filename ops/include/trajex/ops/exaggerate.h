@@ -15,9 +15,11 @@
 
 namespace trajex::ops {
 
-// The IK weight of joints whose end points were set, relative to the rest of the body: they
-// matter most, the body gives way.
-inline constexpr double kMovedJointWeight = 20;
+// The IK weight of joints whose end points were set, relative to the rest of the body: twice
+// any other joint's over the range, so a stretch the arm cannot reach bends the body at the
+// waist instead of pulling it off its feet into one diagonal line; the end frame itself weighs
+// kEndPointWeightGain times more (see below).
+inline constexpr double kMovedJointWeight = 2;
 
 struct ExaggerateRequest {
   std::optional<FilterRequest> filter;  // a whole-take filter, or
@@ -35,7 +37,7 @@ struct ExaggerateRequest {
 inline constexpr double kEndPointToleranceMetres = 1e-3;
 inline constexpr int kEndPointPasses = 6;
 // How much more an end point weighs on its own frame than the moved joint elsewhere.
-inline constexpr double kEndPointWeightGain = 100;
+inline constexpr double kEndPointWeightGain = 1000;
 
 struct EndPointAfterIk {
   std::string joint;
