@@ -60,8 +60,9 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
           const double u = 1 - std::abs(f - seg.range.last) / static_cast<double>(reach);
           // Geometric, so the weight grows by the same ratio each frame: a jump from 2 to 40
           // in one frame would make the IK's solution jump too.
-          if (u > 0) w = std::max(w, request.movedJointWeight *
-                                         std::pow(kEndPointWeightGain, u * u * (3 - 2 * u)));
+          if (u > 0)
+            w = std::max(
+                w, request.movedJointWeight * std::pow(kEndPointWeightGain, u * u * (3 - 2 * u)));
         }
   }
   const double metresPerUnit = take.skeleton.lengthUnit().metresPerUnit;
