@@ -32,6 +32,21 @@ Loaded load(const std::string& dir, const char* path) {
   return l;
 }
 
+// The punch of CMU 02_05 the edits below stretch: the right wrist over frames 300–420.
+struct Punch : Loaded {
+  int wrist = 0;
+  FrameRange range{300, 420};
+  std::vector<FrameRange> ranges{range};
+  std::vector<int> joints;
+};
+Punch loadPunch(const std::string& dir) {
+  Punch p;
+  static_cast<Loaded&>(p) = load(dir, "asf-amc/02/02_05.amc");
+  p.wrist = p.joint("rwrist");
+  p.joints = {p.wrist};
+  return p;
+}
+
 // The paper's claim, measured on CMU 02_05 (punch), right wrist, frames 300-420, ends held.
 TEST(PaperClaim, EndPointsLieOnALineForSigmaInFrames) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
@@ -92,11 +107,11 @@ double p99VelocityChange(const Trajectories& p, int joint) {
 // change there plus 1.5 × max(1, K) × the input's 99th-percentile change for that joint.
 TEST(PaperClaim, StretchOfThePunchIsLocalAndEasesInAndOut) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
-  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
-  const int wrist = punch.joint("rwrist");
-  const FrameRange range{300, 420};
-  const std::vector<FrameRange> ranges{range};
-  const std::vector<int> joints{wrist};
+  const Punch punch = loadPunch(dir);
+  const int wrist = punch.wrist;
+  const FrameRange& range = punch.range;
+  const std::vector<FrameRange>& ranges = punch.ranges;
+  const std::vector<int>& joints = punch.joints;
   const FitOptions options;  // return over 0.3 s, ease in over 0.1 s
   const int blendEnd = range.last + static_cast<int>(std::round(options.blendS * punch.fps));
   for (const double k : {0.5, 2.0, 3.0, 5.0}) {
@@ -147,20 +162,17 @@ double shapeError(const Trajectories& input, const Trajectories& result, int joi
 // (after the ease-in's first 0.1 s). Measured: 0.01–1.5 %.
 TEST(PaperClaim, SquashAndStretchOfThePunchInterpolateBetweenBracketingWidths) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
-  const Loaded punch = load(dir, "asf-amc/02/02_05.amc");
-  const int wrist = punch.joint("rwrist");
-  const FrameRange range{300, 420};
-  const std::vector<FrameRange> ranges{range};
-  const std::vector<int> joints{wrist};
-  const FitResult same = stretch(punch.positions, punch.fps, ranges, joints, 1.0);
+  const Punch punch = loadPunch(dir);
+  const int wrist = punch.wrist;
+  const FitResult same = stretch(punch.positions, punch.fps, punch.ranges, punch.joints, 1.0);
   EXPECT_LT((same.positions.data() - punch.positions.data()).cwiseAbs().maxCoeff(), 1e-9);
-  const double chord =
-      (punch.positions.position(wrist, range.last) - punch.positions.position(wrist, range.first))
-          .norm();
+  const double chord = (punch.positions.position(wrist, punch.range.last) -
+                        punch.positions.position(wrist, punch.range.first))
+                           .norm();
   const int easeIn = static_cast<int>(std::round(FitOptions{}.easeInS * punch.fps));
   for (const double k : {0.25, 0.5, 0.75, 1.5, 2.0, 3.0, 5.0, 10.0}) {
     SCOPED_TRACE(k);
-    const FitResult r = stretch(punch.positions, punch.fps, ranges, joints, k);
+    const FitResult r = stretch(punch.positions, punch.fps, punch.ranges, punch.joints, k);
     const JointFit& fit = r.segments[0].joints[0];
     EXPECT_EQ(fit.method, FitMethod::Interpolate);
     EXPECT_TRUE(fit.fromInput);
@@ -170,8 +182,8 @@ TEST(PaperClaim, SquashAndStretchOfThePunchInterpolateBetweenBracketingWidths) {
     EXPECT_LE(std::min(1.0, fit.gain2), k + 1e-12);
     EXPECT_GE(std::max(1.0, fit.gain2), k - 1e-12);
     EXPECT_LT(fit.endError, 1e-9);
-    const double error =
-        shapeError(punch.positions, r.positions, wrist, range.first + easeIn, range.last);
+    const double error = shapeError(punch.positions, r.positions, wrist, punch.range.first + easeIn,
+                                    punch.range.last);
     std::cout << "K " << k << ": widths input, " << fit.sigma2.toString() << ", w " << fit.weight
               << ", shape error " << 100 * error / (k * chord) << " % of K x chord\n";
     if (k >= 0.5 && k <= 5) {
