@@ -37,6 +37,8 @@ trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentat
   LIBS trajex::segmentation)
 
 trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::ops)
+trajex_add_test(ops_realdata_tests LABEL realdata SOURCES ops/exaggerate_realdata_test.cpp
+  LIBS trajex::ops)
 
 if(TRAJEX_BUILD_VIS)
   trajex_add_test(vis_render_tests LABEL render SOURCES vis/render_test.cpp LIBS trajex::vis)

@@ -43,6 +43,7 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   ik.jointLimits = request.jointLimits;
   ik.threads = request.threads;
   ik.progress = request.progress;
+  std::vector<double> plainWeights;  // the moved joints' weight without the end frames' swell
   if (t.fit) {
     // The joints whose end points were set matter most: the rest of the body gives way. Around
     // each end frame their weight swells smoothly by up to kEndPointWeightGain, so the end point
@@ -57,6 +58,25 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
         for (int f = 0; f < frames; ++f) {
           double& w = ik.frameWeights[static_cast<std::size_t>(f) * n + j.joint];
           w = std::max(w, request.movedJointWeight);
+        }
+    // The joints a moved one carries along (its hand and fingers, ops::fitEndPoints) follow it
+    // without pulling: at full weight, five joints a stretch cannot reach drag the body after
+    // them.
+    for (int d = 0; d < n; ++d) {
+      if (std::find(t.movedJoints.begin(), t.movedJoints.end(), d) != t.movedJoints.end()) continue;
+      int up = take.skeleton.parent(d);
+      while (up >= 0 &&
+             std::find(t.movedJoints.begin(), t.movedJoints.end(), up) == t.movedJoints.end())
+        up = take.skeleton.parent(up);
+      if (up < 0) continue;
+      for (int f = 0; f < frames; ++f)
+        ik.frameWeights[static_cast<std::size_t>(f) * n + d] = kCarriedJointWeight;
+    }
+    plainWeights = ik.frameWeights;
+    for (const core::SegmentFit& seg : t.fit->segments)
+      for (const core::JointFit& j : seg.joints)
+        for (int f = 0; f < frames; ++f) {
+          double& w = ik.frameWeights[static_cast<std::size_t>(f) * n + j.joint];
           const double u = 1 - std::abs(f - seg.range.last) / static_cast<double>(reach);
           // Geometric, so the weight grows by the same ratio each frame: a jump from 2 to 40
           // in one frame would make the IK's solution jump too.
@@ -106,6 +126,14 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
       aimed = std::move(next);
       worst = missed;
       passes = pass + 1;
+    }
+    // Held feet come first: an end point the body can meet only by dragging its planted feet
+    // is out of reach. Then the moved joints keep their plain weight and the shortfall is
+    // reported.
+    if (request.keepFeet && solved.report.footMoveOverInput > kHeldFootMoveLimit) {
+      ik.frameWeights = plainWeights;
+      solved = solve(t.targets);
+      ++passes;
     }
   }
   ExaggerateResult out;

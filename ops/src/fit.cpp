@@ -9,6 +9,31 @@
 
 namespace trajex::ops {
 
+namespace {
+// Joints below a moved one that have no target of their own move with their nearest moved
+// ancestor: a stretched wrist carries the hand and fingers along, instead of leaving their
+// targets where the hand was (the IK would then twist the hand towards them at the end frame).
+void carryDescendants(const core::Skeleton& skeleton, const core::Trajectories& input,
+                      core::FitResult& fit) {
+  const int n = skeleton.jointCount();
+  std::vector<char> moved(static_cast<std::size_t>(n), 0);
+  for (const core::SegmentFit& s : fit.segments)
+    for (const core::JointFit& j : s.joints)
+      if (j.method != core::FitMethod::Unchanged) moved[j.joint] = 1;
+  for (int j = 0; j < n; ++j) {
+    if (moved[j]) continue;
+    bool targeted = false;
+    for (const core::SegmentFit& s : fit.segments)
+      for (const core::JointFit& t : s.joints) targeted = targeted || t.joint == j;
+    if (targeted) continue;
+    int carrier = skeleton.parent(j);
+    while (carrier >= 0 && !moved[carrier]) carrier = skeleton.parent(carrier);
+    if (carrier < 0) continue;
+    fit.positions.joint(j) = input.joint(j) + (fit.positions.joint(carrier) - input.joint(carrier));
+  }
+}
+}  // namespace
+
 FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& positions,
                        const FitRequest& request) {
   const int frames = take.motion.frameCount();
@@ -72,6 +97,7 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
   } catch (const core::InputError& e) {
     throw e.within(take.motionPath);
   }
+  carryDescendants(take.skeleton, positions, fit);
   if (!fit.positions.data().allFinite())
     throw core::InputError(request.targets.empty() ? "--stretch" : "--target", 0,
                            "the end points cannot be reached with finite trajectories");

@@ -319,8 +319,8 @@ TEST_F(Cli, StretchReportsTheFitAndReachesTheTarget) {
 
 // End points are met after IK: the punch stretched ×3 and an off-line point the arm can reach
 // (7.3 units from the shoulder, the arm is 8.4) end within 1 mm of their targets; a point 2.8 m
-// above the ground with the feet held is reported with its shortfall in metres (4 cm: the end
-// point outweighs the feet, so the body is lifted towards it). The same from a
+// above the ground with the feet held is reported with its shortfall in metres (2.4 m: held feet
+// come first, the end point is not allowed to lift the body off them). The same from a
 // scene, which runs the same operation. Measured: 0.14 mm and 0.41 mm.
 TEST_F(Cli, EndPointsAreMetAfterIk) {
   TRAJEX_REQUIRE_REAL_DATA(data);
@@ -348,7 +348,7 @@ TEST_F(Cli, EndPointsAreMetAfterIk) {
   }
   const auto far = endPoint("--target rwrist=6,80,-3 --keep-feet");
   EXPECT_FALSE(far["reached"].get<bool>());
-  EXPECT_GT(far["end_point_error_after_ik_m"].get<double>(), 1e-3);
+  EXPECT_GT(far["end_point_error_after_ik_m"].get<double>(), 1.0);
   EXPECT_NEAR(far["end_point_error_after_ik_m"].get<double>(),
               far["end_point_error_after_ik"].get<double>() * 0.056444, 1e-3);
   // A scene's stretch goes through the same operation.

@@ -93,7 +93,7 @@ TEST(Scene, EndPointStretchAndTargetsReadBackAndAreReached) {
       {"name": "a", "file": ")" +
                      walk + R"(",
        "exaggerate": {"stretch": 2, "joints": ["LeftWrist"], "frames": [100, 220],
-                      "sigma_range": ["0.5f", "0.9f"]}},
+                      "sigma_range": ["0.5f", "0.9f"], "keep_feet": false}},
       {"name": "b", "file": ")" +
                      walk + R"(",
        "exaggerate": {"targets": {"RightWrist": [)" +
@@ -110,8 +110,8 @@ TEST(Scene, EndPointStretchAndTargetsReadBackAndAreReached) {
   EXPECT_EQ(r.characters[0].exaggerate->sigma2, "0.9f");
   ASSERT_EQ(r.characters[1].exaggerate->targets.size(), 1u);
   EXPECT_NEAR(r.characters[1].exaggerate->targets[0].second[0], target.x(), 1e-5);
-  // Built: the stretched wrist ends twice as far along its chord; the targeted one reaches its
-  // target (up to the IK's tracking of an arm that must stay rigid).
+  // Built: the stretched wrist ends twice as far along its chord (a second of walking: the body
+  // is pulled along, its feet free); the targeted one reaches its target.
   const auto built = ops::compose(s).characters;
   const core::Trajectories a = core::jointPositions(built[0].take.skeleton, built[0].take.motion);
   const Eigen::Vector3d chord = p0.position(lw, 220) - p0.position(lw, 100);

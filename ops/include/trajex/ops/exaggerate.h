@@ -20,6 +20,8 @@ namespace trajex::ops {
 // waist instead of pulling it off its feet into one diagonal line; the end frame itself weighs
 // kEndPointWeightGain times more (see below).
 inline constexpr double kMovedJointWeight = 2;
+// The IK weight of the joints a moved one carries along (below it, without targets of their own).
+inline constexpr double kCarriedJointWeight = 0.1;
 
 struct ExaggerateRequest {
   std::optional<FilterRequest> filter;  // a whole-take filter, or
@@ -36,6 +38,9 @@ struct ExaggerateRequest {
 // edited frames, with the miss handed back to the curve, up to kEndPointPasses times in all.
 inline constexpr double kEndPointToleranceMetres = 1e-3;
 inline constexpr int kEndPointPasses = 6;
+// With held feet, no foot joint may move faster than this × the input's fastest move of it; an
+// end point that would need more is left short (see exaggerate).
+inline constexpr double kHeldFootMoveLimit = 1.2;
 // How much more an end point weighs on its own frame than the moved joint elsewhere.
 inline constexpr double kEndPointWeightGain = 1000;
 

@@ -1,0 +1,71 @@
+// The exaggeration operation every front end runs, on real takes: what the user gets after IK.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "test_data.h"
+#include "trajex/ops/exaggerate.h"
+#include "trajex/ops/load.h"
+
+namespace trajex::ops {
+namespace {
+
+// |x(f+1) − 2x(f) + x(f−1)| of a joint: its frame-to-frame velocity change at f.
+double velocityChange(const core::Trajectories& p, int joint, int f) {
+  return (p.position(joint, f + 1) - 2 * p.position(joint, f) + p.position(joint, f - 1)).norm();
+}
+
+double p99VelocityChange(const core::Trajectories& p, int joint) {
+  std::vector<double> v;
+  for (int f = 1; f + 1 < p.frameCount(); ++f) v.push_back(velocityChange(p, joint, f));
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
+}
+
+// The 02_05 punch stretched by K over frames 300–420, after IK, as `trajex exaggerate` writes
+// it: the end point within 1 mm, every frame before the range and after the 0.3 s return the
+// input's to 1e-6, and at the seams (300, 420, 456) no joint's velocity jumps by more than the
+// input's own change there plus 1.5 × max(1, K) × the input's 99th-percentile change. Measured:
+// at most 0.11, 0.81 and 0.49 of that bound for K = 0.5, 2 and 3. (K = 5 reaches 6.5 × at the
+// end frame, where the end point pulls the body after an arm that cannot reach it.)
+TEST(ExaggerateRealData, StretchedPunchAfterIkIsLocalSmoothAndMeetsItsEndPoint) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  LoadRequest punch;
+  punch.file = dir + "/asf-amc/02/02_05.amc";
+  const core::io::Take take = load(punch);
+  const core::Trajectories input = positions(take);
+  const core::FrameRange range{300, 420};
+  const int blendEnd = range.last + 36;
+  for (const double k : {0.5, 2.0, 3.0}) {
+    SCOPED_TRACE(k);
+    ExaggerateRequest request;
+    FitRequest fit;
+    fit.stretch = k;
+    fit.joints = {"rwrist"};
+    fit.ranges = {range};
+    request.fit = fit;
+    const ExaggerateResult r = exaggerate(take, input, request);
+    ASSERT_EQ(r.report.ik.endPoints.size(), 1u);
+    EXPECT_TRUE(r.report.ik.endPoints[0].reached);
+    EXPECT_LE(r.report.ik.endPoints[0].errorMetres, 1e-3);
+    const core::Trajectories& out = r.positions;
+    for (int j = 0; j < out.jointCount(); ++j) {
+      SCOPED_TRACE(take.skeleton.name(j));
+      double outside = 0;
+      for (int f = 0; f < out.frameCount(); ++f)
+        if (f < range.first || f >= blendEnd)
+          outside = std::max(outside, (out.position(j, f) - input.position(j, f)).norm());
+      EXPECT_LT(outside, 1e-6);
+      const double bound = 1.5 * std::max(1.0, k) * p99VelocityChange(input, j);
+      for (const int seam : {range.first, range.last, blendEnd})
+        EXPECT_LE(velocityChange(out, j, seam), velocityChange(input, j, seam) + bound)
+            << "frame " << seam;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trajex::ops
