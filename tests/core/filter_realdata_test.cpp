@@ -8,6 +8,7 @@
 #include <iostream>
 #include <vector>
 
+#include "motion_checks.h"
 #include "test_data.h"
 #include "trajex/core/endpoint_fit.h"
 #include "trajex/core/io/reader.h"
@@ -88,18 +89,8 @@ TEST(PaperClaim, StretchOfThePunchInterpolatesAndHitsTheTarget) {
   EXPECT_TRUE(r.positions.data().allFinite());
 }
 
-// Largest frame-to-frame velocity change |x(f+1) − 2x(f) + x(f−1)| of a joint at frame f.
-double velocityChange(const Trajectories& p, int joint, int f) {
-  return (p.position(joint, f + 1) - 2 * p.position(joint, f) + p.position(joint, f - 1)).norm();
-}
-
-// The input's 99th percentile of that change over the whole take, per joint.
-double p99VelocityChange(const Trajectories& p, int joint) {
-  std::vector<double> v;
-  for (int f = 1; f + 1 < p.frameCount(); ++f) v.push_back(velocityChange(p, joint, f));
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
-}
+using test::p99VelocityChange;
+using test::velocityChange;
 
 // An end-point edit of the punch stays local: frames before the range and after its 0.3 s
 // return equal the input exactly, the end point is still met, and at the seams (the range's

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "motion_checks.h"
 #include "test_data.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/load.h"
@@ -13,17 +14,8 @@
 namespace trajex::ops {
 namespace {
 
-// |x(f+1) − 2x(f) + x(f−1)| of a joint: its frame-to-frame velocity change at f.
-double velocityChange(const core::Trajectories& p, int joint, int f) {
-  return (p.position(joint, f + 1) - 2 * p.position(joint, f) + p.position(joint, f - 1)).norm();
-}
-
-double p99VelocityChange(const core::Trajectories& p, int joint) {
-  std::vector<double> v;
-  for (int f = 1; f + 1 < p.frameCount(); ++f) v.push_back(velocityChange(p, joint, f));
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
-}
+using test::p99VelocityChange;
+using test::velocityChange;
 
 // The 02_05 punch stretched by K over frames 300–420, after IK, as `trajex exaggerate` writes
 // it: the end point within 1 mm, every frame before the range and after the 0.3 s return the
