@@ -62,16 +62,9 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
     // The joints a moved one carries along (its hand and fingers, ops::fitEndPoints) follow it
     // without pulling: at full weight, five joints a stretch cannot reach drag the body after
     // them.
-    for (int d = 0; d < n; ++d) {
-      if (std::find(t.movedJoints.begin(), t.movedJoints.end(), d) != t.movedJoints.end()) continue;
-      int up = take.skeleton.parent(d);
-      while (up >= 0 &&
-             std::find(t.movedJoints.begin(), t.movedJoints.end(), up) == t.movedJoints.end())
-        up = take.skeleton.parent(up);
-      if (up < 0) continue;
+    for (int d : t.fit->carriedJoints)
       for (int f = 0; f < frames; ++f)
         ik.frameWeights[static_cast<std::size_t>(f) * n + d] = kCarriedJointWeight;
-    }
     plainWeights = ik.frameWeights;
     for (const core::SegmentFit& seg : t.fit->segments)
       for (const core::JointFit& j : seg.joints)

@@ -13,8 +13,9 @@ namespace {
 // Joints below a moved one that have no target of their own move with their nearest moved
 // ancestor: a stretched wrist carries the hand and fingers along, instead of leaving their
 // targets where the hand was (the IK would then twist the hand towards them at the end frame).
-void carryDescendants(const core::Skeleton& skeleton, const core::Trajectories& input,
-                      core::FitResult& fit) {
+std::vector<int> carryDescendants(const core::Skeleton& skeleton, const core::Trajectories& input,
+                                  core::FitResult& fit) {
+  std::vector<int> carried;
   const int n = skeleton.jointCount();
   std::vector<char> moved(static_cast<std::size_t>(n), 0);
   for (const core::SegmentFit& s : fit.segments)
@@ -30,7 +31,9 @@ void carryDescendants(const core::Skeleton& skeleton, const core::Trajectories& 
     while (carrier >= 0 && !moved[carrier]) carrier = skeleton.parent(carrier);
     if (carrier < 0) continue;
     fit.positions.joint(j) = input.joint(j) + (fit.positions.joint(carrier) - input.joint(carrier));
+    carried.push_back(j);
   }
+  return carried;
 }
 }  // namespace
 
@@ -97,7 +100,7 @@ FitResult fitEndPoints(const core::io::Take& take, const core::Trajectories& pos
   } catch (const core::InputError& e) {
     throw e.within(take.motionPath);
   }
-  carryDescendants(take.skeleton, positions, fit);
+  out.carriedJoints = carryDescendants(take.skeleton, positions, fit);
   if (!fit.positions.data().allFinite())
     throw core::InputError(request.targets.empty() ? "--stretch" : "--target", 0,
                            "the end points cannot be reached with finite trajectories");

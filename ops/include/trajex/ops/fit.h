@@ -46,6 +46,8 @@ struct FitReport {
 struct FitResult {
   core::Trajectories positions;
   std::vector<core::SegmentFit> segments;
+  // Joints below a moved one, without targets of their own, that move with it (a wrist's hand).
+  std::vector<int> carriedJoints;
   FitReport report;
 };
 
