@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "trajex/core/convolution.h"
+#include "trajex/core/easing.h"
 #include "trajex/core/error.h"
 #include "trajex/core/trajectory_filter.h"
 
@@ -100,11 +101,6 @@ EditWindow editWindow(const FitOptions& options, double fps, const FrameRange& r
   w.blend = static_cast<int>(
       std::min(std::round(options.blendS * fps), static_cast<double>(frames - 1 - range.last)));
   return w;
-}
-
-double smoothstep(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * (3 - 2 * u);
 }
 
 // Writes input + offset over the range (offset n × 3, zero at a), eased in over its first

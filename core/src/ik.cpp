@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "trajex/core/bvh_layout.h"
+#include "trajex/core/easing.h"
 #include "trajex/core/error.h"
 #include "trajex/core/joint_names.h"
 #include "trajex/core/kinematics.h"
@@ -596,11 +597,6 @@ double largestFrameMove(const Trajectories& positions, int joint) {
       .maxCoeff();
 }
 
-double smoothstep(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * (3 - 2 * u);
-}
-
 // Holds each planted foot still over its contact and, given a speed limit, keeps it from moving
 // faster than `speedLimit` × the joint's largest per-frame move in the input.
 //
@@ -638,7 +634,7 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
     for (int j : contacts.feet[i]) {
       const double fastest = std::max(largestFrameMove(input, j), 1e-12);
       std::vector<Eigen::Vector3d> planted(runs);
-      std::vector<int> in(runs), out(runs), roomIn(runs), roomOut(runs);
+      std::vector<int> in(runs), out(runs);
       for (int r = 0; r < runs; ++r) {
         planted[r].setZero();
         for (int f = starts[r]; f <= ends[r]; ++f) planted[r] += targets.position(j, f);
@@ -652,10 +648,10 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
               std::max(kHoldBlendS * fps, 1.5 * offset / (kHoldSpeedShare * fastest));
           return std::min(static_cast<int>(std::ceil(wanted)), room);
         };
-        roomIn[r] = r == 0 ? starts[r] : (starts[r] - ends[r - 1] - 1) / 2;
-        roomOut[r] = r + 1 == runs ? frames - 1 - ends[r] : (starts[r + 1] - ends[r] - 1) / 2;
-        in[r] = blendFrames(starts[r], roomIn[r]);
-        out[r] = blendFrames(ends[r], roomOut[r]);
+        // Each blend has at most half the swing to the neighbouring contact, or the take's end.
+        in[r] = blendFrames(starts[r], r == 0 ? starts[r] : (starts[r] - ends[r - 1] - 1) / 2);
+        out[r] = blendFrames(
+            ends[r], r + 1 == runs ? frames - 1 - ends[r] : (starts[r + 1] - ends[r] - 1) / 2);
       }
       // The goal of frame f with the swing's edit scaled by `scale`, and how much of a hold is
       // on it; `next` is the contact at or after f (runs past the last).

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "trajex/core/easing.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/kinematics.h"
@@ -57,8 +58,7 @@ core::io::Take place(const core::io::Take& take, const scene::CharacterSpec& spe
 // Pull of a blend frame `k` frames outside a contact's range of `blend` frames: smoothstep from 1
 // next to the range down to 0 just beyond the blend, so the pull and its rate are continuous.
 double blendPull(int k, int blend) {
-  const double s = static_cast<double>(blend + 1 - k) / (blend + 1);
-  return s * s * (3 - 2 * s);
+  return core::smoothstep(static_cast<double>(blend + 1 - k) / (blend + 1));
 }
 
 // The IK passes aim well under the tolerance (a tenth of it) so that the held gap is not left

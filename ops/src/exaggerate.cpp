@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "trajex/core/easing.h"
 #include "trajex/core/error.h"
 
 namespace trajex::ops {
@@ -75,7 +76,7 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
           // in one frame would make the IK's solution jump too.
           if (u > 0)
             w = std::max(
-                w, request.movedJointWeight * std::pow(kEndPointWeightGain, u * u * (3 - 2 * u)));
+                w, request.movedJointWeight * std::pow(kEndPointWeightGain, core::smoothstep(u)));
         }
   }
   const double metresPerUnit = take.skeleton.lengthUnit().metresPerUnit;

@@ -17,16 +17,14 @@ std::vector<int> carryDescendants(const core::Skeleton& skeleton, const core::Tr
                                   core::FitResult& fit) {
   std::vector<int> carried;
   const int n = skeleton.jointCount();
-  std::vector<char> moved(static_cast<std::size_t>(n), 0);
+  std::vector<char> moved(static_cast<std::size_t>(n), 0), targeted(moved);
   for (const core::SegmentFit& s : fit.segments)
-    for (const core::JointFit& j : s.joints)
+    for (const core::JointFit& j : s.joints) {
+      targeted[j.joint] = 1;
       if (j.method != core::FitMethod::Unchanged) moved[j.joint] = 1;
+    }
   for (int j = 0; j < n; ++j) {
-    if (moved[j]) continue;
-    bool targeted = false;
-    for (const core::SegmentFit& s : fit.segments)
-      for (const core::JointFit& t : s.joints) targeted = targeted || t.joint == j;
-    if (targeted) continue;
+    if (targeted[j]) continue;
     int carrier = skeleton.parent(j);
     while (carrier >= 0 && !moved[carrier]) carrier = skeleton.parent(carrier);
     if (carrier < 0) continue;
