@@ -12,6 +12,7 @@ add_library(trajex_cli_commands STATIC
   src/exaggerate_command.cpp
   src/retarget_command.cpp
   src/compose_command.cpp
+  src/segment_options.cpp
   src/segment_command.cpp
   src/batch_command.cpp
 )

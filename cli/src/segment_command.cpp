@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "segment_options.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
@@ -17,40 +18,12 @@ namespace trajex::cli {
 namespace {
 struct SegmentArgs {
   ops::LoadRequest take;
-  std::string method = "log";
-  std::vector<std::string> sigmas{"0.1s"};
-  double window = 1.5;
-  std::string minLength = "3s";
-  double threshold = 0.4;
-  double prominence = 0.1;
-  bool vote = false;
-  int votes = 0;
+  SegmentMethodArgs method;
   std::string output;
   std::string json;
   std::string cue;
   std::string clips;
-  segmentation::PcaOptions pca;
-  segmentation::PpcaOptions ppca;
 };
-
-segmentation::SegmentRequest segmentRequest(const SegmentArgs& a) {
-  segmentation::SegmentRequest request;
-  request.method = core::parseChoice<segmentation::SegmentMethod>(a.method, "--method");
-  request.pca = a.pca;
-  request.ppca = a.ppca;
-  if (core::choiceRow(request.method).readsFilterResponse) {
-    request.cue.sigmas.clear();
-    for (const std::string& s : a.sigmas)
-      request.cue.sigmas.push_back(ops::parseSigma(s, "--sigma"));
-    request.cue.windowS = a.window;
-    request.cuts.minSegmentS = ops::parseSeconds(a.minLength, "--min-length");
-    request.cuts.threshold = a.threshold;
-    request.cuts.prominence = a.prominence;
-    request.vote = a.vote;
-    request.voting = {a.votes, 0.5};
-  }
-  return request;
-}
 }  // namespace
 
 Action addSegmentCommand(CLI::App& app) {
@@ -58,33 +31,7 @@ Action addSegmentCommand(CLI::App& app) {
       app.add_subcommand("segment", "Cut a take into clips where the filter response changes");
   auto a = std::make_shared<SegmentArgs>();
   addTakeOptions(*cmd, a->take);
-  addChoiceOption<segmentation::SegmentMethod>(*cmd, "--method", a->method, "The method:")
-      ->capture_default_str();
-  cmd->add_option("--sigma", a->sigmas, "Filter widths (repeat for several scales), e.g. 0.1s")
-      ->capture_default_str();
-  cmd->add_option("--window", a->window, "Novelty window on each side of a frame, seconds")
-      ->check(numberFrom(1e-3, 3600.0))
-      ->capture_default_str();
-  cmd->add_option("--min-length", a->minLength, "Shortest segment, e.g. 3s")->capture_default_str();
-  cmd->add_option("--threshold", a->threshold, "A cut's cue value relative to the take's maximum")
-      ->check(numberFrom(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_option("--prominence", a->prominence,
-                  "A cut's prominence relative to the take's maximum cue value")
-      ->check(numberFrom(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_flag("--vote", a->vote,
-                "With several --sigma: each width cuts on its own and the cuts are voted on");
-  cmd->add_option("--votes", a->votes, "Votes a cut needs with --vote (default: a majority)")
-      ->check(numberFrom(0, 100));
-  cmd->add_option("--pca-ksigma", a->pca.kSigma,
-                  "pca: a cut is an error derivative this many deviations above its mean")
-      ->check(numberFrom(1e-3, 1e3))
-      ->capture_default_str();
-  cmd->add_option("--ppca-rise", a->ppca.peakRise,
-                  "ppca: a cut is a peak of the distance H this far above the valley before it")
-      ->check(numberFrom(1e-3, 1e9))
-      ->capture_default_str();
+  addSegmentMethodOptions(*cmd, a->method);
   cmd->add_option("-o,--output", a->output,
                   "Segments CSV (segment,start_frame,end_frame,start_s,end_s,score)")
       ->required();
@@ -92,7 +39,7 @@ Action addSegmentCommand(CLI::App& app) {
   cmd->add_option("--cue", a->cue, "The cue as CSV (frame,time,cue)");
   cmd->add_option("--export-clips", a->clips, "Folder for one BVH per segment");
   return [a] {
-    const segmentation::SegmentRequest request = segmentRequest(*a);
+    const segmentation::SegmentRequest request = segmentRequest(a->method);
     const core::io::Take take = ops::load(a->take);
     using core::io::OutputKind;
     ops::checkOutputs(
