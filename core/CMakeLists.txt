@@ -14,6 +14,7 @@ add_library(trajex_core
   src/endpoint_fit.cpp
   src/ik.cpp
   src/retarget.cpp
+  src/motion_join.cpp
   src/io/text.cpp
   src/io/atomic_file.cpp
   src/io/bvh_reader.cpp
