@@ -11,6 +11,7 @@ add_library(trajex_ops
   src/retarget.cpp
   src/compose.cpp
   src/segment.cpp
+  src/segment_benchmark.cpp
   src/show.cpp
   src/report_json.cpp
 )
@@ -18,6 +19,6 @@ add_library(trajex::ops ALIAS trajex_ops)
 target_include_directories(trajex_ops PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trajex_ops
   PUBLIC trajex::core trajex::scene trajex::segmentation nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt)
+  PRIVATE fmt::fmt TBB::tbb)
 trajex_set_warnings(trajex_ops)
 trajex_install_library(trajex_ops)

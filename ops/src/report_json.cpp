@@ -197,4 +197,61 @@ json toJson(const ContactReport& c) {
           {"frames_are_zero_based", true}};
 }
 
+namespace {
+
+json cutScoreJson(const CutScore& s) {
+  return {{"tp", s.tp},         {"fp", s.fp}, {"fn", s.fn}, {"precision", s.precision},
+          {"recall", s.recall}, {"f1", s.f1}};
+}
+
+json evaluationJson(const segmentation::Evaluation& e) {
+  return {{"tp", e.tp},         {"fp", e.fp}, {"fn", e.fn}, {"precision", e.precision},
+          {"recall", e.recall}, {"f1", e.f1}};
+}
+
+}  // namespace
+
+json toJson(const BenchmarkReport& r) {
+  json takes = json::array();
+  for (const BenchmarkTakeResult& t : r.takes) {
+    json entry = {{"name", t.name},     {"file", t.file},       {"kind", t.kind},
+                  {"family", t.family}, {"half", t.half},       {"fps", t.fps},
+                  {"frames", t.frames}, {"true_cuts", t.truth}, {"predicted_cuts", t.predicted}};
+    if (t.kind == "joined") {
+      entry["within_0_5s"] = evaluationJson(t.within05);
+      entry["within_1s"] = evaluationJson(t.within1);
+    }
+    takes.push_back(std::move(entry));
+  }
+  json families = json::object();
+  for (const auto& [name, f] : r.families) {
+    json entry = json::object();
+    if (f.joinedTakes > 0)
+      entry["joined"] = {{"takes", f.joinedTakes},
+                         {"within_0_5s", cutScoreJson(f.within05)},
+                         {"within_1s", cutScoreJson(f.within1)}};
+    if (f.steadyTakes > 0)
+      entry["steady"] = {{"takes", f.steadyTakes},
+                         {"minutes", f.steadyMinutes},
+                         {"cuts", f.steadyCuts},
+                         {"false_cuts_per_minute", f.steadyCutsPerMinute}};
+    families[name] = std::move(entry);
+  }
+  return {{"folder", r.folder},
+          {"half", r.half},
+          {"joined",
+           {{"takes", r.joinedTakes},
+            {"within_0_5s", cutScoreJson(r.within05)},
+            {"within_1s", cutScoreJson(r.within1)}}},
+          {"steady",
+           {{"takes", r.steadyTakes},
+            {"minutes", r.steadyMinutes},
+            {"cuts", r.steadyCuts},
+            {"false_cuts_per_minute", r.steadyCutsPerMinute}}},
+          {"families", families},
+          {"takes", takes},
+          {"seconds", r.seconds},
+          {"frames_are_zero_based", true}};
+}
+
 }  // namespace trajex::ops

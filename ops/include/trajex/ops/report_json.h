@@ -12,6 +12,7 @@
 #include "trajex/ops/fit.h"
 #include "trajex/ops/retarget.h"
 #include "trajex/ops/segment.h"
+#include "trajex/ops/segment_benchmark.h"
 
 namespace trajex::ops {
 
@@ -21,6 +22,7 @@ nlohmann::json toJson(const ExaggerateReport& report, const core::Skeleton& skel
 nlohmann::json toJson(const RetargetReport& report);
 nlohmann::json toJson(const EvaluateReport& report);
 nlohmann::json toJson(const ContactReport& report);
+nlohmann::json toJson(const BenchmarkReport& report);
 
 // Text of a JSON document as trajex writes it: indented, one newline at the end, bytes that are
 // not UTF-8 (names from other systems) replaced rather than an error.
