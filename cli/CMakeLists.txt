@@ -14,6 +14,8 @@ add_library(trajex_cli_commands STATIC
   src/compose_command.cpp
   src/segment_options.cpp
   src/segment_command.cpp
+  src/segment_eval_command.cpp
+  src/segment_benchmark_command.cpp
   src/batch_command.cpp
 )
 target_include_directories(trajex_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -23,6 +25,9 @@ if(TRAJEX_BUILD_VIS)
   # Public: commands.h declares the render and plot commands only then.
   target_compile_definitions(trajex_cli_commands PUBLIC TRAJEX_HAS_VIS=1)
 endif()
+# segment-benchmark finds the bundled walk in the source tree when trajex is not installed.
+target_compile_definitions(trajex_cli_commands PRIVATE
+  TRAJEX_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(trajex_cli_commands
   PUBLIC trajex::ops trajex::batch CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
@@ -32,6 +37,8 @@ add_executable(trajex src/main.cpp)
 target_link_libraries(trajex PRIVATE trajex_cli_commands fmt::fmt)
 trajex_set_warnings(trajex)
 install(TARGETS trajex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The bundled walk, a steady take of `trajex segment-benchmark`.
+install(FILES ${PROJECT_SOURCE_DIR}/data/demo/walk.bvh DESTINATION ${CMAKE_INSTALL_DATADIR}/trajex/demo)
 
 # The man page is made from the built program's --help (help2man), so it lists the options the
 # program has.

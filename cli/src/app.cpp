@@ -36,6 +36,7 @@ CommandLine makeApp() {
   add(addComposeCommand);
   add(addSegmentCommand);
   add(addSegmentEvalCommand);
+  add(addSegmentBenchmarkCommand);
   add(addBatchCommand);
 #ifdef TRAJEX_HAS_VIS
   add(addRenderCommand);

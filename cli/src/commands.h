@@ -18,6 +18,7 @@ Action addRetargetCommand(CLI::App& app);
 Action addComposeCommand(CLI::App& app);
 Action addSegmentCommand(CLI::App& app);
 Action addSegmentEvalCommand(CLI::App& app);
+Action addSegmentBenchmarkCommand(CLI::App& app);
 Action addBatchCommand(CLI::App& app);
 #ifdef TRAJEX_HAS_VIS
 Action addRenderCommand(CLI::App& app);
