@@ -35,8 +35,7 @@ JoinedMotion joinMotions(const Skeleton& skeleton, std::span<const Motion> piece
                                   " is of another skeleton");
     const int in = k > 0 ? fadeFrames[k - 1] : 0;
     const int out = k + 1 < count ? fadeFrames[k] : 0;
-    if ((k > 0 && in < 1) || (k + 1 < count && out < 1) || pieces[k].frameCount() < in + out ||
-        pieces[k].frameCount() < 1)
+    if ((k > 0 && in < 1) || (k + 1 < count && out < 1) || pieces[k].frameCount() <= in + out)
       throw std::invalid_argument("joinMotions: piece " + std::to_string(k) +
                                   " is shorter than its fades");
   }
@@ -46,69 +45,88 @@ JoinedMotion joinMotions(const Skeleton& skeleton, std::span<const Motion> piece
   out.pieceFirst.resize(count);
   int frames = pieces[0].frameCount();
   for (std::size_t k = 1; k < count; ++k) {
-    const Motion& prev = pieces[k - 1];
-    const Motion& next = pieces[k];
-    const int n = fadeFrames[k - 1];
-    const int first = out.pieceFirst[k - 1] + prev.frameCount() - n;
-    const int mid = (n - 1) / 2;
-    out.pieceFirst[k] = first;
-    out.joinFrames.push_back(first + mid);
-    // Both pieces are aligned at the cut, the middle of the fade, where each weighs one half:
-    // there the next piece faces where the previous one faces and stands where it stands.
-    // Aligning the next piece's first frame to the previous piece's last one instead would
-    // put the two a fade's length of travel apart within the fade, and blending across that
-    // gap would make the root rush ahead (up to 2.5× its speed with a smoothstep weight).
-    const JoinAlignment& a = out.alignments[k - 1];
-    const Eigen::Quaterniond qa = rotationAboutY(a.yaw);
-    const int prevFrame = prev.frameCount() - n + mid;
-    const double prevHeading = headingAboutY(qa * prev.localRotation(root, prevFrame));
-    const double nextHeading = headingAboutY(next.localRotation(root, mid));
-    JoinAlignment& b = out.alignments[k];
-    b.yaw = std::remainder(prevHeading - nextHeading, 2.0 * M_PI);
-    const Eigen::Vector3d prevAt = qa * prev.localTranslation(root, prevFrame) + a.translation;
-    const Eigen::Vector3d nextAt = rotationAboutY(b.yaw) * next.localTranslation(root, mid);
-    // Horizontal only: each piece keeps the height it was captured at (the vertical is not
-    // where the ground is, and floors differ between sessions only by small offsets).
-    b.translation = prevAt - nextAt;
-    b.translation.y() = 0;
-    frames += next.frameCount() - n;
+    out.pieceFirst[k] = out.pieceFirst[k - 1] + pieces[k - 1].frameCount() - fadeFrames[k - 1];
+    out.joinFrames.push_back(out.pieceFirst[k] + (fadeFrames[k - 1] - 1) / 2);
+    frames += pieces[k].frameCount() - fadeFrames[k - 1];
   }
 
   std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(joints) * frames);
   std::vector<Eigen::Vector3d> translations(rotations.size());
   auto at = [frames](int j, int f) { return static_cast<std::size_t>(j) * frames + f; };
-  // Each piece's frames with its alignment; the root alone carries the rigid motion, so every
-  // joint keeps its place relative to the root up to the turn about Y.
-  auto pose = [&](std::size_t k, int j, int f, Eigen::Quaterniond& q, Eigen::Vector3d& t) {
-    q = pieces[k].localRotation(j, f);
-    t = pieces[k].localTranslation(j, f);
-    if (j == root) {
-      const Eigen::Quaterniond turn = rotationAboutY(out.alignments[k].yaw);
-      q = turn * q;
-      t = turn * t + out.alignments[k].translation;
-    }
+  // A piece's root with its alignment; the root alone carries the rigid motion, so every joint
+  // keeps its place relative to the root up to the turn about Y.
+  auto rootRotation = [&](std::size_t k, int f) {
+    return rotationAboutY(out.alignments[k].yaw) * pieces[k].localRotation(root, f);
   };
+  auto rootPosition = [&](std::size_t k, int f) -> Eigen::Vector3d {
+    return rotationAboutY(out.alignments[k].yaw) * pieces[k].localTranslation(root, f) +
+           out.alignments[k].translation;
+  };
+  auto write = [&](std::size_t k, int from, int to) {
+    for (int j = 0; j < joints; ++j)
+      for (int f = from; f < to; ++f) {
+        const std::size_t i = at(j, out.pieceFirst[k] + f);
+        rotations[i] = j == root ? rootRotation(k, f) : pieces[k].localRotation(j, f);
+        translations[i] = j == root ? rootPosition(k, f) : pieces[k].localTranslation(j, f);
+      }
+  };
+
   for (std::size_t k = 0; k < count; ++k) {
     const int n = k > 0 ? fadeFrames[k - 1] : 0;
-    for (int j = 0; j < joints; ++j)
-      for (int f = 0; f < pieces[k].frameCount(); ++f) {
-        Eigen::Quaterniond q;
-        Eigen::Vector3d t;
-        pose(k, j, f, q, t);
-        const std::size_t i = at(j, out.pieceFirst[k] + f);
-        if (f < n) {
-          // The fade: the previous piece's frame is already here. Its weight eases out with a
-          // smoothstep, so the blend starts and ends with the pieces' own velocities; weights
-          // (f + 1)/(n + 1) keep both ends off 0 and 1 and put one half at the middle frame.
-          // Rotations are slerped (shortest arc), translations lerped.
-          const double w = smoothstep(static_cast<double>(f + 1) / (n + 1));
-          rotations[i] = rotations[i].slerp(w, q).normalized();
-          translations[i] = (1 - w) * translations[i] + w * t;
-        } else {
-          rotations[i] = q;
-          translations[i] = t;
-        }
+    const int first = out.pieceFirst[k];
+    if (k > 0) {
+      const std::size_t p = k - 1;
+      const int prevFrames = pieces[p].frameCount();
+      const int mid = (n - 1) / 2;
+      // Turned at the cut, the fade's middle frame where each piece weighs one half: there the
+      // next piece faces where the previous one faces, so both move the same way through the
+      // fade.
+      JoinAlignment& a = out.alignments[k];
+      a.yaw = std::remainder(headingAboutY(rootRotation(p, prevFrames - n + mid)) -
+                                 headingAboutY(pieces[k].localRotation(root, mid)),
+                             2.0 * M_PI);
+      // The root's horizontal path through the fade is the blend of the two pieces' steps, not
+      // of their positions: blending positions of two tracks that move apart adds the rate the
+      // weight changes times their distance, and the root would rush ahead; a blend of two
+      // steps is never longer than the longer one, so the speed stays within the pieces'. The
+      // next piece is then placed where that path ends, so it starts where the previous one
+      // went. Heights are blended as positions: each piece keeps the height it was captured
+      // at.
+      const Eigen::Quaterniond turn = rotationAboutY(a.yaw);
+      Eigen::Vector3d path = translations[at(root, first - 1)];
+      std::vector<Eigen::Vector3d> fade(static_cast<std::size_t>(n));
+      for (int f = 0; f < n; ++f) {
+        const double w = smoothstep(static_cast<double>(f + 1) / (n + 1));
+        const int pf = prevFrames - n + f;
+        const Eigen::Vector3d prevStep = rootPosition(p, pf) - rootPosition(p, pf - 1);
+        // The next piece's first step is taken as its step into frame 1.
+        const int nf = std::max(f, 1);
+        const Eigen::Vector3d nextStep = turn * (pieces[k].localTranslation(root, nf) -
+                                                 pieces[k].localTranslation(root, nf - 1));
+        path += (1 - w) * prevStep + w * nextStep;
+        fade[static_cast<std::size_t>(f)] = path;
+        fade[static_cast<std::size_t>(f)].y() =
+            (1 - w) * rootPosition(p, pf).y() + w * pieces[k].localTranslation(root, f).y();
       }
+      a.translation = fade.back() - turn * pieces[k].localTranslation(root, n - 1);
+      a.translation.y() = 0;
+      // Rotations are slerped (shortest arc) and the other joints' translations lerped, with
+      // the same weight: a smoothstep, so the blend starts and ends with the pieces' own
+      // velocities; weights (f + 1)/(n + 1) keep both ends off 0 and 1 and put one half at
+      // the middle frame when n is odd.
+      for (int j = 0; j < joints; ++j)
+        for (int f = 0; f < n; ++f) {
+          const double w = smoothstep(static_cast<double>(f + 1) / (n + 1));
+          const std::size_t i = at(j, first + f);
+          const Eigen::Quaterniond q =
+              j == root ? rootRotation(k, f) : pieces[k].localRotation(j, f);
+          rotations[i] = rotations[i].slerp(w, q).normalized();
+          translations[i] =
+              j == root ? fade[static_cast<std::size_t>(f)]
+                        : ((1 - w) * translations[i] + w * pieces[k].localTranslation(j, f)).eval();
+        }
+    }
+    write(k, n, pieces[k].frameCount());
   }
   out.motion = Motion::fromPose(skeleton, pieces[0].frameTime(), rotations, translations);
   return out;

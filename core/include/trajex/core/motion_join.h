@@ -15,8 +15,10 @@
 
 namespace trajex::core {
 
-// The rigid motion a piece was given: world point p becomes rotationAboutY(yaw) · p +
-// translation, with `translation` horizontal (y = 0), so heights stay as captured.
+// The rigid motion a piece was given outside its fades: world point p becomes
+// rotationAboutY(yaw) · p + translation, with `translation` horizontal (y = 0), so heights stay
+// as captured. The yaw matches the headings at the cut; the translation puts the piece where the
+// root's path through the fade (a blend of both pieces' steps) ends.
 struct JoinAlignment {
   double yaw = 0;  // radians about +Y
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
@@ -37,8 +39,8 @@ Eigen::Quaterniond rotationAboutY(double angle);
 // Joins `pieces` (all on `skeleton`, which must be BVH-compatible with a single root) with
 // fadeFrames[k] ≥ 1 frames of cross-fade between piece k and k + 1: the last fadeFrames[k]
 // frames of piece k overlap the first fadeFrames[k] of piece k + 1, and the cut is the fade's
-// middle frame, (fadeFrames[k] − 1) / 2 into it. Each piece must be at least as long as its two
-// fades together. The frame time is the first piece's. Throws std::invalid_argument on inputs
+// middle frame, (fadeFrames[k] − 1) / 2 into it. Each piece must be longer than its two fades
+// together. The frame time is the first piece's. Throws std::invalid_argument on inputs
 // that break these rules (callers choose them; users do not).
 JoinedMotion joinMotions(const Skeleton& skeleton, std::span<const Motion> pieces,
                          std::span<const int> fadeFrames);
