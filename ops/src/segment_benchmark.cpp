@@ -9,7 +9,9 @@
 #include <exception>
 #include <filesystem>
 #include <random>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
@@ -205,22 +207,58 @@ void countTake(BenchmarkBuildReport& report, const std::string& family, bool joi
   }
 }
 
+// The longest step of the root (in 3D) within frames [from, to] of a motion.
+double longestRootStep(const core::Motion& m, int root, int from, int to) {
+  double longest = 0;
+  for (int f = std::max(from, 0); f < std::min(to, m.frameCount() - 1); ++f)
+    longest =
+        std::max(longest, (m.localTranslation(root, f + 1) - m.localTranslation(root, f)).norm());
+  return longest;
+}
+
+// A fade closes the height difference of its two pieces (each keeps the height it was captured
+// at) within its length; a short fade between pieces at different heights would move the root
+// faster than either piece does. Such a draw is drawn again.
+bool rootIsContinuous(const core::JoinedMotion& joined, std::span<const core::Motion> pieces,
+                      std::span<const int> fades, int root) {
+  constexpr double kLongestStepRatio = 1.4;  // the tests allow 1.5
+  for (std::size_t k = 0; k < fades.size(); ++k) {
+    const double own =
+        std::max(longestRootStep(pieces[k], root, 0, pieces[k].frameCount() - 1),
+                 longestRootStep(pieces[k + 1], root, 0, pieces[k + 1].frameCount() - 1));
+    const int first = joined.pieceFirst[k + 1];
+    if (longestRootStep(joined.motion, root, first - 1, first + fades[k]) > kLongestStepRatio * own)
+      return false;
+  }
+  return true;
+}
+
 TakeOut joinedTake(const Family& family, const std::string& name, int half, Draw& draw,
                    const std::string& folder) {
-  const std::vector<Piece> chosen = choosePieces(family, draw);
   const core::io::Take& base = family.sources.front().take;
+  const int root = base.skeleton.roots().front();
   const double fps = base.motion.fps();
   // Cross-fades of 0.1–0.5 s, in whole frames within that range.
   const int fadeLo = static_cast<int>(std::ceil(0.1 * fps - 1e-9));
   const int fadeHi = static_cast<int>(std::floor(0.5 * fps + 1e-9));
-  std::vector<core::Motion> motions;
+  constexpr int kAttempts = 1000;
+  std::vector<Piece> chosen;
   std::vector<int> fades;
-  for (std::size_t k = 0; k < chosen.size(); ++k) {
-    const Piece& p = chosen[k];
-    motions.push_back(family.sources[p.source].take.motion.slice(p.first, p.last - p.first + 1));
-    if (k > 0) fades.push_back(draw.between(fadeLo, fadeHi));
+  core::JoinedMotion joined;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == kAttempts)
+      throw std::logic_error("no draw of " + family.name + " pieces joins without a root jump");
+    chosen = choosePieces(family, draw);
+    std::vector<core::Motion> motions;
+    fades.clear();
+    for (std::size_t k = 0; k < chosen.size(); ++k) {
+      const Piece& p = chosen[k];
+      motions.push_back(family.sources[p.source].take.motion.slice(p.first, p.last - p.first + 1));
+      if (k > 0) fades.push_back(draw.between(fadeLo, fadeHi));
+    }
+    joined = core::joinMotions(base.skeleton, motions, fades);
+    if (rootIsContinuous(joined, motions, fades, root)) break;
   }
-  const core::JoinedMotion joined = core::joinMotions(base.skeleton, motions, fades);
   const std::string file = name + ".bvh";
   core::io::writeBvh((fs::path(folder) / file).string(), base.skeleton, joined.motion);
 
