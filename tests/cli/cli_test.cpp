@@ -657,6 +657,98 @@ TEST_F(Cli, SegmentWithTheBaselinesAndByVoting) {
   EXPECT_EQ(run("segment " + amc + " --method ppca --prominence 2 -o x.csv").code, 2);
 }
 
+// The benchmark made from the real takes, scored whole by segment-eval; the one-trial mode
+// reads its labels too. Mistakes in the folder name the file and the field.
+TEST_F(Cli, SegmentBenchmarkIsBuiltAndScored) {
+  TRAJEX_REQUIRE_REAL_DATA(data);
+  const fs::path bench = dir / "bench";
+  Result r = run("segment-benchmark --data " + data + " -o " + bench.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("24 joined takes"), std::string::npos) << r.out;
+  // A folder that is not empty is refused, and left as it was.
+  r = run("segment-benchmark --data " + data + " -o " + bench.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not empty"), std::string::npos) << r.err;
+
+  for (const char* half : {"tune", "test"}) {
+    const fs::path json = dir / (std::string(half) + ".json");
+    r = run("segment-eval --benchmark " + bench.string() + " --half " + half + " --json " +
+            json.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("false cuts per minute"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(slurp(json));
+    EXPECT_EQ(j["half"], half);
+    EXPECT_GE(j["joined"]["takes"].get<int>(), 10);
+    EXPECT_GE(j["steady"]["takes"].get<int>(), 8);
+    for (const char* tolerance : {"within_0_5s", "within_1s"}) {
+      const double f1 = j["joined"][tolerance]["f1"];
+      EXPECT_GE(f1, 0.0);
+      EXPECT_LE(f1, 1.0);
+    }
+    EXPECT_GE(j["steady"]["false_cuts_per_minute"].get<double>(), 0.0);
+    for (const char* family : {"cmu86", "cmu02", "cgspeed131", "bandai"})
+      EXPECT_TRUE(j["families"][family].contains("joined")) << half << " " << family;
+    for (const auto& t : j["takes"]) {
+      EXPECT_EQ(t["half"], half);
+    }
+  }
+  // Method options apply to every take; a bare --json prints the report.
+  r = run("segment-eval --benchmark " + bench.string() + " --half test --min-length 2s --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["half"], "test");
+
+  // The one-trial mode reads labels.csv.
+  const fs::path csv = dir / "joined_03.csv";
+  r = run("segment " + (bench / "joined_03.bvh").string() + " -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("segment-eval --truth " + (bench / "labels.csv").string() + " --trial joined_03 --pred " +
+          csv.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).contains("f1"));
+
+  // The two modes do not mix; the method options need --benchmark.
+  r = run("segment-eval --benchmark " + bench.string() + " --truth " +
+          (bench / "labels.csv").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--truth"), std::string::npos) << r.err;
+  r = run("segment-eval --truth " + (bench / "labels.csv").string() + " --trial joined_03 --pred " +
+          csv.string() + " --method pca");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--method"), std::string::npos) << r.err;
+  r = run("segment-eval --trial joined_03 --pred " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--truth"), std::string::npos) << r.err;
+
+  // A folder without benchmark.json, a malformed one, a missing take.
+  fs::create_directories(dir / "empty");
+  r = run("segment-eval --benchmark " + (dir / "empty").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("benchmark.json"), std::string::npos) << r.err;
+  fs::create_directories(dir / "bad");
+  auto doc = nlohmann::json::parse(slurp(bench / "benchmark.json"));
+  doc["takes"][2]["kind"] = "wobbly";
+  write("bad/benchmark.json", doc.dump());
+  r = run("segment-eval --benchmark " + (dir / "bad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/takes/2/kind"), std::string::npos) << r.err;
+  doc = nlohmann::json::parse(slurp(bench / "benchmark.json"));
+  doc["takes"][0].erase("fps");
+  write("bad/benchmark.json", doc.dump());
+  r = run("segment-eval --benchmark " + (dir / "bad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/takes/0/fps"), std::string::npos) << r.err;
+  write("bad/benchmark.json", "{\"takes\": [");
+  r = run("segment-eval --benchmark " + (dir / "bad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("benchmark.json"), std::string::npos) << r.err;
+  doc = nlohmann::json::parse(slurp(bench / "benchmark.json"));
+  doc["takes"][1]["file"] = "gone.bvh";
+  write("bad/benchmark.json", doc.dump());
+  r = run("segment-eval --benchmark " + (dir / "bad").string() + " --half test");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("gone.bvh"), std::string::npos) << r.err;
+}
+
 }  // namespace
 
 #ifdef TRAJEX_HAS_VIS  // render and plot exist only in builds with the visualization library
