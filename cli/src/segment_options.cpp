@@ -11,19 +11,31 @@ void addSegmentMethodOptions(CLI::App& command, SegmentMethodArgs& args) {
   command
       .add_option("--sigma", args.sigmas, "Filter widths (repeat for several scales), e.g. 0.1s")
       ->capture_default_str();
-  command.add_option("--window", args.window, "Novelty window on each side of a frame, seconds")
+  command
+      .add_option("--window", args.windows,
+                  "Window on each side of a frame, seconds (repeat for several lengths; the cue "
+                  "is the mean of their significance)")
       ->check(numberFrom(1e-3, 3600.0))
+      ->capture_default_str();
+  command
+      .add_option("--spread-floor", args.spreadFloor,
+                  "The least spread a feature is taken to have (log units), so stillness is "
+                  "not evidence")
+      ->check(numberFrom(1e-6, 100.0))
       ->capture_default_str();
   command.add_option("--min-length", args.minLength, "Shortest segment, e.g. 3s")
       ->capture_default_str();
   command
-      .add_option("--threshold", args.threshold, "A cut's cue value relative to the take's maximum")
-      ->check(numberFrom(0.0, 1.0))
+      .add_option("--threshold", args.threshold,
+                  "A cut's least significance: how far the motion's mean moves at it, in units "
+                  "of its own spread")
+      ->check(numberFrom(0.0, 1e3))
       ->capture_default_str();
   command
       .add_option("--prominence", args.prominence,
-                  "A cut's prominence relative to the take's maximum cue value")
-      ->check(numberFrom(0.0, 1.0))
+                  "A cut's least prominence above the cue between it and a higher cut, in the "
+                  "cue's units")
+      ->check(numberFrom(0.0, 1e3))
       ->capture_default_str();
   command.add_flag("--vote", args.vote,
                    "With several --sigma: each width cuts on its own and the cuts are voted on");
@@ -50,7 +62,8 @@ segmentation::SegmentRequest segmentRequest(const SegmentMethodArgs& a) {
     request.cue.sigmas.clear();
     for (const std::string& s : a.sigmas)
       request.cue.sigmas.push_back(ops::parseSigma(s, "--sigma"));
-    request.cue.windowS = a.window;
+    request.cue.windowsS = a.windows;
+    request.cue.spreadFloor = a.spreadFloor;
     request.cuts.minSegmentS = ops::parseSeconds(a.minLength, "--min-length");
     request.cuts.threshold = a.threshold;
     request.cuts.prominence = a.prominence;

@@ -14,17 +14,19 @@ namespace trajex::cli {
 struct SegmentMethodArgs {
   std::string method = "log";
   std::vector<std::string> sigmas{"0.1s"};
-  double window = 1.5;
-  std::string minLength = "3s";
-  double threshold = 0.4;
-  double prominence = 0.1;
+  std::vector<double> windows = segmentation::CueOptions{}.windowsS;
+  double spreadFloor = segmentation::CueOptions{}.spreadFloor;
+  std::string minLength = "1s";
+  double threshold = segmentation::CutOptions{}.threshold;
+  double prominence = segmentation::CutOptions{}.prominence;
   bool vote = false;
   int votes = 0;
   segmentation::PcaOptions pca;
   segmentation::PpcaOptions ppca;
 };
 
-// Adds --method, --sigma, --window, --min-length, --threshold, --prominence, --vote, --votes,
+// Adds --method, --sigma, --window, --spread-floor, --min-length, --threshold, --prominence,
+// --vote, --votes,
 // --pca-ksigma and --ppca-rise.
 void addSegmentMethodOptions(CLI::App& command, SegmentMethodArgs& args);
 segmentation::SegmentRequest segmentRequest(const SegmentMethodArgs& args);

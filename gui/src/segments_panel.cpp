@@ -28,13 +28,18 @@ SegmentsPanel::SegmentsPanel(Document& document, QWidget* parent)
   form->addRow("Method", method_);
   minLength_ = new QDoubleSpinBox(this);
   minLength_->setRange(0.2, 60);
-  minLength_->setValue(3);
+  const segmentation::CutOptions defaults;
+  minLength_->setValue(defaults.minSegmentS);
   minLength_->setSuffix(" s");
   form->addRow("Shortest segment", minLength_);
   threshold_ = new QDoubleSpinBox(this);
-  threshold_->setRange(0, 1);
-  threshold_->setSingleStep(0.05);
-  threshold_->setValue(0.4);
+  // In the cue's own units: how far the motion's mean moved in units of its spread.
+  threshold_->setRange(0, 20);
+  threshold_->setSingleStep(0.1);
+  threshold_->setValue(defaults.threshold);
+  threshold_->setToolTip(
+      "Least significance of a cut: how far the motion's mean moves at the cut, in units of "
+      "its own spread");
   form->addRow("Threshold", threshold_);
   auto* run = new QPushButton("Segment the first take", this);
   form->addRow(run);

@@ -16,8 +16,13 @@ SegmentResult segment(const core::io::Take& take, const core::Trajectories& posi
   // take's frames, so no length overflows.
   if (!(c.minSegmentS >= 0 && c.minSegmentS <= core::kMaxFrames * core::kMaxFrameTime))
     throw core::InputError("--min-length", 0, "expected a duration of 0 s or more");
-  if (!std::isfinite(request.cue.windowS) || request.cue.windowS <= 0)
-    throw core::InputError("--window", 0, "expected a positive number of seconds");
+  if (request.cue.windowsS.empty())
+    throw core::InputError("--window", 0, "give at least one window length");
+  for (double w : request.cue.windowsS)
+    if (!(std::isfinite(w) && w > 0 && w <= core::kMaxFrames * core::kMaxFrameTime))
+      throw core::InputError("--window", 0, "expected a positive number of seconds");
+  if (!(std::isfinite(request.cue.spreadFloor) && request.cue.spreadFloor > 0))
+    throw core::InputError("--spread-floor", 0, "expected a positive number");
   if (request.cue.sigmas.empty()) throw core::InputError("--sigma", 0, "give a filter width");
   segmentation::SegmentResult r;
   try {

@@ -367,7 +367,17 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
                            "expected the folder of real takes (asf-amc/, bvh/, segmentation/)");
   prepareFolder(request.folder);
 
-  // Subject 86: the two takes cut at their labels.
+  // Subject 86: the two takes cut at their labels. A piece is one activity, but the labels fold
+  // 86_09's sitting down into look_around and its standing up into stand_and_clap: the root
+  // drops 2.9 u over frames 1064–1232 and rises again over 2838–2962 (0-based; 15.8 u seated,
+  // 18.6 u standing). Those two pieces begin once the body has settled.
+  struct Settled {
+    const char* trial;
+    const char* label;
+    int first;  // 0-based
+  };
+  static constexpr Settled kSettled[] = {{"86_09", "look_around", 1233},
+                                         {"86_09", "stand_and_clap", 2963}};
   Family cmu86{"cmu86", {}, {}, 10};
   const std::string labelsPath = (fs::path(data) / "segmentation/cmu86_segments.csv").string();
   const std::vector<LabelRow> labels = readLabelRows(labelsPath);
@@ -382,13 +392,18 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
         throw core::InputError(labelsPath, 0,
                                fmt::format("{} segment {}-{} is outside its {} frames", trial,
                                            r.start, r.end, frames));
-      cmu86.candidates.push_back({source, r.label, r.start - 1, r.end - 1, 0, 0});
+      int first = r.start - 1;
+      for (const Settled& s : kSettled)
+        if (r.trial == s.trial && r.label == s.label) first = std::max(first, s.first);
+      cmu86.candidates.push_back({source, r.label, first, r.end - 1, 0, 0});
     }
   }
   if (cmu86.candidates.size() < 2)
     throw core::InputError(labelsPath, 0, "expected the labels of 86_01 and 86_09");
 
-  // Subject 02: walk, run and jump whole, and 3–6 s of the 15 s punch.
+  // Subject 02: walk, run and jump whole, and 3–6 s of the 15 s punch. The punch take ends
+  // standing up from the guard (the root rises from 14.8 to 17.7 u after frame 1600): its
+  // punches are frames 0–1599.
   Family cmu02{"cmu02", {}, {}, 6};
   const std::pair<const char*, const char*> takes02[] = {
       {"02_01", "walk"}, {"02_03", "run"}, {"02_04", "jump"}, {"02_05", "punch"}};
@@ -396,8 +411,9 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
     const int source = static_cast<int>(cmu02.sources.size());
     cmu02.sources.push_back(
         loadSource(data, fmt::format("asf-amc/02/{}.amc", trial), "asf-amc/02/02.asf", trial));
-    const int last = cmu02.sources.back().take.motion.frameCount() - 1;
     const bool window = std::string(label) == "punch";
+    const int frames = cmu02.sources.back().take.motion.frameCount();
+    const int last = window ? std::min(frames, 1600) - 1 : frames - 1;
     cmu02.candidates.push_back({source, label, 0, last, window ? 3.0 : 0, window ? 6.0 : 0});
   }
 
@@ -473,9 +489,8 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
     steady("bandai", src, "walk", 0, src.take.motion.frameCount() - 1);
   }
   for (int s : {0, 1, 3}) {
-    const Source& src = cmu02.sources[static_cast<std::size_t>(s)];
-    steady("cmu02", src, cmu02.candidates[static_cast<std::size_t>(s)].label, 0,
-           src.take.motion.frameCount() - 1);
+    const Candidate& c = cmu02.candidates[static_cast<std::size_t>(s)];
+    steady("cmu02", cmu02.sources[static_cast<std::size_t>(s)], c.label, c.first, c.last);
   }
   for (const Candidate& c : cmu86.candidates) {
     const Source& src = cmu86.sources[static_cast<std::size_t>(c.source)];

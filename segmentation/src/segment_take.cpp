@@ -1,8 +1,24 @@
 #include "trajex/segmentation/segment_take.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "trajex/core/convolution.h"
+
 namespace trajex::segmentation {
 
 namespace {
+
+// A normalised Gaussian of σ frames, for smoothing a per-frame signal.
+core::Kernel gaussian(double sigmaFrames) {
+  core::Kernel k;
+  k.radius = core::truncationRadius(sigmaFrames);
+  for (int m = -k.radius; m <= k.radius; ++m)
+    k.taps.push_back(std::exp(-0.5 * m * m / (sigmaFrames * sigmaFrames)));
+  const double total = k.sum();
+  for (double& t : k.taps) t /= total;
+  return k;
+}
 
 SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request, CueKind kind) {
   const double fps = in.motion.fps();
@@ -19,7 +35,7 @@ SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request
     one.sigmas = {sigma};
     cues.push_back(computeCue(in.skeleton, in.positions, fps, one));
   }
-  return {meanScaledCue(cues), voteCuts(cues, fps, request.cuts, request.voting)};
+  return {meanCue(cues), voteCuts(cues, fps, request.cuts, request.voting)};
 }
 
 }  // namespace
@@ -32,6 +48,39 @@ SegmentResult segmentByBonesCue(const SegmentInput& in, const SegmentRequest& r)
 }
 SegmentResult segmentByCombinedCue(const SegmentInput& in, const SegmentRequest& r) {
   return segmentByCue(in, r, CueKind::Combined);
+}
+
+SegmentResult segmentByExtrema(const SegmentInput& in, const SegmentRequest& request) {
+  const double fps = in.motion.fps();
+  CueOptions cueOptions = request.cue;
+  cueOptions.kind = CueKind::Combined;
+  Cue cue = computeCue(in.skeleton, in.positions, fps, cueOptions);
+  cue.name = "extrema";
+  // How strongly the body responds to the filter, frame by frame: the mean of the normalised
+  // response and bone-change features, smoothed so that single steps or punches are not
+  // extrema of their own.
+  const Eigen::MatrixXd features =
+      cueFeatures(in.skeleton, in.positions, fps, CueKind::Combined, cueOptions.sigmas);
+  const int n = static_cast<int>(features.rows());
+  std::vector<double> activity(static_cast<std::size_t>(n));
+  for (int f = 0; f < n; ++f) activity[f] = features.cols() ? features.row(f).mean() : 0.0;
+  const double shortest = *std::min_element(cueOptions.windowsS.begin(), cueOptions.windowsS.end());
+  std::vector<double> smooth(activity.size());
+  core::convolve(activity, gaussian(std::max(1.0, 0.25 * shortest * fps)), core::Boundary::Hold,
+                 smooth);
+  // An activity change is a step in the response, so its extremum is one of the response's
+  // slope: rising into a livelier activity, falling into a calmer one. Each candidate carries
+  // the significance at its frame; the strongest are kept, at least the minimum segment length
+  // apart, as findCuts keeps peaks.
+  std::vector<double> slope(smooth.size(), 0.0);
+  for (int f = 1; f + 1 < n; ++f) slope[f] = std::abs(smooth[f + 1] - smooth[f - 1]);
+  Cue candidates{cue.name, std::vector<double>(static_cast<std::size_t>(n), 0.0)};
+  for (int f = 2; f + 2 < n; ++f)
+    if (slope[f] >= slope[f - 1] && slope[f] > slope[f + 1]) candidates.values[f] = cue.values[f];
+  CutOptions cutOptions = request.cuts;
+  cutOptions.prominence = 0;  // isolated candidates: every one is its own peak
+  std::vector<int> cuts = findCuts(candidates, fps, cutOptions);
+  return {std::move(cue), std::move(cuts)};
 }
 
 SegmentResult segmentTake(const core::Skeleton& skeleton, const core::Motion& motion,

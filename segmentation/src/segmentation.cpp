@@ -27,76 +27,77 @@ void normalise(Eigen::MatrixXd& m) {
   }
 }
 
-// Distance between the mean feature vectors before and after each frame.
-std::vector<double> novelty(const Eigen::MatrixXd& features, int window) {
+}  // namespace
+
+std::vector<double> shiftSignificance(const Eigen::MatrixXd& features, int window,
+                                      double spreadFloor) {
   const int n = static_cast<int>(features.rows());
+  const Eigen::Index d = features.cols();
   std::vector<double> out(n, 0.0);
-  if (window < 1 || 2 * window > n) return out;
-  // Running sums make every frame O(features) whatever the window.
-  Eigen::MatrixXd prefix = Eigen::MatrixXd::Zero(n + 1, features.cols());
-  for (int f = 0; f < n; ++f) prefix.row(f + 1) = prefix.row(f) + features.row(f);
-  for (int f = window; f + window <= n; ++f) {
-    const Eigen::RowVectorXd before = (prefix.row(f) - prefix.row(f - window)) / window;
-    const Eigen::RowVectorXd after = (prefix.row(f + window) - prefix.row(f)) / window;
-    out[f] = (after - before).norm();
+  if (window < 1 || d == 0) return out;
+  // Running sums of x and x² make every frame O(features) whatever the window. Features are
+  // log1p values of order 1, so the sums stay far from where their differences lose digits.
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(n + 1, d), sumSq = Eigen::MatrixXd::Zero(n + 1, d);
+  for (int f = 0; f < n; ++f) {
+    sum.row(f + 1) = sum.row(f) + features.row(f);
+    sumSq.row(f + 1) = sumSq.row(f) + features.row(f).cwiseAbs2();
+  }
+  const int least = std::max(1, window / 2);
+  const double floor2 = spreadFloor * spreadFloor;
+  const double dims = static_cast<double>(d);
+  for (int f = least; f + least <= n; ++f) {
+    const int lo = std::max(0, f - window), hi = std::min(n, f + window);
+    const double nb = f - lo, na = hi - f;
+    const Eigen::RowVectorXd mb = (sum.row(f) - sum.row(lo)) / nb;
+    const Eigen::RowVectorXd ma = (sum.row(hi) - sum.row(f)) / na;
+    const double vb = ((sumSq.row(f) - sumSq.row(lo)) / nb - mb.cwiseAbs2()).sum();
+    const double va = ((sumSq.row(hi) - sumSq.row(f)) / na - ma.cwiseAbs2()).sum();
+    const double spread = std::max(0.0, 0.5 * (va + vb)) / dims + floor2;
+    out[f] = std::sqrt((ma - mb).squaredNorm() / dims / spread);
   }
   return out;
 }
 
-std::vector<double> scaledToMax(std::vector<double> v) {
-  const double m = v.empty() ? 0 : *std::max_element(v.begin(), v.end());
-  if (m > 0)
-    for (double& x : v) x /= m;
-  return v;
+Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajectories& positions,
+                            double fps, CueKind kind, const std::vector<core::Sigma>& sigmas) {
+  if (sigmas.empty()) throw core::InputError("give at least one filter width");
+  std::vector<Eigen::MatrixXd> blocks;
+  for (const core::Sigma& sigma : sigmas) {
+    if (kind != CueKind::Bones) {
+      blocks.push_back(core::responseMagnitude(core::logResponse(positions, sigma, fps)));
+      normalise(blocks.back());
+    }
+    if (kind != CueKind::Log) {
+      const core::Trajectories filtered =
+          core::cartoonFilter(positions, sigma, std::pow(sigma.seconds(fps), 2), fps);
+      blocks.push_back(core::boneLengths(skeleton, positions, filtered).relative.cwiseAbs());
+      normalise(blocks.back());
+    }
+  }
+  Eigen::Index cols = 0;
+  for (const auto& b : blocks) cols += b.cols();
+  Eigen::MatrixXd all(positions.frameCount(), cols);
+  Eigen::Index at = 0;
+  for (const auto& b : blocks) {
+    all.middleCols(at, b.cols()) = b;
+    at += b.cols();
+  }
+  return all;
 }
-
-}  // namespace
 
 Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
                const CueOptions& options) {
-  if (options.sigmas.empty()) throw core::InputError("give at least one filter width");
-  const int frames = positions.frameCount();
-  const int window = static_cast<int>(std::lround(options.windowS * fps));
-  auto features = [&](bool bones) {
-    std::vector<Eigen::MatrixXd> blocks;
-    for (const core::Sigma& sigma : options.sigmas) {
-      Eigen::MatrixXd m;
-      if (bones) {
-        const core::Trajectories filtered =
-            core::cartoonFilter(positions, sigma, std::pow(sigma.seconds(fps), 2), fps);
-        m = core::boneLengths(skeleton, positions, filtered).relative.cwiseAbs();
-      } else {
-        m = core::responseMagnitude(core::logResponse(positions, sigma, fps));
-      }
-      normalise(m);
-      blocks.push_back(std::move(m));
-    }
-    Eigen::Index cols = 0;
-    for (const auto& b : blocks) cols += b.cols();
-    Eigen::MatrixXd all(frames, cols);
-    Eigen::Index at = 0;
-    for (const auto& b : blocks) {
-      all.middleCols(at, b.cols()) = b;
-      at += b.cols();
-    }
-    return all;
-  };
-  Cue cue;
-  switch (options.kind) {
-    case CueKind::Log:
-      cue = {"log", novelty(features(false), window)};
-      break;
-    case CueKind::Bones:
-      cue = {"bones", novelty(features(true), window)};
-      break;
-    case CueKind::Combined: {
-      const std::vector<double> a = scaledToMax(novelty(features(false), window));
-      const std::vector<double> b = scaledToMax(novelty(features(true), window));
-      cue.name = "combined";
-      cue.values.resize(frames);
-      for (int f = 0; f < frames; ++f) cue.values[f] = 0.5 * (a[f] + b[f]);
-      break;
-    }
+  if (options.windowsS.empty()) throw core::InputError("give at least one window length");
+  const Eigen::MatrixXd features =
+      cueFeatures(skeleton, positions, fps, options.kind, options.sigmas);
+  static constexpr const char* kNames[] = {"log", "bones", "combined"};
+  Cue cue{kNames[static_cast<int>(options.kind)],
+          std::vector<double>(static_cast<std::size_t>(positions.frameCount()), 0.0)};
+  for (double w : options.windowsS) {
+    const int window = static_cast<int>(std::lround(w * fps));
+    const std::vector<double> t = shiftSignificance(features, window, options.spreadFloor);
+    for (std::size_t f = 0; f < t.size(); ++f)
+      cue.values[f] += t[f] / static_cast<double>(options.windowsS.size());
   }
   return cue;
 }
@@ -107,13 +108,11 @@ std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options)
   // In frames, at most the take's: a longer minimum cannot be met anyway (and would overflow).
   const int gap = static_cast<int>(
       std::clamp(std::round(options.minSegmentS * fps), 1.0, static_cast<double>(std::max(n, 1))));
-  const double top = n ? *std::max_element(v.begin(), v.end()) : 0;
-  if (!(top > 0)) return {};
   std::vector<std::pair<double, int>> peaks;
   const std::vector<double> prominence = peakProminence(v);
   for (int f = 1; f + 1 < n; ++f)
-    if (v[f] >= v[f - 1] && v[f] > v[f + 1] && v[f] >= options.threshold * top &&
-        prominence[f] >= options.prominence * top)
+    if (v[f] >= v[f - 1] && v[f] > v[f + 1] && v[f] >= options.threshold &&
+        prominence[f] >= options.prominence)
       peaks.emplace_back(v[f], f);
   std::sort(peaks.begin(), peaks.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -159,15 +158,13 @@ std::vector<double> peakProminence(const std::vector<double>& v) {
   return out;
 }
 
-Cue meanScaledCue(const std::vector<Cue>& cues) {
+Cue meanCue(const std::vector<Cue>& cues) {
   Cue out{"vote", {}};
   if (cues.empty()) return out;
   out.values.assign(cues.front().values.size(), 0.0);
-  for (const Cue& c : cues) {
-    const std::vector<double> scaled = scaledToMax(c.values);
-    for (std::size_t f = 0; f < out.values.size() && f < scaled.size(); ++f)
-      out.values[f] += scaled[f] / static_cast<double>(cues.size());
-  }
+  for (const Cue& c : cues)
+    for (std::size_t f = 0; f < out.values.size() && f < c.values.size(); ++f)
+      out.values[f] += c.values[f] / static_cast<double>(cues.size());
   return out;
 }
 
@@ -199,17 +196,12 @@ std::vector<int> voteCuts(const std::vector<Cue>& cues, double fps, const CutOpt
 
 std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, const Cue& cue) {
   std::vector<Segment> out;
-  const double top =
-      cue.values.empty()
-          ? 0
-          : std::max(1e-300, *std::max_element(cue.values.begin(), cue.values.end()));
   int first = 0;
   for (int c : cuts) {
-    out.push_back(
-        {first, c, top > 0 && c < static_cast<int>(cue.values.size()) ? cue.values[c] / top : 0});
+    out.push_back({first, c, c < static_cast<int>(cue.values.size()) ? cue.values[c] : 0});
     first = c + 1;
   }
-  if (frames > 0) out.push_back({first, frames - 1, 1.0});
+  if (frames > 0) out.push_back({first, frames - 1, 0.0});
   return out;
 }
 

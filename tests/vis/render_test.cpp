@@ -263,7 +263,8 @@ TEST_F(Plot, SegmentsAtDoubleScale) {
   expectColourAt(
       image,
       [&] {
-        const auto [x, y] = view.toScreen(1.0, view.yMax() * 0.5 + view.yMin() * 0.5);
+        // At 0.4 s the cue is still 0 (half its shortest window), so no line crosses there.
+        const auto [x, y] = view.toScreen(0.4, view.yMax() * 0.5 + view.yMin() * 0.5);
         return Eigen::Vector2d(x, y);
       }(),
       {0.55, 0.75, 0.95}, "first band", 20);  // light: blended at 35 % over white

@@ -14,7 +14,7 @@
 
 namespace trajex::segmentation {
 
-enum class SegmentMethod { Log, Bones, Combined, Pca, Ppca };
+enum class SegmentMethod { Log, Bones, Combined, Extrema, Pca, Ppca };
 
 struct SegmentRequest {
   SegmentMethod method = SegmentMethod::Log;
@@ -52,6 +52,12 @@ struct SegmentMethodRow {
 SegmentResult segmentByLogCue(const SegmentInput& input, const SegmentRequest& request);
 SegmentResult segmentByBonesCue(const SegmentInput& input, const SegmentRequest& request);
 SegmentResult segmentByCombinedCue(const SegmentInput& input, const SegmentRequest& request);
+// The paper's own reading: a take is cut at extrema of its filter response and of the
+// bone-length change the filter causes. Both, summed over joints and bones and smoothed over a
+// quarter of the shortest window, step where the activity changes; the candidates are the
+// extrema of their slope, and a candidate is a cut where the combined cue passes the same
+// significance test (segment_take.cpp).
+SegmentResult segmentByExtrema(const SegmentInput& input, const SegmentRequest& request);
 // Barbič et al. 2004 on the joint rotations (barbic.cpp).
 SegmentResult segmentByPca(const SegmentInput& input, const SegmentRequest& request);
 SegmentResult segmentByPpca(const SegmentInput& input, const SegmentRequest& request);
@@ -60,7 +66,11 @@ inline constexpr SegmentMethodRow kSegmentMethods[] = {
     {SegmentMethod::Log, "log", "novelty of the LoG response (default)", true, segmentByLogCue},
     {SegmentMethod::Bones, "bones", "novelty of the bone-length change the cartoon filter causes",
      true, segmentByBonesCue},
-    {SegmentMethod::Combined, "combined", "log and bones averaged", true, segmentByCombinedCue},
+    {SegmentMethod::Combined, "combined", "log and bones features side by side", true,
+     segmentByCombinedCue},
+    {SegmentMethod::Extrema, "extrema",
+     "the paper's reading: extrema of the response and bone change that pass the same test", true,
+     segmentByExtrema},
     {SegmentMethod::Pca, "pca", "Barbic et al. 2004, PCA projection error on joint rotations",
      false, segmentByPca},
     {SegmentMethod::Ppca, "ppca", "Barbic et al. 2004, PPCA Mahalanobis distance", false,

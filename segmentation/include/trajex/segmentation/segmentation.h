@@ -1,17 +1,24 @@
 #pragma once
 
-// Cutting takes into clips where the filter response changes, and scoring cuts against labels.
+// Cutting takes into clips where the way the body moves changes, and scoring cuts against labels.
 //
-// The cue. Each joint's LoG response magnitude |j_k ⊗ G''_σ| is divided by its own median over
-// the take (so neither the length unit nor a few fast joints dominate; a rigid motion of the
-// whole take changes nothing, since the LoG is zero-mean) and compressed with log(1 + x). The
-// "log" cue is the novelty of these per-joint features: the distance between their mean over
-// the window before a frame and over the window after it. It peaks where the way the body moves
-// changes — walking into a jump, a punch into walking — which is where a take is cut.
-// The "bones" cue does the same with the bone-length change the cartoon filter causes (per bone
-// |relative change|); "combined" averages the two after scaling each to its own maximum.
-// Cuts are the cue's local maxima above a fraction of its maximum, kept greedily from the
-// highest, at least the minimum segment length apart.
+// The features. Each joint's LoG response magnitude |j_k ⊗ G''_σ| is divided by its own median
+// over the take (so neither the length unit nor a few fast joints dominate; a rigid motion of
+// the whole take changes nothing, since the LoG is zero-mean) and compressed with log(1 + x).
+// The "bones" features are the bone-length change the cartoon filter causes (per bone
+// |relative change|), treated the same way; "combined" uses both side by side.
+//
+// The cue is a significance, not a height relative to the take: at every frame the features of
+// the window before it and of the window after it are compared by how far their means moved in
+// units of the windows' own spread,
+//     T_w(f) = RMS_d(μ_after − μ_before) / sqrt(mean_d(½(σ²_before + σ²_after)) + floor²),
+// the "same activity" hypothesis being that the two windows are samples of one motion (a walk's
+// steps, a run of punches): their means then differ by a small part of the spread the motion
+// has anyway. The floor keeps a body standing still (spread ≈ 0) from turning noise into
+// evidence. T is read at several window lengths (1.5–4 s by default) and averaged, so a change
+// that holds for a second and one that holds for minutes both stand out while a steady take of
+// any length stays low. A cut is a local maximum of the cue above a threshold in these units,
+// the highest first, at least the minimum segment length apart.
 
 #include <string>
 #include <vector>
@@ -35,19 +42,32 @@ struct CueOptions {
   CueKind kind = CueKind::Log;
   std::vector<core::Sigma> sigmas{
       {0.1, core::SigmaUnit::Seconds}};  // several: features side by side
-  double windowS = 1.5;                  // novelty window on each side of a frame
+  // Window lengths on each side of a frame, seconds; the cue is the mean of their T. Near the
+  // take's ends a window is cut short, down to half its length.
+  std::vector<double> windowsS{1.5, 2, 3, 4};
+  // The least spread a feature is taken to have, in its log units (0.3: a third of an e-fold
+  // change of a joint's response).
+  double spreadFloor = 0.3;
 };
+
+// T_w of the features (frames × features) at one window length in frames, for every frame (0
+// where either side has fewer than half a window).
+std::vector<double> shiftSignificance(const Eigen::MatrixXd& features, int window,
+                                      double spreadFloor);
+// The per-frame features of a cue kind (frames × features), normalised as described above.
+Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajectories& positions,
+                            double fps, CueKind kind, const std::vector<core::Sigma>& sigmas);
 
 Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
                const CueOptions& options = {});
 
 struct CutOptions {
-  double minSegmentS = 3.0;  // no two cuts closer than this, none closer to the ends
-  double threshold = 0.4;    // a cut's cue value relative to the take's maximum
+  double minSegmentS = 1.0;  // no two cuts closer than this, none closer to the ends
+  double threshold = 0.7;    // the least cue value of a cut, in the cue's own units
   // A cut's topographic prominence (its height above the higher of the lowest points between
-  // it and a higher peak on either side) relative to the take's maximum: bumps on the flank of
-  // a larger peak are not cuts of their own.
-  double prominence = 0.1;
+  // it and a higher peak on either side), in the cue's units: bumps on the flank of a larger
+  // peak are not cuts of their own.
+  double prominence = 0.0;
 };
 
 // 0-based frames where the take is cut; each cut is the last frame of a segment.
@@ -65,12 +85,12 @@ struct VoteOptions {
 };
 std::vector<int> voteCuts(const std::vector<Cue>& cues, double fps, const CutOptions& cutOptions,
                           const VoteOptions& voteOptions = {});
-// The cues of voteCuts averaged after scaling each to its maximum, for plots.
-Cue meanScaledCue(const std::vector<Cue>& cues);
+// The cues of voteCuts averaged, for plots.
+Cue meanCue(const std::vector<Cue>& cues);
 
 struct Segment {
   int first = 0, last = 0;  // 0-based, inclusive
-  double score = 0;  // cue value at the cut that ends it, relative to the maximum (1 at the end)
+  double score = 0;         // the cue's value at the cut that ends it (0 for the last segment)
 };
 std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, const Cue& cue);
 
