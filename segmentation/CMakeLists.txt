@@ -1,6 +1,7 @@
 # trajex::segmentation — cuts takes into clips where the filter response changes (methods in one
 # table, segment_take.h), evaluation against labels, and the segment and label files (segments_io).
-add_library(trajex_segmentation src/segmentation.cpp src/barbic.cpp src/segment_take.cpp
+add_library(trajex_segmentation src/segmentation.cpp src/pose_features.cpp src/barbic.cpp
+  src/segment_take.cpp
   src/segments_io.cpp)
 add_library(trajex::segmentation ALIAS trajex_segmentation)
 target_link_libraries(trajex_segmentation PUBLIC trajex::core PRIVATE nlohmann_json::nlohmann_json)

@@ -25,7 +25,7 @@ struct BatchArgs {
   batch::OpOptions options;
   std::string sigma = "0.1s";
   std::string method = "sync";
-  std::string segmentMethod = "log";
+  std::string segmentMethod{core::choiceRow(segmentation::SegmentRequest{}.method).name};
   bool noKeepFeet = false;
 };
 }  // namespace

@@ -23,6 +23,11 @@ void addSegmentMethodOptions(CLI::App& command, SegmentMethodArgs& args) {
                   "not evidence")
       ->check(numberFrom(1e-6, 100.0))
       ->capture_default_str();
+  command
+      .add_option("--pose-floor", args.poseFloor,
+                  "body: the least spread a pose feature is taken to have, in body heights")
+      ->check(numberFrom(1e-6, 100.0))
+      ->capture_default_str();
   command.add_option("--min-length", args.minLength, "Shortest segment, e.g. 3s")
       ->capture_default_str();
   command
@@ -64,6 +69,7 @@ segmentation::SegmentRequest segmentRequest(const SegmentMethodArgs& a) {
       request.cue.sigmas.push_back(ops::parseSigma(s, "--sigma"));
     request.cue.windowsS = a.windows;
     request.cue.spreadFloor = a.spreadFloor;
+    request.cue.poseFloor = a.poseFloor;
     request.cuts.minSegmentS = ops::parseSeconds(a.minLength, "--min-length");
     request.cuts.threshold = a.threshold;
     request.cuts.prominence = a.prominence;

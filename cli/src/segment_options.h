@@ -12,10 +12,11 @@
 namespace trajex::cli {
 
 struct SegmentMethodArgs {
-  std::string method = "log";
+  std::string method{core::choiceRow(segmentation::SegmentRequest{}.method).name};
   std::vector<std::string> sigmas{"0.1s"};
   std::vector<double> windows = segmentation::CueOptions{}.windowsS;
   double spreadFloor = segmentation::CueOptions{}.spreadFloor;
+  double poseFloor = segmentation::CueOptions{}.poseFloor;
   std::string minLength = "1s";
   double threshold = segmentation::CutOptions{}.threshold;
   double prominence = segmentation::CutOptions{}.prominence;
@@ -25,7 +26,8 @@ struct SegmentMethodArgs {
   segmentation::PpcaOptions ppca;
 };
 
-// Adds --method, --sigma, --window, --spread-floor, --min-length, --threshold, --prominence,
+// Adds --method, --sigma, --window, --spread-floor, --pose-floor,
+// --min-length, --threshold, --prominence,
 // --vote, --votes,
 // --pca-ksigma and --ppca-rise.
 void addSegmentMethodOptions(CLI::App& command, SegmentMethodArgs& args);

@@ -23,6 +23,8 @@ SegmentResult segment(const core::io::Take& take, const core::Trajectories& posi
       throw core::InputError("--window", 0, "expected a positive number of seconds");
   if (!(std::isfinite(request.cue.spreadFloor) && request.cue.spreadFloor > 0))
     throw core::InputError("--spread-floor", 0, "expected a positive number");
+  if (!(std::isfinite(request.cue.poseFloor) && request.cue.poseFloor > 0))
+    throw core::InputError("--pose-floor", 0, "expected a positive number");
   if (request.cue.sigmas.empty()) throw core::InputError("--sigma", 0, "give a filter width");
   segmentation::SegmentResult r;
   try {

@@ -418,15 +418,22 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
   }
 
   // cgspeed subject 131 and Bandai Namco: windows of 2–4 s, so a take can come back to an
-  // activity (walk, hop, walk) with other frames of it.
+  // activity (walk, hop, walk) with other frames of it. "Start Walk Stop" and "Start Hop Stop"
+  // begin and end standing; the walk and the hop are the frames where the root travels (faster
+  // than 5 u/s, 0.28 m/s, over a quarter second): 131_01 frames 240–800, 131_03 180–1000.
   Family cgspeed{"cgspeed131", {}, {}, 4};
-  for (const auto& [trial, label] :
-       {std::pair<const char*, const char*>{"131_01", "walk"}, {"131_03", "hop"}}) {
+  struct Travelling {
+    const char* trial;
+    const char* label;
+    int first, last;  // 0-based
+  };
+  for (const Travelling& t :
+       {Travelling{"131_01", "walk", 240, 800}, {"131_03", "hop", 180, 1000}}) {
     const int source = static_cast<int>(cgspeed.sources.size());
     cgspeed.sources.push_back(
-        loadSource(data, fmt::format("bvh/cmu-cgspeed/{}.bvh", trial), "", trial));
-    cgspeed.candidates.push_back(
-        {source, label, 0, cgspeed.sources.back().take.motion.frameCount() - 1, 2.0, 4.0});
+        loadSource(data, fmt::format("bvh/cmu-cgspeed/{}.bvh", t.trial), "", t.trial));
+    const int last = std::min(t.last, cgspeed.sources.back().take.motion.frameCount() - 1);
+    cgspeed.candidates.push_back({source, t.label, std::min(t.first, last), last, 2.0, 4.0});
   }
   // Bandai's walks differ in style, not activity: both are `walk`, so they are never joined to
   // each other and a take alternates walking and punching.

@@ -40,6 +40,9 @@ SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request
 
 }  // namespace
 
+SegmentResult segmentByBodyCue(const SegmentInput& in, const SegmentRequest& r) {
+  return segmentByCue(in, r, CueKind::Body);
+}
 SegmentResult segmentByLogCue(const SegmentInput& in, const SegmentRequest& r) {
   return segmentByCue(in, r, CueKind::Log);
 }

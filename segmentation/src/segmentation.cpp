@@ -7,6 +7,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/limits.h"
 #include "trajex/core/trajectory_filter.h"
+#include "trajex/segmentation/pose_features.h"
 
 namespace trajex::segmentation {
 
@@ -88,17 +89,29 @@ Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajecto
 Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
                const CueOptions& options) {
   if (options.windowsS.empty()) throw core::InputError("give at least one window length");
-  const Eigen::MatrixXd features =
-      cueFeatures(skeleton, positions, fps, options.kind, options.sigmas);
-  static constexpr const char* kNames[] = {"log", "bones", "combined"};
+  // Each group of features is tested on its own, with the floor of its units; the cue is the
+  // mean of their significance over the groups and the window lengths.
+  struct Group {
+    Eigen::MatrixXd features;
+    double floor;
+  };
+  std::vector<Group> groups;
+  const CueKind responseKind = options.kind == CueKind::Body ? CueKind::Log : options.kind;
+  groups.push_back(
+      {cueFeatures(skeleton, positions, fps, responseKind, options.sigmas), options.spreadFloor});
+  if (options.kind == CueKind::Body)
+    if (auto pose = poseFeatures(skeleton, positions, fps))
+      groups.push_back({std::move(*pose), options.poseFloor});
+  static constexpr const char* kNames[] = {"log", "bones", "combined", "body"};
   Cue cue{kNames[static_cast<int>(options.kind)],
           std::vector<double>(static_cast<std::size_t>(positions.frameCount()), 0.0)};
-  for (double w : options.windowsS) {
-    const int window = static_cast<int>(std::lround(w * fps));
-    const std::vector<double> t = shiftSignificance(features, window, options.spreadFloor);
-    for (std::size_t f = 0; f < t.size(); ++f)
-      cue.values[f] += t[f] / static_cast<double>(options.windowsS.size());
-  }
+  const double terms = static_cast<double>(groups.size() * options.windowsS.size());
+  for (const Group& g : groups)
+    for (double w : options.windowsS) {
+      const int window = static_cast<int>(std::lround(w * fps));
+      const std::vector<double> t = shiftSignificance(g.features, window, g.floor);
+      for (std::size_t f = 0; f < t.size(); ++f) cue.values[f] += t[f] / terms;
+    }
   return cue;
 }
 

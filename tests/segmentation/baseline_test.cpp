@@ -8,6 +8,7 @@
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/segmentation/barbic.h"
+#include "trajex/segmentation/segment_take.h"
 #include "trajex/segmentation/segmentation.h"
 #include "trajex/segmentation/segments_io.h"
 
@@ -112,10 +113,10 @@ TEST_F(LabelledBaselines, CutBetweenConcatenatedRealMotions) {
 }
 
 TEST_F(LabelledBaselines, FilterResponseBeatsThePpcaBaseline) {
-  // The measured table of the README at ±1 s: log 0.86 / 0.73, ppca 0.71 / 0.80, pca 0.83 /
-  // 0.46 (86_01 / 86_09). Each bound sits just below the measured value.
+  // The measured table of the README at ±1 s: body (the default) 0.86 / 0.80, ppca 0.71 /
+  // 0.80, pca 0.83 / 0.46 (86_01 / 86_09). Each bound sits just below the measured value.
   const std::map<std::string, std::array<double, 3>> lowest{{"86_01", {0.85, 0.7, 0.8}},
-                                                            {"86_09", {0.72, 0.75, 0.45}}};
+                                                            {"86_09", {0.79, 0.75, 0.45}}};
   int logWins = 0;
   for (const auto& [trial, bounds] : lowest) {
     SCOPED_TRACE(trial);
@@ -124,7 +125,7 @@ TEST_F(LabelledBaselines, FilterResponseBeatsThePpcaBaseline) {
     const double fps = take.motion.fps();
     const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
     const double log =
-        evaluateCuts(truth, findCuts(computeCue(take.skeleton, p, fps), fps), 120).f1;
+        evaluateCuts(truth, segmentTake(take.skeleton, take.motion, p, {}).cuts, 120).f1;
     const Eigen::MatrixXd x = rotationFeatures(take.skeleton, take.motion);
     const double ppca = evaluateCuts(truth, segmentPpca(x, fps).cuts, 120).f1;
     const double pca = evaluateCuts(truth, segmentPca(x, fps).cuts, 120).f1;

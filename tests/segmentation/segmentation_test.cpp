@@ -10,6 +10,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/segmentation/segment_take.h"
 #include "trajex/segmentation/segments_io.h"
 
 namespace trajex::segmentation {
@@ -168,11 +169,10 @@ TEST_F(LabelledTakes, FilterResponseCutsMatchTheLabels) {
     const core::io::Take take = core::io::readTake(dir + "/asf-amc/86/" + trial + ".amc");
     const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
     const std::vector<int> truth = readTruthCuts(dir + "/segmentation/cmu86_segments.csv", trial);
-    const Cue cue = computeCue(take.skeleton, p, take.motion.fps());
-    const std::vector<int> cuts = findCuts(cue, take.motion.fps());
-    // ±1 s; measured 0.857 and 0.727: every labelled cut is found, and in 86_09 also the ends
-    // of the sitting down and standing up that its labels fold into the activities around them.
-    EXPECT_GE(evaluateCuts(truth, cuts, 120).f1, 0.72);
+    const std::vector<int> cuts = segmentTake(take.skeleton, take.motion, p, {}).cuts;
+    // ±1 s; measured 0.857 and 0.800: every labelled cut is found, and also the ends of 86_09's
+    // sitting down and standing up, which its labels fold into the activities around them.
+    EXPECT_GE(evaluateCuts(truth, cuts, 120).f1, 0.79);
   }
 }
 
@@ -180,17 +180,22 @@ TEST_F(LabelledTakes, CutsDoNotDependOnUnitsOrWhereTheTakeIs) {
   const core::io::Take take = core::io::readTake(dir + "/asf-amc/86/86_09.amc");
   const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
   const double fps = take.motion.fps();
-  const std::vector<int> reference = findCuts(computeCue(take.skeleton, p, fps), fps);
+  // The body cue: the response's features are divided by their medians, the pose's by the
+  // body's height and turned to face one way.
+  CueOptions options;
+  options.kind = CueKind::Body;
+  const std::vector<int> reference = findCuts(computeCue(take.skeleton, p, fps, options), fps);
+  ASSERT_FALSE(reference.empty());
   core::Trajectories inches = p;
   inches.data() *= 39.37;
-  EXPECT_EQ(findCuts(computeCue(take.skeleton, inches, fps), fps), reference);
+  EXPECT_EQ(findCuts(computeCue(take.skeleton, inches, fps, options), fps), reference);
   // A rigid motion of the whole take: turned 70° about y and moved.
   core::Trajectories moved = p;
   const Eigen::Matrix3d r = Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   for (int j = 0; j < p.jointCount(); ++j)
     for (int f = 0; f < p.frameCount(); ++f)
       moved.setPosition(j, f, r * p.position(j, f) + Eigen::Vector3d(50, 3, -20));
-  EXPECT_EQ(findCuts(computeCue(take.skeleton, moved, fps), fps), reference);
+  EXPECT_EQ(findCuts(computeCue(take.skeleton, moved, fps, options), fps), reference);
 }
 
 TEST_F(LabelledTakes, CutsBetweenConcatenatedRealMotions) {

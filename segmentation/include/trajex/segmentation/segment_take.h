@@ -14,10 +14,10 @@
 
 namespace trajex::segmentation {
 
-enum class SegmentMethod { Log, Bones, Combined, Extrema, Pca, Ppca };
+enum class SegmentMethod { Body, Log, Bones, Combined, Extrema, Pca, Ppca };
 
 struct SegmentRequest {
-  SegmentMethod method = SegmentMethod::Log;
+  SegmentMethod method = SegmentMethod::Body;
   CueOptions cue;  // the filter-response methods (cue.kind follows `method`)
   CutOptions cuts;
   bool vote = false;  // with several cue.sigmas: each width cuts on its own, cuts are voted on
@@ -47,8 +47,10 @@ struct SegmentMethodRow {
   SegmentFunction run;
 };
 
-// The novelty of the LoG response (the default), of the bone-length change the cartoon filter
-// causes, or of both (segment_take.cpp).
+// The significance of a change in the LoG response and the body's pose (the default), in the
+// response alone, in the bone-length change the cartoon filter causes, or in both
+// (segment_take.cpp).
+SegmentResult segmentByBodyCue(const SegmentInput& input, const SegmentRequest& request);
 SegmentResult segmentByLogCue(const SegmentInput& input, const SegmentRequest& request);
 SegmentResult segmentByBonesCue(const SegmentInput& input, const SegmentRequest& request);
 SegmentResult segmentByCombinedCue(const SegmentInput& input, const SegmentRequest& request);
@@ -63,9 +65,11 @@ SegmentResult segmentByPca(const SegmentInput& input, const SegmentRequest& requ
 SegmentResult segmentByPpca(const SegmentInput& input, const SegmentRequest& request);
 
 inline constexpr SegmentMethodRow kSegmentMethods[] = {
-    {SegmentMethod::Log, "log", "novelty of the LoG response (default)", true, segmentByLogCue},
-    {SegmentMethod::Bones, "bones", "novelty of the bone-length change the cartoon filter causes",
-     true, segmentByBonesCue},
+    {SegmentMethod::Body, "body", "the LoG response and the body's pose and travel (default)", true,
+     segmentByBodyCue},
+    {SegmentMethod::Log, "log", "the LoG response", true, segmentByLogCue},
+    {SegmentMethod::Bones, "bones", "the bone-length change the cartoon filter causes", true,
+     segmentByBonesCue},
     {SegmentMethod::Combined, "combined", "log and bones features side by side", true,
      segmentByCombinedCue},
     {SegmentMethod::Extrema, "extrema",

@@ -6,7 +6,9 @@
 // over the take (so neither the length unit nor a few fast joints dominate; a rigid motion of
 // the whole take changes nothing, since the LoG is zero-mean) and compressed with log(1 + x).
 // The "bones" features are the bone-length change the cartoon filter causes (per bone
-// |relative change|), treated the same way; "combined" uses both side by side.
+// |relative change|), treated the same way; "combined" uses both side by side. The "body" cue
+// adds what the body looks like and how it travels (pose_features.h): its significance is
+// computed on its own, with its own floor, and averaged with the response's.
 //
 // The cue is a significance, not a height relative to the take: at every frame the features of
 // the window before it and of the window after it are compared by how far their means moved in
@@ -30,7 +32,7 @@
 
 namespace trajex::segmentation {
 
-enum class CueKind { Log, Bones, Combined };
+enum class CueKind { Log, Bones, Combined, Body };
 
 // A time series the vis and GUI can plot, one value per frame.
 struct Cue {
@@ -45,9 +47,11 @@ struct CueOptions {
   // Window lengths on each side of a frame, seconds; the cue is the mean of their T. Near the
   // take's ends a window is cut short, down to half its length.
   std::vector<double> windowsS{1.5, 2, 3, 4};
-  // The least spread a feature is taken to have, in its log units (0.3: a third of an e-fold
+  // The least spread a feature is taken to have, in its log units (0.2: a fifth of an e-fold
   // change of a joint's response).
-  double spreadFloor = 0.3;
+  double spreadFloor = 0.2;
+  // The same for the pose features of the body cue, in body heights.
+  double poseFloor = 0.05;
 };
 
 // T_w of the features (frames × features) at one window length in frames, for every frame (0
@@ -63,7 +67,7 @@ Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positio
 
 struct CutOptions {
   double minSegmentS = 1.0;  // no two cuts closer than this, none closer to the ends
-  double threshold = 0.7;    // the least cue value of a cut, in the cue's own units
+  double threshold = 0.6;    // the least cue value of a cut, in the cue's own units
   // A cut's topographic prominence (its height above the higher of the lowest points between
   // it and a higher peak on either side), in the cue's units: bumps on the flank of a larger
   // peak are not cuts of their own.
