@@ -1,4 +1,5 @@
-// Segmenting CMU 86_01 (4,579 frames) after loading: the filter-response cue and its cuts.
+// Segmenting CMU 86_01 (4,579 frames) after loading with the default method (the body cue and
+// its cuts; the goal is under 50 ms), and the Barbič et al. baselines.
 // Goal: under 50 ms.
 
 #include <benchmark/benchmark.h>
@@ -9,6 +10,7 @@
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/segmentation/barbic.h"
+#include "trajex/segmentation/segment_take.h"
 #include "trajex/segmentation/segmentation.h"
 
 using namespace trajex;
@@ -33,10 +35,9 @@ void BM_Segment86_01(benchmark::State& state) {
   const core::io::Take& take = *loaded;
   const core::Trajectories positions = core::jointPositions(take.skeleton, take.motion);
   std::size_t cuts = 0;
+  const segmentation::SegmentRequest defaults;
   for (auto _ : state) {
-    const segmentation::Cue cue =
-        segmentation::computeCue(take.skeleton, positions, take.motion.fps());
-    cuts = segmentation::findCuts(cue, take.motion.fps()).size();
+    cuts = segmentation::segmentTake(take.skeleton, take.motion, positions, defaults).cuts.size();
     benchmark::DoNotOptimize(cuts);
   }
   state.counters["cuts"] = static_cast<double>(cuts);
