@@ -65,7 +65,9 @@ struct BenchmarkTakeResult {
   segmentation::Evaluation within05, within1;  // tolerances ±0.5 s and ±1 s
 };
 
-struct BenchmarkFamilyScore {
+// Scores over a set of takes: the joined ones' cuts, micro-averaged, and the steady ones'
+// cuts, every one a false one.
+struct BenchmarkScore {
   int joinedTakes = 0;
   CutScore within05, within1;
   int steadyTakes = 0;
@@ -73,19 +75,13 @@ struct BenchmarkFamilyScore {
   int steadyCuts = 0;
   double steadyCutsPerMinute = 0;
 };
+using BenchmarkFamilyScore = BenchmarkScore;
 
-struct BenchmarkReport {
+// Over every take of the half; per family in `families`.
+struct BenchmarkReport : BenchmarkScore {
   std::string folder;
   std::string half;                        // tune, test or all
   std::vector<BenchmarkTakeResult> takes;  // in benchmark.json's order
-  // Over the joined takes.
-  int joinedTakes = 0;
-  CutScore within05, within1;
-  // Over the steady takes: every cut is a false one.
-  int steadyTakes = 0;
-  double steadyMinutes = 0;
-  int steadyCuts = 0;
-  double steadyCutsPerMinute = 0;
   std::map<std::string, BenchmarkFamilyScore> families;
   double seconds = 0;  // wall time of the segmentation
 };
