@@ -20,6 +20,7 @@
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/core/retarget.h"
+#include "trajex/segmentation/segment_take.h"
 #include "trajex/vis/scene_view.h"
 #include "vtk_view_widget.h"
 
@@ -248,7 +249,15 @@ void BM_EditStalls86_01(benchmark::State& state) {
       state.counters["result_ms_" + name] = ms;
     };
     edit("open", true, [&] { window.openFile(QString::fromStdString(amc)); });
-    edit("segment", false, [&] { window.runSegmentation("log", 3, 0.4); });
+    edit("segment", false, [&] {
+      const segmentation::CutOptions defaults;  // and the default method, the table's first
+      window.runSegmentation(
+          QString::fromUtf8(
+              core::choiceRow(segmentation::SegmentRequest{}.method).name.data(),
+              static_cast<qsizetype>(
+                  core::choiceRow(segmentation::SegmentRequest{}.method).name.size())),
+          defaults.minSegmentS, defaults.threshold);
+    });
     edit("rename", false, [&] { window.renameSegment(0, "walk"); });
     edit("merge", false, [&] { window.mergeSegmentWithNext(0); });
     edit("exaggerate", true, [&] { window.setExaggeration("cartoon", 0.1, 0, true); });

@@ -84,6 +84,17 @@ void checkFilterWidth(const Sigma& sigma, double fps, int frames) {
                      " frames) is longer than the take (" + std::to_string(frames) + " frames)");
 }
 
+Kernel gaussianKernel(double sigmaFrames) {
+  Kernel k;
+  k.radius = truncationRadius(sigmaFrames);
+  k.taps.resize(2 * k.radius + 1);
+  for (int m = -k.radius; m <= k.radius; ++m)
+    k.taps[m + k.radius] = std::exp(-0.5 * m * m / (sigmaFrames * sigmaFrames));
+  const double total = k.sum();
+  for (double& t : k.taps) t /= total;
+  return k;
+}
+
 Kernel seedKernel(const Sigma& sigma, double fps) {
   checkSigma(sigma, fps);
   Kernel k;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "trajex/core/convolution.h"
 #include "trajex/core/joint_names.h"
 
 namespace trajex::segmentation {
@@ -11,23 +12,13 @@ namespace trajex::segmentation {
 namespace {
 
 // Gaussian smoothing of one series, the ends held: removes the marker jitter that a
-// frame-to-frame difference would turn into speed.
+// frame-to-frame difference would turn into speed. No wider than the series (a wider kernel sees
+// only the held ends), so the work stays bounded at any frame rate.
 std::vector<double> smoothed(const std::vector<double>& x, double sigmaFrames) {
-  const int n = static_cast<int>(x.size());
-  if (sigmaFrames < 0.5 || n == 0) return x;
-  const int radius = static_cast<int>(std::ceil(3 * sigmaFrames));
-  std::vector<double> taps(static_cast<std::size_t>(2 * radius + 1));
-  double total = 0;
-  for (int m = -radius; m <= radius; ++m)
-    total += taps[static_cast<std::size_t>(m + radius)] =
-        std::exp(-0.5 * m * m / (sigmaFrames * sigmaFrames));
-  std::vector<double> y(x.size(), 0.0);
-  for (int f = 0; f < n; ++f) {
-    double s = 0;
-    for (int m = -radius; m <= radius; ++m)
-      s += taps[static_cast<std::size_t>(m + radius)] * x[std::clamp(f + m, 0, n - 1)];
-    y[f] = s / total;
-  }
+  const double sigma = std::min(sigmaFrames, static_cast<double>(x.size()));
+  if (sigma < 0.5) return x;
+  std::vector<double> y(x.size());
+  core::convolve(x, core::gaussianKernel(sigma), core::Boundary::Hold, y);
   return y;
 }
 

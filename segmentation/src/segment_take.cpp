@@ -9,17 +9,6 @@ namespace trajex::segmentation {
 
 namespace {
 
-// A normalised Gaussian of σ frames, for smoothing a per-frame signal.
-core::Kernel gaussian(double sigmaFrames) {
-  core::Kernel k;
-  k.radius = core::truncationRadius(sigmaFrames);
-  for (int m = -k.radius; m <= k.radius; ++m)
-    k.taps.push_back(std::exp(-0.5 * m * m / (sigmaFrames * sigmaFrames)));
-  const double total = k.sum();
-  for (double& t : k.taps) t /= total;
-  return k;
-}
-
 SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request, CueKind kind) {
   const double fps = in.motion.fps();
   CueOptions cueOptions = request.cue;
@@ -69,8 +58,10 @@ SegmentResult segmentByExtrema(const SegmentInput& in, const SegmentRequest& req
   for (int f = 0; f < n; ++f) activity[f] = features.cols() ? features.row(f).mean() : 0.0;
   const double shortest = *std::min_element(cueOptions.windowsS.begin(), cueOptions.windowsS.end());
   std::vector<double> smooth(activity.size());
-  core::convolve(activity, gaussian(std::max(1.0, 0.25 * shortest * fps)), core::Boundary::Hold,
-                 smooth);
+  core::convolve(
+      activity,
+      core::gaussianKernel(std::clamp(0.25 * shortest * fps, 1.0, std::max(1.0, 1.0 * n))),
+      core::Boundary::Hold, smooth);
   // An activity change is a step in the response, so its extremum is one of the response's
   // slope: rising into a livelier activity, falling into a calmer one. Each candidate carries
   // the significance at its frame; the strongest are kept, at least the minimum segment length

@@ -68,7 +68,7 @@ Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajecto
       blocks.push_back(core::responseMagnitude(core::logResponse(positions, sigma, fps)));
       normalise(blocks.back());
     }
-    if (kind != CueKind::Log) {
+    if (kind == CueKind::Bones || kind == CueKind::Combined) {
       const core::Trajectories filtered =
           core::cartoonFilter(positions, sigma, std::pow(sigma.seconds(fps), 2), fps);
       blocks.push_back(core::boneLengths(skeleton, positions, filtered).relative.cwiseAbs());
@@ -96,9 +96,8 @@ Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positio
     double floor;
   };
   std::vector<Group> groups;
-  const CueKind responseKind = options.kind == CueKind::Body ? CueKind::Log : options.kind;
   groups.push_back(
-      {cueFeatures(skeleton, positions, fps, responseKind, options.sigmas), options.spreadFloor});
+      {cueFeatures(skeleton, positions, fps, options.kind, options.sigmas), options.spreadFloor});
   if (options.kind == CueKind::Body)
     if (auto pose = poseFeatures(skeleton, positions, fps))
       groups.push_back({std::move(*pose), options.poseFloor});
@@ -122,10 +121,12 @@ std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options)
   const int gap = static_cast<int>(
       std::clamp(std::round(options.minSegmentS * fps), 1.0, static_cast<double>(std::max(n, 1))));
   std::vector<std::pair<double, int>> peaks;
-  const std::vector<double> prominence = peakProminence(v);
+  // Prominence walks out from every peak; only when it is asked for.
+  const std::vector<double> prominence =
+      options.prominence > 0 ? peakProminence(v) : std::vector<double>();
   for (int f = 1; f + 1 < n; ++f)
     if (v[f] >= v[f - 1] && v[f] > v[f + 1] && v[f] >= options.threshold &&
-        prominence[f] >= options.prominence)
+        (prominence.empty() || prominence[f] >= options.prominence))
       peaks.emplace_back(v[f], f);
   std::sort(peaks.begin(), peaks.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });

@@ -66,6 +66,10 @@ inline constexpr double kMinSigmaFrames = 0.25;
 // take's length (a wider Gaussian sees only the boundary's made-up samples). InputError if not.
 void checkFilterWidth(const Sigma& sigma, double fps, int frames);
 
+// A normalised Gaussian of σ frames (taps summing to 1, truncated at truncationRadius), for
+// smoothing per-frame signals with `convolve`.
+Kernel gaussianKernel(double sigmaFrames);
+
 // −LoG_σ of the paper, sampled as described above (σ in frames or seconds).
 Kernel seedKernel(const Sigma& sigma, double fps);
 

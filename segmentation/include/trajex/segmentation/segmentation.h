@@ -58,7 +58,8 @@ struct CueOptions {
 // where either side has fewer than half a window).
 std::vector<double> shiftSignificance(const Eigen::MatrixXd& features, int window,
                                       double spreadFloor);
-// The per-frame features of a cue kind (frames × features), normalised as described above.
+// The per-frame response and bone-change features of a cue kind (frames × features),
+// normalised as described above; for the body cue the response's (the pose's are poseFeatures).
 Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajectories& positions,
                             double fps, CueKind kind, const std::vector<core::Sigma>& sigmas);
 
