@@ -418,22 +418,26 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
   }
 
   // cgspeed subject 131 and Bandai Namco: windows of 2–4 s, so a take can come back to an
-  // activity (walk, hop, walk) with other frames of it. "Start Walk Stop" and "Start Hop Stop"
-  // begin and end standing; the walk and the hop are the frames where the root travels (faster
-  // than 5 u/s, 0.28 m/s, over a quarter second): 131_01 frames 240–800, 131_03 180–1000.
+  // activity (walk, hop, walk) with other frames of it. "Start Walk Stop" begins and ends
+  // standing; its walk is where the root travels (faster than 5 u/s, 0.28 m/s, over a quarter
+  // second): frames 240–800. "Start Hop Stop" is steps around one hop (the only flight, both
+  // toes off the floor, is frames 799–823, 9.8 u = 55 cm up): its piece is that hop with its
+  // take-off and landing, frames 720–900, whole.
   Family cgspeed{"cgspeed131", {}, {}, 4};
-  struct Travelling {
+  struct Activity {
     const char* trial;
     const char* label;
-    int first, last;  // 0-based
+    int first, last;                // 0-based
+    double windowMinS, windowMaxS;  // 0: the range whole
   };
-  for (const Travelling& t :
-       {Travelling{"131_01", "walk", 240, 800}, {"131_03", "hop", 180, 1000}}) {
+  for (const Activity& a : {Activity{"131_01", "walk", 240, 800, 2.0, 4.0},
+                            Activity{"131_03", "hop", 720, 900, 0, 0}}) {
     const int source = static_cast<int>(cgspeed.sources.size());
     cgspeed.sources.push_back(
-        loadSource(data, fmt::format("bvh/cmu-cgspeed/{}.bvh", t.trial), "", t.trial));
-    const int last = std::min(t.last, cgspeed.sources.back().take.motion.frameCount() - 1);
-    cgspeed.candidates.push_back({source, t.label, std::min(t.first, last), last, 2.0, 4.0});
+        loadSource(data, fmt::format("bvh/cmu-cgspeed/{}.bvh", a.trial), "", a.trial));
+    const int last = std::min(a.last, cgspeed.sources.back().take.motion.frameCount() - 1);
+    cgspeed.candidates.push_back(
+        {source, a.label, std::min(a.first, last), last, a.windowMinS, a.windowMaxS});
   }
   // Bandai's walks differ in style, not activity: both are `walk`, so they are never joined to
   // each other and a take alternates walking and punching.

@@ -604,7 +604,7 @@ TEST_F(Cli, SegmentAndEvaluateAgainstTheLabels) {
   const auto e = nlohmann::json::parse(r.out);
   for (const char* key : {"precision", "recall", "f1", "tp", "fp", "fn"})
     EXPECT_TRUE(e.contains(key)) << key;
-  EXPECT_GE(e["f1"].get<double>(), 0.85);  // measured 0.857 (tp 6, fp 2)
+  EXPECT_GE(e["f1"].get<double>(), 0.9);  // measured 0.923 (tp 6, fp 1)
   r = run("segment-eval --truth " + labels + " --trial 86_01 --pred " + csv.string());
   EXPECT_NE(r.out.find("precision"), std::string::npos);
   // Unknown trial, and segments of another take (frame counts disagree): clear errors.
@@ -649,11 +649,11 @@ TEST_F(Cli, SegmentWithTheBaselinesAndByVoting) {
     EXPECT_EQ(e.code, 0) << e.err;
     return e.code == 0 ? nlohmann::json::parse(e.out)["f1"].get<double>() : -1.0;
   };
-  // Measured: ppca 0.80, pca 0.46, three widths voting 0.73 (see the README's table).
+  // Measured: ppca 0.80, pca 0.46, three widths voting 0.80 (see the README's table).
   EXPECT_GE(f1("--method ppca"), 0.75);
   EXPECT_GE(f1("--method pca"), 0.4);
   EXPECT_LT(f1("--method ppca --ppca-rise 15"), 0.5);  // the paper's R over-cuts these features
-  EXPECT_GE(f1("--sigma 0.05s --sigma 0.1s --sigma 0.2s --vote"), 0.72);
+  EXPECT_GE(f1("--sigma 0.05s --sigma 0.1s --sigma 0.2s --vote"), 0.79);
   EXPECT_EQ(run("segment " + amc + " --method ppca --threshold -1 -o x.csv").code, 2);
 }
 
