@@ -1,4 +1,4 @@
-# trajex::segmentation — cuts takes into clips where the filter response changes (methods in one
+# trajex::segmentation — cuts takes into clips where the way the body moves changes (methods in one
 # table, segment_take.h), evaluation against labels, and the segment and label files (segments_io).
 add_library(trajex_segmentation src/segmentation.cpp src/pose_features.cpp src/barbic.cpp
   src/segment_take.cpp

@@ -28,7 +28,7 @@ struct SegmentArgs {
 
 Action addSegmentCommand(CLI::App& app) {
   auto* cmd =
-      app.add_subcommand("segment", "Cut a take into clips where the filter response changes");
+      app.add_subcommand("segment", "Cut a take into clips where the way the body moves changes");
   auto a = std::make_shared<SegmentArgs>();
   addTakeOptions(*cmd, a->take);
   addSegmentMethodOptions(*cmd, a->method);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "trajex/core/convolution.h"
@@ -58,7 +59,9 @@ std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
     const Eigen::Vector3d across =
         positions.position(*leftHip, f) - positions.position(*rightHip, f);
     facing[f] = std::atan2(across.z(), across.x());
-    if (f > 0) facing[f] += 2 * M_PI * std::round((facing[f - 1] - facing[f]) / (2 * M_PI));
+    if (f > 0)
+      facing[f] +=
+          2 * std::numbers::pi * std::round((facing[f - 1] - facing[f]) / (2 * std::numbers::pi));
   }
   facing = smoothed(facing, 0.2 * fps);
 
