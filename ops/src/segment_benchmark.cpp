@@ -617,6 +617,24 @@ std::vector<TakeEntry> readBenchmark(const std::string& folder, const std::strin
 
 }  // namespace
 
+void BenchmarkScore::add(const BenchmarkTakeResult& r) {
+  if (r.kind == "joined") {
+    ++joinedTakes;
+    within05.add(r.within05);
+    within1.add(r.within1);
+  } else {
+    ++steadyTakes;
+    steadyMinutes += r.frames / r.fps / 60.0;
+    steadyCuts += static_cast<int>(r.predicted.size());
+  }
+}
+
+void BenchmarkScore::finish() {
+  within05.finish();
+  within1.finish();
+  steadyCutsPerMinute = steadyMinutes > 0 ? steadyCuts / steadyMinutes : 0;
+}
+
 BenchmarkReport evaluateBenchmark(const std::string& folder, const std::string& half,
                                   const segmentation::SegmentRequest& request) {
   if (half != "tune" && half != "test" && half != "all")
@@ -656,36 +674,12 @@ BenchmarkReport evaluateBenchmark(const std::string& folder, const std::string& 
   report.folder = folder;
   report.half = half;
   for (TakeEntry& e : entries) {
-    BenchmarkTakeResult& r = e.result;
-    BenchmarkFamilyScore& f = report.families[r.family];
-    if (r.kind == "joined") {
-      ++report.joinedTakes;
-      ++f.joinedTakes;
-      report.within05.add(r.within05);
-      report.within1.add(r.within1);
-      f.within05.add(r.within05);
-      f.within1.add(r.within1);
-    } else {
-      const double minutes = r.frames / r.fps / 60.0;
-      const int cuts = static_cast<int>(r.predicted.size());
-      ++report.steadyTakes;
-      report.steadyMinutes += minutes;
-      report.steadyCuts += cuts;
-      ++f.steadyTakes;
-      f.steadyMinutes += minutes;
-      f.steadyCuts += cuts;
-    }
-    report.takes.push_back(std::move(r));
+    report.add(e.result);
+    report.families[e.result.family].add(e.result);
+    report.takes.push_back(std::move(e.result));
   }
-  auto finish = [](CutScore& a, CutScore& b, double minutes, int cuts, double& perMinute) {
-    a.finish();
-    b.finish();
-    perMinute = minutes > 0 ? cuts / minutes : 0;
-  };
-  finish(report.within05, report.within1, report.steadyMinutes, report.steadyCuts,
-         report.steadyCutsPerMinute);
-  for (auto& [name, f] : report.families)
-    finish(f.within05, f.within1, f.steadyMinutes, f.steadyCuts, f.steadyCutsPerMinute);
+  report.finish();
+  for (auto& [name, f] : report.families) f.finish();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

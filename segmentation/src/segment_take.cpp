@@ -44,15 +44,16 @@ SegmentResult segmentByCombinedCue(const SegmentInput& in, const SegmentRequest&
 
 SegmentResult segmentByExtrema(const SegmentInput& in, const SegmentRequest& request) {
   const double fps = in.motion.fps();
-  CueOptions cueOptions = request.cue;
-  cueOptions.kind = CueKind::Combined;
-  Cue cue = computeCue(in.skeleton, in.positions, fps, cueOptions);
-  cue.name = "extrema";
-  // How strongly the body responds to the filter, frame by frame: the mean of the normalised
-  // response and bone-change features, smoothed so that single steps or punches are not
-  // extrema of their own.
-  const Eigen::MatrixXd features =
-      cueFeatures(in.skeleton, in.positions, fps, CueKind::Combined, cueOptions.sigmas);
+  const CueOptions& cueOptions = request.cue;
+  // The combined cue's features, read twice: tested as the combined cue is, and as how strongly
+  // the body responds to the filter, frame by frame (their mean), smoothed so that single steps
+  // or punches are not extrema of their own.
+  std::vector<FeatureGroup> groups;
+  groups.push_back(
+      {cueFeatures(in.skeleton, in.positions, fps, CueKind::Combined, cueOptions.sigmas),
+       cueOptions.spreadFloor});
+  Cue cue{"extrema", meanSignificance(groups, cueOptions.windowsS, fps)};
+  const Eigen::MatrixXd& features = groups.front().features;
   const int n = static_cast<int>(features.rows());
   std::vector<double> activity(static_cast<std::size_t>(n));
   for (int f = 0; f < n; ++f) activity[f] = features.cols() ? features.row(f).mean() : 0.0;

@@ -86,32 +86,31 @@ Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajecto
   return all;
 }
 
+std::vector<double> meanSignificance(const std::vector<FeatureGroup>& groups,
+                                     const std::vector<double>& windowsS, double fps) {
+  if (windowsS.empty()) throw core::InputError("give at least one window length");
+  std::vector<double> mean(groups.empty() ? 0 : static_cast<std::size_t>(groups[0].features.rows()),
+                           0.0);
+  const double terms = static_cast<double>(groups.size() * windowsS.size());
+  for (const FeatureGroup& g : groups)
+    for (double w : windowsS) {
+      const int window = static_cast<int>(std::lround(w * fps));
+      const std::vector<double> t = shiftSignificance(g.features, window, g.spreadFloor);
+      for (std::size_t f = 0; f < t.size() && f < mean.size(); ++f) mean[f] += t[f] / terms;
+    }
+  return mean;
+}
+
 Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
                const CueOptions& options) {
-  if (options.windowsS.empty()) throw core::InputError("give at least one window length");
-  // Each group of features is tested on its own, with the floor of its units; the cue is the
-  // mean of their significance over the groups and the window lengths.
-  struct Group {
-    Eigen::MatrixXd features;
-    double floor;
-  };
-  std::vector<Group> groups;
+  std::vector<FeatureGroup> groups;
   groups.push_back(
       {cueFeatures(skeleton, positions, fps, options.kind, options.sigmas), options.spreadFloor});
   if (options.kind == CueKind::Body)
     if (auto pose = poseFeatures(skeleton, positions, fps))
       groups.push_back({std::move(*pose), options.poseFloor});
   static constexpr const char* kNames[] = {"log", "bones", "combined", "body"};
-  Cue cue{kNames[static_cast<int>(options.kind)],
-          std::vector<double>(static_cast<std::size_t>(positions.frameCount()), 0.0)};
-  const double terms = static_cast<double>(groups.size() * options.windowsS.size());
-  for (const Group& g : groups)
-    for (double w : options.windowsS) {
-      const int window = static_cast<int>(std::lround(w * fps));
-      const std::vector<double> t = shiftSignificance(g.features, window, g.floor);
-      for (std::size_t f = 0; f < t.size(); ++f) cue.values[f] += t[f] / terms;
-    }
-  return cue;
+  return {kNames[static_cast<int>(options.kind)], meanSignificance(groups, options.windowsS, fps)};
 }
 
 std::vector<int> findCuts(const Cue& cue, double fps, const CutOptions& options) {

@@ -74,6 +74,8 @@ struct BenchmarkScore {
   double steadyMinutes = 0;
   int steadyCuts = 0;
   double steadyCutsPerMinute = 0;
+  void add(const BenchmarkTakeResult& take);  // a scored take
+  void finish();                              // the rates, once every take is added
 };
 using BenchmarkFamilyScore = BenchmarkScore;
 

@@ -63,6 +63,15 @@ std::vector<double> shiftSignificance(const Eigen::MatrixXd& features, int windo
 Eigen::MatrixXd cueFeatures(const core::Skeleton& skeleton, const core::Trajectories& positions,
                             double fps, CueKind kind, const std::vector<core::Sigma>& sigmas);
 
+// Each group of features is tested on its own, with the floor of its units; the cue is the
+// mean of their significance over the groups and the window lengths (seconds).
+struct FeatureGroup {
+  Eigen::MatrixXd features;  // frames × features
+  double spreadFloor;
+};
+std::vector<double> meanSignificance(const std::vector<FeatureGroup>& groups,
+                                     const std::vector<double>& windowsS, double fps);
+
 Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positions, double fps,
                const CueOptions& options = {});
 
