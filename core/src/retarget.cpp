@@ -343,11 +343,16 @@ double standingStature(const Skeleton& s) {
 namespace {
 
 // Contact onsets per foot: frames where the foot becomes planted. The detector's flags are
-// first cleared of chatter: gaps and then contacts shorter than 0.02 s (two frames at 120 fps,
-// none at 30 fps) are not steps.
+// first cleared of chatter: gaps shorter than 0.02 s (two frames at 120 fps, none at 30 fps)
+// are not lifts, and then contacts shorter than 0.1 s are not steps. A stance lasts 0.5-0.7 s
+// walking and 0.1 s only at a sprinter's top speed (Weyand et al. 2000); what is shorter is a
+// shuffling foot rolling across the detector's speed threshold (CMU 131_01 has a dozen such
+// 3-6 frame flags), and a child's smaller foot rolls across it at other frames than the adult's.
 std::vector<std::vector<int>> onsetsOf(const FootContacts& c, double fps) {
-  const int shortest = static_cast<int>(std::ceil(0.02 * fps - 1e-9));
-  auto clearRuns = [shortest](std::vector<char>& flags, char value) {
+  auto framesOf = [fps](double seconds) {
+    return static_cast<int>(std::ceil(seconds * fps - 1e-9));
+  };
+  auto clearRuns = [](std::vector<char>& flags, char value, int shortest) {
     const int frames = static_cast<int>(flags.size());
     for (int f = 0; f < frames;) {
       int e = f;
@@ -360,8 +365,8 @@ std::vector<std::vector<int>> onsetsOf(const FootContacts& c, double fps) {
   };
   std::vector<std::vector<int>> out;
   for (std::vector<char> flags : c.contact) {
-    clearRuns(flags, 0);
-    clearRuns(flags, 1);
+    clearRuns(flags, 0, framesOf(0.02));
+    clearRuns(flags, 1, framesOf(0.1));
     std::vector<int> on;
     for (int f = 1; f < static_cast<int>(flags.size()); ++f)
       if (flags[f] && !flags[f - 1]) on.push_back(f);

@@ -82,10 +82,6 @@ TEST_F(RetargetWalk, NaiveKeepsTheAdultsTravel) {
 // Namco), retargeted to a 6-year-old: what each must show.
 struct RealWalk {
   const char* path;
-  // CMU 131_01 is a stylised walk whose feet shuffle at the contact detector's speed threshold;
-  // a child's smaller foot rolls slower there, and one 3-frame contact appears that the adult
-  // lacks.
-  int onsetSlack = 0;
 };
 class RetargetMethods : public ::testing::TestWithParam<RealWalk> {};
 
@@ -124,9 +120,11 @@ TEST_P(RetargetMethods, MeetTheirGoals) {
   EXPECT_LE(velocity.report.child.footSkate, 1.2 * adultSlide);
   // sync: the adult's step timing and place.
   EXPECT_LE(sync.report.child.footSkate, 1.2 * adultSlide);
-  EXPECT_LE(std::abs(sync.report.child.contactOnsets - sync.report.source.contactOnsets),
-            walk.onsetSlack);
-  EXPECT_LE(sync.report.onsetsUnmatched, walk.onsetSlack);
+  // CMU 131_01 is a stylised walk whose feet shuffle at the contact detector's speed threshold:
+  // its flags of 3-6 frames are not steps, in the adult or the child.
+  EXPECT_GT(sync.report.source.contactOnsets, 0);
+  EXPECT_EQ(sync.report.child.contactOnsets, sync.report.source.contactOnsets);
+  EXPECT_EQ(sync.report.onsetsUnmatched, 0);
   EXPECT_LE(sync.report.onsetOffsetMaxFrames, 2);
   EXPECT_LE(std::abs(sync.report.stanceHover), 0.01);
   EXPECT_LE(sync.report.progressGapEnd, 0.05);
@@ -136,7 +134,7 @@ TEST_P(RetargetMethods, MeetTheirGoals) {
 
 INSTANTIATE_TEST_SUITE_P(
     RealTakes, RetargetMethods,
-    ::testing::Values(RealWalk{"asf-amc/02/02_01.amc"}, RealWalk{"bvh/cmu-cgspeed/131_01.bvh", 1},
+    ::testing::Values(RealWalk{"asf-amc/02/02_01.amc"}, RealWalk{"bvh/cmu-cgspeed/131_01.bvh"},
                       RealWalk{"bvh/bandai-namco/dataset-1_walk_normal_001.bvh"}),
     [](const auto& param) {
       return std::string(param.index == 0 ? "Cmu02_01" : param.index == 1 ? "Cmu131_01" : "Bandai");
