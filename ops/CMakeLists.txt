@@ -5,6 +5,7 @@
 add_library(trajex_ops
   src/load.cpp
   src/options.cpp
+  src/request_args.cpp
   src/filter.cpp
   src/fit.cpp
   src/exaggerate.cpp

@@ -47,7 +47,7 @@ void addTakeOptions(CLI::App& command, ops::LoadRequest& take) {
                      "ASF skeleton of an AMC take (default: the one .asf beside it)");
   command.add_option("--fps", take.fps, "Frame rate of an AMC take (AMC stores none)")
       ->capture_default_str()
-      ->check(numberFrom(1e-3, 1e5));
+      ->check(numberFrom(ops::kFrameRateBounds));
 }
 
 }  // namespace trajex::cli

@@ -10,6 +10,7 @@
 
 #include "trajex/core/choices.h"
 #include "trajex/ops/load.h"
+#include "trajex/ops/request_args.h"
 
 namespace trajex::cli {
 
@@ -21,6 +22,10 @@ inline constexpr int kExitInputError = 2;
 // CLI::PositiveNumber it refuses "nan" (which compares false with every bound) and "inf", so
 // no option can silently take its default or carry NaN into the work.
 CLI::Validator numberFrom(double lo, double hi);
+// The same for bounds the operations check too (trajex/ops/request_args.h).
+inline CLI::Validator numberFrom(ops::Bounds bounds) {
+  return numberFrom(bounds.lo, bounds.hi);
+}
 // Any finite number (for options whose range depends on the take, checked by the operation).
 CLI::Validator finiteNumber();
 // A finite number above zero, or from zero.

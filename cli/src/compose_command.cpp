@@ -104,19 +104,10 @@ Action addComposeCommand(CLI::App& app) {
           frames, c.blend.frames, c.blend.mean, c.blend.max, c.blend.mean * cm, c.blend.max * cm);
     }
     if (!report->empty()) {
-      nlohmann::json characters = nlohmann::json::array(), contacts = nlohmann::json::array();
-      for (std::size_t i = 0; i < result.characters.size(); ++i) {
-        const ops::ComposedCharacter& c = result.characters[i];
-        characters.push_back({{"name", c.name},
-                              {"summary", c.summary},
-                              {"frames", c.take.motion.frameCount()},
-                              {"bvh", outputs[i].path}});
-      }
-      for (const ops::ContactReport& c : result.contacts) contacts.push_back(ops::toJson(c));
-      core::io::writeFileAtomically(*report, ops::dump({{"scene", *scenePath},
-                                                        {"characters", characters},
-                                                        {"contacts", contacts},
-                                                        {"frames_are_zero_based", true}}));
+      nlohmann::json json = ops::composeReport(result, *scenePath);
+      for (std::size_t i = 0; i < result.characters.size(); ++i)
+        json["characters"][i]["bvh"] = outputs[i].path;
+      core::io::writeFileAtomically(*report, ops::dump(json));
     }
     fmt::print("wrote {} ({} characters)\n", positions, result.characters.size());
     return 0;

@@ -3,7 +3,6 @@
 #include "commands.h"
 #include "common.h"
 #include "fit_options.h"
-#include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/ops/exaggerate.h"
@@ -12,13 +11,9 @@
 namespace trajex::cli {
 
 namespace {
-struct ExaggerateArgs {
+struct ExaggerateCommandArgs {
   ops::LoadRequest take;
-  FitArgs fit;
-  FilterArgs filter;
-  bool keepFeet = false;
-  bool jointLimits = false;
-  int threads = 0;
+  ops::ExaggerateArgs exaggerate;
   std::string output;
   std::string report;
 };
@@ -28,38 +23,25 @@ Action addExaggerateCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("exaggerate",
                                  "Exaggerate a take (end-point targets, stretch or cartoon filter) "
                                  "and keep it rigid with IK; writes BVH");
-  auto a = std::make_shared<ExaggerateArgs>();
+  auto a = std::make_shared<ExaggerateCommandArgs>();
   addTakeOptions(*cmd, a->take);
-  addFitOptions(*cmd, a->fit);
-  addFilterOptions(*cmd, a->filter, "Filter the whole take instead:", false);
-  cmd->add_flag("--keep-feet", a->keepFeet,
+  addFitOptions(*cmd, a->exaggerate.fit);
+  addFilterOptions(*cmd, a->exaggerate.filter, "Filter the whole take instead:", false);
+  cmd->add_flag("--keep-feet", a->exaggerate.keepFeet,
                 "Hold planted feet where they land (less foot sliding)");
-  cmd->add_flag("--joint-limits", a->jointLimits,
+  cmd->add_flag("--joint-limits", a->exaggerate.jointLimits,
                 "Keep joints within the skeleton's dofs and limits (ASF)");
-  cmd->add_option("--threads", a->threads, "Threads for IK (default: all cores)")
-      ->check(numberFrom(0, 1024));
+  cmd->add_option("--threads", a->exaggerate.threads, "Threads for IK (default: all cores)")
+      ->check(numberFrom(ops::kThreadsBounds));
   cmd->add_option("-o,--output", a->output,
                   "BVH to write (the input's skeleton and channel layout)")
       ->required();
   cmd->add_option("--report", a->report, "JSON report of the filter and the IK");
   return [a] {
-    ops::ExaggerateRequest request;
-    const bool whole = !std::isnan(a->filter.amount) || !a->filter.mode.empty();
-    if (whole == a->fit.given())
-      throw core::InputError(
-          "exaggerate", 0,
-          "choose one: --target JOINT=x,y,z, --stretch K, or a whole-take filter "
-          "(--amount A [--mode cartoon] or --mode seed, with --sigma)");
-    if (whole)
-      request.filter = filterRequest(a->filter);
-    else
-      request.fit = fitRequest(a->fit);
-    request.keepFeet = a->keepFeet;
-    request.jointLimits = a->jointLimits;
-    request.threads = a->threads;
+    const ops::ExaggerateRequest request = ops::exaggerateRequest(a->exaggerate);
     const core::io::Take take = ops::load(a->take);
     std::vector<std::string> inputs = ops::inputsOf(take);
-    inputs.push_back(a->fit.targetsJson);
+    inputs.push_back(a->exaggerate.fit.targetsJson);
     ops::checkOutputs({output(a->output, core::io::OutputKind::Take, "--output"),
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);

@@ -3,10 +3,9 @@
 #include "commands.h"
 #include "common.h"
 #include "fit_options.h"
-#include "trajex/core/error.h"
 #include "trajex/core/io/positions_csv.h"
 #include "trajex/ops/filter.h"
-#include "trajex/ops/options.h"
+#include "trajex/ops/request_args.h"
 
 namespace trajex::cli {
 
@@ -40,11 +39,7 @@ Action addFilterCommand(CLI::App& app) {
                   "seed filter starts where each joint is at a");
   return [a] {
     ops::FilterRequest request = filterRequest(a->filter);
-    if (!a->frames.empty()) {
-      const auto ranges = ops::parseFrameRanges(a->frames, "--frames");
-      if (ranges.size() != 1) throw core::InputError("--frames", 0, "expected one frame range a:b");
-      request.range = ranges.front();
-    }
+    if (!a->frames.empty()) request.range = ops::parseFrameRange(a->frames, "--frames");
     const core::io::Take take = ops::load(a->take);
     using core::io::OutputKind;
     ops::checkOutputs({output(a->output, OutputKind::Trajectories, "--output"),

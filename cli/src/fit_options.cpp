@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include "common.h"
-#include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/csv.h"
-#include "trajex/ops/options.h"
 
 namespace trajex::cli {
 
@@ -32,7 +30,7 @@ void addFitOptions(CLI::App& cmd, FitArgs& a) {
       ->capture_default_str();
   cmd.add_option("--extrapolation", a.extrapolation,
                  "How far the σ weight may go beyond [0, 1] before the fallback")
-      ->check(numberFrom(0.0, 100.0))
+      ->check(numberFrom(ops::kExtrapolationBounds))
       ->capture_default_str();
   addChoiceOption<core::AfterEdit>(cmd, "--after", a.after, "Frames after each range:")
       ->capture_default_str();
@@ -41,39 +39,6 @@ void addFitOptions(CLI::App& cmd, FitArgs& a) {
   cmd.add_option("--ease-in", a.easeIn,
                  "How long the edit takes to ease in at each range's start, e.g. 0.1s")
       ->capture_default_str();
-}
-
-namespace {
-// A duration that may be zero ("0s": no ease / an immediate return).
-double parseDuration(const std::string& text, const std::string& option) {
-  const std::string trimmed = text.substr(0, text.find_last_not_of(' ') + 1);
-  if (trimmed == "0" || trimmed == "0s") return 0;
-  return ops::parseSeconds(text, option);
-}
-}  // namespace
-
-ops::FitRequest fitRequest(const FitArgs& a) {
-  ops::FitRequest r;
-  if (!a.sigmaRange.empty()) {
-    const auto comma = a.sigmaRange.find(',');
-    if (comma == std::string::npos)
-      throw core::InputError("--sigma-range", 0, "expected two widths such as 0.4f,1.0f");
-    r.options.sigmaRange =
-        core::SigmaRange{ops::parseSigma(a.sigmaRange.substr(0, comma), "--sigma-range"),
-                         ops::parseSigma(a.sigmaRange.substr(comma + 1), "--sigma-range")};
-  }
-  r.options.boundary = core::parseChoice<core::Boundary>(a.boundary, "--boundary");
-  r.options.extrapolation = a.extrapolation;
-  r.options.after = core::parseChoice<core::AfterEdit>(a.after, "--after");
-  r.options.blendS = parseDuration(a.blend, "--blend");
-  r.options.easeInS = parseDuration(a.easeIn, "--ease-in");
-  if (!a.frames.empty()) r.ranges = ops::parseFrameRanges(a.frames, "--frames");
-  for (const std::string& t : a.targets) r.targets.push_back(ops::parseTarget(t, "--target"));
-  if (!a.targetsJson.empty())
-    for (const ops::NamedTarget& t : ops::readTargetsFile(a.targetsJson)) r.targets.push_back(t);
-  r.stretch = a.factor;
-  r.joints = ops::splitList(a.joints);
-  return r;
 }
 
 void addFilterOptions(CLI::App& cmd, FilterArgs& a, const std::string& modeHelp,
@@ -86,15 +51,6 @@ void addFilterOptions(CLI::App& cmd, FilterArgs& a, const std::string& modeHelp,
   if (withBoundary)
     addChoiceOption<core::Boundary>(cmd, "--boundary", a.boundary, "Samples beyond the ends:")
         ->capture_default_str();
-}
-
-ops::FilterRequest filterRequest(const FilterArgs& a, core::FilterMode defaultMode) {
-  ops::FilterRequest r;
-  r.mode = a.mode.empty() ? defaultMode : core::parseChoice<core::FilterMode>(a.mode, "--mode");
-  r.params.sigma = ops::parseSigma(a.sigma, "--sigma");
-  r.params.amount = a.amount;
-  r.params.boundary = core::parseChoice<core::Boundary>(a.boundary, "--boundary");
-  return r;
 }
 
 void writeResponseCsv(const std::string& path, const core::io::Take& take,

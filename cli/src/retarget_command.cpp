@@ -10,11 +10,9 @@
 namespace trajex::cli {
 
 namespace {
-struct RetargetArgs {
+struct RetargetCommandArgs {
   ops::LoadRequest take;
-  std::string to;
-  ops::RetargetRequest request;
-  std::string method = "sync";
+  ops::RetargetArgs retarget;
   std::string output;
   std::string report;
 };
@@ -23,36 +21,36 @@ struct RetargetArgs {
 Action addRetargetCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "retarget", "Retarget a take to a child's proportions (naive, velocity or sync)");
-  auto a = std::make_shared<RetargetArgs>();
+  auto a = std::make_shared<RetargetCommandArgs>();
   addTakeOptions(*cmd, a->take);
-  cmd->add_option("--to", a->to, "Target character: child, or a skeleton file (.bvh or .asf)")
+  cmd->add_option("--to", a->retarget.to,
+                  "Target character: child, or a skeleton file (.bvh or .asf)")
       ->required();
-  cmd->add_option("--map", a->request.mapFile,
+  cmd->add_option("--map", a->retarget.map,
                   "Joint map JSON for a skeleton file: {\"source joint\": \"target joint\", ...}");
-  auto* age = cmd->add_option("--age", a->request.age, "The child's age in years (2 to 99)")
+  auto* age = cmd->add_option("--age", a->retarget.age, "The child's age in years (2 to 99)")
                   ->check(finiteNumber());
-  auto* height = cmd->add_option("--height", a->request.height,
+  auto* height = cmd->add_option("--height", a->retarget.height,
                                  "The child's stature in metres (0.865 to 1.768)")
                      ->check(finiteNumber());
   age->excludes(height);
-  addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->method, "How the child keeps pace:")
+  addChoiceOption<core::RetargetMethod>(*cmd, "--method", a->retarget.method,
+                                        "How the child keeps pace:")
       ->capture_default_str();
-  cmd->add_option("--velocity-ratio", a->request.velocityRatio,
+  cmd->add_option("--velocity-ratio", a->retarget.velocityRatio,
                   "v_child / v_adult for --method velocity; time is scaled by leg ratio / R "
                   "(default: Froude, R = the square root of the leg ratio)")
-      ->check(numberFrom(1e-3, 10.0));
+      ->check(numberFrom(ops::kVelocityRatioBounds));
   cmd->add_option(
-         "--source-height", a->request.sourceHeight,
+         "--source-height", a->retarget.sourceHeight,
          "The source actor's stature in metres, for the report (default: measured from the "
          "head top; the motion is scaled by the ratio of the legs' bones)")
-      ->check(numberFrom(0.3, 3.0));
+      ->check(numberFrom(ops::kSourceHeightBounds));
   cmd->add_option("-o,--output", a->output, "BVH to write")->required();
   cmd->add_option("--report", a->report,
                   "JSON report: proportions, stance-foot slide, contact onsets, progress gap");
   return [a] {
-    ops::RetargetRequest request = a->request;
-    request.method = core::parseChoice<core::RetargetMethod>(a->method, "--method");
-    if (a->to != "child") request.skeletonFile = a->to;
+    const ops::RetargetRequest request = ops::retargetRequest(a->retarget);
     const core::io::Take take = ops::load(a->take);
     std::vector<std::string> inputs = ops::inputsOf(take);
     inputs.push_back(request.skeletonFile);

@@ -86,7 +86,7 @@ Action addSegmentEvalCommand(CLI::App& app) {
       cmd->add_option("--tolerance", a->tolerance, "How far a cut may be from a true one, e.g. 1s")
           ->capture_default_str();
   auto* fps = cmd->add_option("--fps", a->request.fps, "Frame rate of the labelled take")
-                  ->check(numberFrom(1e-3, 1e5))
+                  ->check(numberFrom(ops::kFrameRateBounds))
                   ->capture_default_str();
   auto* benchmark = cmd->add_option(
       "--benchmark", a->benchmark,

@@ -37,10 +37,7 @@ Action addStretchCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::FitResult result = ops::fitEndPoints(take, ops::positions(take), request);
-    nlohmann::json report = ops::toJson(result.report);
-    report.erase("mode");
-    report["file"] = take.motionPath;
-    report["frames_are_zero_based"] = true;
+    const nlohmann::json report = ops::stretchReport(result.report, take.motionPath);
     core::io::writePositionsCsv(a->output, ops::jointNames(take.skeleton), result.positions,
                                 take.motion.frameTime());
     if (!a->report.empty()) core::io::writeFileAtomically(a->report, ops::dump(report));

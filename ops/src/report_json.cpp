@@ -254,4 +254,24 @@ json toJson(const BenchmarkReport& r) {
           {"frames_are_zero_based", true}};
 }
 
+json stretchReport(const FitReport& report, const std::string& file) {
+  json j = toJson(report);
+  j.erase("mode");
+  j["file"] = file;
+  j["frames_are_zero_based"] = true;
+  return j;
+}
+
+json composeReport(const ComposeResult& result, const std::string& scenePath) {
+  json characters = json::array(), contacts = json::array();
+  for (const ComposedCharacter& c : result.characters)
+    characters.push_back(
+        {{"name", c.name}, {"summary", c.summary}, {"frames", c.take.motion.frameCount()}});
+  for (const ContactReport& c : result.contacts) contacts.push_back(toJson(c));
+  return {{"scene", scenePath},
+          {"characters", characters},
+          {"contacts", contacts},
+          {"frames_are_zero_based", true}};
+}
+
 }  // namespace trajex::ops

@@ -24,6 +24,12 @@ nlohmann::json toJson(const EvaluateReport& report);
 nlohmann::json toJson(const ContactReport& report);
 nlohmann::json toJson(const BenchmarkReport& report);
 
+// `trajex stretch --report`: the fit's report with the take's file.
+nlohmann::json stretchReport(const FitReport& report, const std::string& file);
+// `trajex compose --report`: every character (name, summary, frames) and every contact; the
+// command line adds the BVH file it wrote for each character ("bvh").
+nlohmann::json composeReport(const ComposeResult& result, const std::string& scenePath);
+
 // Text of a JSON document as trajex writes it: indented, one newline at the end, bytes that are
 // not UTF-8 (names from other systems) replaced rather than an error.
 std::string dump(const nlohmann::json& json);
