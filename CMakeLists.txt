@@ -14,6 +14,7 @@ option(TRAJEX_BUILD_VIS "Build the VTK visualisation library and render tools" O
 option(TRAJEX_BUILD_GUI "Build the Qt6 desktop application (needs TRAJEX_BUILD_VIS)" ON)
 option(TRAJEX_BUILD_CLI "Build the trajex command line" ON)
 option(TRAJEX_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(TRAJEX_BUILD_PYTHON "Build the trajex Python module (pybind11)" ON)
 option(TRAJEX_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(TRAJEX_WERROR "Treat warnings as errors" OFF)
 option(TRAJEX_MPI "Run batches across machines with MPI when OpenMPI is found" ON)
@@ -25,6 +26,13 @@ include(TrajexDependencies)
 include(TrajexWarnings)
 include(TrajexInstall)
 
+if(TRAJEX_BUILD_PYTHON)
+  # The Python module is a shared object that links the static libraries, so they are built as
+  # position-independent code; without semantic interposition the compiler optimises calls
+  # within a library as it does in the executables (-fPIE), so the programs lose no speed.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(TRAJEX_BUILD_FUZZ)
   # Coverage instrumentation everywhere, so libFuzzer sees inside the readers.
   add_compile_options(-fsanitize=fuzzer-no-link)
@@ -46,6 +54,9 @@ if(TRAJEX_BUILD_GUI)
 endif()
 if(TRAJEX_BUILD_CLI)
   add_subdirectory(cli)
+endif()
+if(TRAJEX_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 add_subdirectory(tools)
 if(TRAJEX_BUILD_BENCH)

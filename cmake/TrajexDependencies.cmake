@@ -50,6 +50,39 @@ if(TRAJEX_BUILD_GUI)
   trajex_require(Qt6_FOUND "qt6-base-dev libqt6opengl6-dev" "Qt 6 (Widgets, OpenGLWidgets)")
 endif()
 
+if(TRAJEX_BUILD_PYTHON)
+  # Debian's interpreter unless told otherwise: a python3 earlier on PATH (pyenv, a virtualenv)
+  # would be found first, without Debian's python3-numpy, and the module would not import in
+  # the python3 the packages below belong to. -DPython3_EXECUTABLE=... builds for another one.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the trajex module is for")
+  endif()
+  find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  trajex_require(Python3_Interpreter_FOUND python3 "Python 3")
+  trajex_require(Python3_Development.Module_FOUND python3-dev "the Python 3 headers")
+  trajex_require(Python3_NumPy_FOUND python3-numpy "NumPy")
+  # After Python3: pybind11 then builds for the interpreter found above.
+  find_package(pybind11 2.6 QUIET CONFIG)
+  trajex_require(pybind11_FOUND pybind11-dev "pybind11")
+  if(BUILD_TESTING)
+    # The module's tests run with pytest; docs/example.py plots with matplotlib.
+    foreach(module_package pytest:python3-pytest matplotlib:python3-matplotlib)
+      string(REPLACE ":" ";" module_package ${module_package})
+      list(GET module_package 0 python_module)
+      list(GET module_package 1 debian_package)
+      execute_process(COMMAND ${Python3_EXECUTABLE} -c "import ${python_module}"
+                      RESULT_VARIABLE import_failed OUTPUT_QUIET ERROR_QUIET)
+      if(import_failed)
+        set(${python_module}_imported OFF)
+      else()
+        set(${python_module}_imported ON)
+      endif()
+      trajex_require(${python_module}_imported ${debian_package}
+                     "${python_module} for ${Python3_EXECUTABLE}")
+    endforeach()
+  endif()
+endif()
+
 if(BUILD_TESTING)
   find_package(GTest QUIET CONFIG)
   trajex_require(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
