@@ -147,5 +147,8 @@ if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
     render ${DEMO} --frame 150 --size 640x360)
 endif()
 
+if(TRAJEX_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(fuzz)
 add_subdirectory(install)

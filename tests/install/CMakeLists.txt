@@ -13,6 +13,11 @@ if(TARGET trajex-gui)
   list(APPEND programs trajex-gui)
 endif()
 list(JOIN programs "," programs)
+# The Python module, when built: imported from the prefix with PYTHONPATH.
+set(python_args "")
+if(TARGET trajex_python)
+  set(python_args -DPYTHON=${Python3_EXECUTABLE} -DPYTHONDIR=${TRAJEX_PYTHON_INSTALL_DIR})
+endif()
 get_target_property(launcher trajex CXX_COMPILER_LAUNCHER)
 if(NOT launcher)
   set(launcher "")
@@ -31,7 +36,7 @@ add_test(NAME install.package
     -DCOMPLETIONDIR=${TRAJEX_BASH_COMPLETION_DIR} -DCMAKEDIR=${TRAJEX_INSTALL_CMAKEDIR}
     -DLIBRARIES=${installed_libraries} -DPROGRAMS=${programs}
     -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-    -DC_COMPILER=${CMAKE_C_COMPILER} -DCOMPILER_LAUNCHER=${launcher}
+    -DC_COMPILER=${CMAKE_C_COMPILER} -DCOMPILER_LAUNCHER=${launcher} ${python_args}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install.package PROPERTIES LABELS install TIMEOUT 300)
 

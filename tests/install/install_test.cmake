@@ -3,7 +3,7 @@
 #   cmake -DBUILD_DIR=... -DWORK_DIR=... -DSOURCE_DIR=... -DTAKE=... -DVERSION=...
 #         -DLIBDIR=... -DINCLUDEDIR=... -DBINDIR=... -DMANDIR=... -DCOMPLETIONDIR=... -DCMAKEDIR=...
 #         -DLIBRARIES=a,b -DPROGRAMS=a,b -DGENERATOR=... -DCXX_COMPILER=... -DC_COMPILER=...
-#         [-DCOMPILER_LAUNCHER=...] -P install_test.cmake
+#         [-DCOMPILER_LAUNCHER=...] [-DPYTHON=... -DPYTHONDIR=...] -P install_test.cmake
 
 cmake_minimum_required(VERSION 3.25)
 
@@ -82,6 +82,26 @@ string(REGEX MATCH "joints: +([0-9]+)" _ "${run_output}")
 set(joints ${CMAKE_MATCH_1})
 string(REGEX MATCH "frames: +([0-9]+)" _ "${run_output}")
 set(frames ${CMAKE_MATCH_1})
+
+# The Python module: in PYTHONDIR under the prefix, importable from there alone.
+if(PYTHON)
+  file(GLOB python_module ${PREFIX}/${PYTHONDIR}/trajex*.so)
+  if(NOT python_module)
+    message(FATAL_ERROR "not installed: ${PYTHONDIR}/trajex*.so")
+  endif()
+  set(ENV{PYTHONPATH} ${PREFIX}/${PYTHONDIR})
+  # (Lines, not ';': that would split the argument into a CMake list.)
+  run(${PYTHON} -c "import sys, trajex
+t = trajex.load(sys.argv[1])
+print(trajex.__file__)
+print('joints', t.joint_count)
+print('frames', t.frame_count)
+print('positions', t.positions().shape)" ${TAKE})
+  message(STATUS "python module:\n${run_output}")
+  expect_match("${run_output}" "^${PREFIX}/${PYTHONDIR}/trajex[^\n]*\\.so\njoints ${joints}\nframes ${frames}\npositions \\(${frames}, ${joints}, 3\\)\n$"
+               "import trajex from the prefix")
+  unset(ENV{PYTHONPATH})
+endif()
 
 # 3. A CMake project with find_package(trajex).
 set(consumer_build ${WORK_DIR}/consumer-cmake)
