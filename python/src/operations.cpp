@@ -79,11 +79,11 @@ const ops::SegmentMethodArgs kSegmentDefaults;
 
 // --- end points (stretch, exaggerate) ---
 
-ops::FitArgs fitArgs(py::handle target, const std::optional<Path>& targetsJson,
-                     std::optional<double> stretch, py::handle joints, py::handle frames,
-                     py::handle sigmaRange, const std::string& boundary, double extrapolation,
-                     const std::string& after, const std::string& blend,
-                     const std::string& easeIn) {
+ops::FitArgs fitArgs(const py::object& target, const std::optional<Path>& targetsJson,
+                     std::optional<double> stretch, const py::object& joints,
+                     const py::object& frames, const py::object& sigmaRange,
+                     const std::string& boundary, double extrapolation, const std::string& after,
+                     const std::string& blend, const std::string& easeIn) {
   ops::FitArgs a;
   Targets t = targets(target, "target");
   a.targets = std::move(t.texts);
@@ -111,9 +111,9 @@ auto fitKeywords() {
       py::arg("blend") = kFitDefaults.blend, py::arg("ease_in") = kFitDefaults.easeIn);
 }
 
-Stretched stretch(Take& take, py::handle target, const std::optional<Path>& targetsJson,
-                  std::optional<double> factor, py::handle joints, py::handle frames,
-                  py::handle sigmaRange, const std::string& boundary, double extrapolation,
+Stretched stretch(Take& take, const py::object& target, const std::optional<Path>& targetsJson,
+                  std::optional<double> factor, const py::object& joints, const py::object& frames,
+                  const py::object& sigmaRange, const std::string& boundary, double extrapolation,
                   const std::string& after, const std::string& blend, const std::string& easeIn) {
   const ops::FitArgs args = fitArgs(target, targetsJson, factor, joints, frames, sigmaRange,
                                     boundary, extrapolation, after, blend, easeIn);
@@ -135,7 +135,7 @@ Stretched stretch(Take& take, py::handle target, const std::optional<Path>& targ
 // --- whole-take filter ---
 
 Filtered filter(Take& take, const std::string& mode, const std::string& sigma,
-                std::optional<double> amount, const std::string& boundary, py::handle frames,
+                std::optional<double> amount, const std::string& boundary, const py::object& frames,
                 bool response, bool boneLengths) {
   ops::FilterArgs a;
   a.mode = mode;
@@ -183,13 +183,13 @@ core::io::Take computedTake(const core::io::Take& source, core::Skeleton skeleto
   return t;
 }
 
-Exaggerated exaggerate(Take& take, py::handle target, const std::optional<Path>& targetsJson,
-                       std::optional<double> factor, py::handle joints, py::handle frames,
-                       py::handle sigmaRange, const std::string& boundary, double extrapolation,
-                       const std::string& after, const std::string& blend,
-                       const std::string& easeIn, const std::optional<std::string>& mode,
-                       const std::string& sigma, std::optional<double> amount, bool keepFeet,
-                       bool jointLimits, int threads) {
+Exaggerated exaggerate(Take& take, const py::object& target, const std::optional<Path>& targetsJson,
+                       std::optional<double> factor, const py::object& joints,
+                       const py::object& frames, const py::object& sigmaRange,
+                       const std::string& boundary, double extrapolation, const std::string& after,
+                       const std::string& blend, const std::string& easeIn,
+                       const std::optional<std::string>& mode, const std::string& sigma,
+                       std::optional<double> amount, bool keepFeet, bool jointLimits, int threads) {
   ops::ExaggerateArgs a;
   a.fit = fitArgs(target, targetsJson, factor, joints, frames, sigmaRange, boundary, extrapolation,
                   after, blend, easeIn);
@@ -272,8 +272,8 @@ Scene compose(const Path& scenePath) {
 
 // --- segment ---
 
-ops::SegmentMethodArgs segmentArgs(const std::string& method, py::handle sigma, py::handle window,
-                                   double spreadFloor, double poseFloor,
+ops::SegmentMethodArgs segmentArgs(const std::string& method, const py::object& sigma,
+                                   const py::object& window, double spreadFloor, double poseFloor,
                                    const std::string& minLength, double threshold,
                                    double prominence, bool vote, int votes, double pcaKSigma,
                                    double ppcaRise) {
@@ -306,10 +306,10 @@ auto segmentKeywords() {
       py::arg("pca_ksigma") = d.pca.kSigma, py::arg("ppca_rise") = d.ppca.peakRise);
 }
 
-Segmentation segment(Take& take, const std::string& method, py::handle sigma, py::handle window,
-                     double spreadFloor, double poseFloor, const std::string& minLength,
-                     double threshold, double prominence, bool vote, int votes, double pcaKSigma,
-                     double ppcaRise) {
+Segmentation segment(Take& take, const std::string& method, const py::object& sigma,
+                     const py::object& window, double spreadFloor, double poseFloor,
+                     const std::string& minLength, double threshold, double prominence, bool vote,
+                     int votes, double pcaKSigma, double ppcaRise) {
   const segmentation::SegmentRequest request =
       ops::segmentRequest(segmentArgs(method, sigma, window, spreadFloor, poseFloor, minLength,
                                       threshold, prominence, vote, votes, pcaKSigma, ppcaRise));
@@ -335,7 +335,7 @@ Segmentation segment(Take& take, const std::string& method, py::handle sigma, py
 
 // --- segment-eval ---
 
-py::object segmentEval(py::handle pred, const Path& truth, const std::string& trial,
+py::object segmentEval(const py::object& pred, const Path& truth, const std::string& trial,
                        const std::string& tolerance, double fps) {
   ops::EvaluateRequest request;
   request.labels = truth.string();
@@ -357,10 +357,10 @@ py::object segmentEval(py::handle pred, const Path& truth, const std::string& tr
 }
 
 py::object segmentEvalBenchmark(const Path& benchmark, const std::string& half,
-                                const std::string& method, py::handle sigma, py::handle window,
-                                double spreadFloor, double poseFloor, const std::string& minLength,
-                                double threshold, double prominence, bool vote, int votes,
-                                double pcaKSigma, double ppcaRise) {
+                                const std::string& method, const py::object& sigma,
+                                const py::object& window, double spreadFloor, double poseFloor,
+                                const std::string& minLength, double threshold, double prominence,
+                                bool vote, int votes, double pcaKSigma, double ppcaRise) {
   const segmentation::SegmentRequest request =
       ops::segmentRequest(segmentArgs(method, sigma, window, spreadFloor, poseFloor, minLength,
                                       threshold, prominence, vote, votes, pcaKSigma, ppcaRise));
@@ -476,7 +476,7 @@ or to= a .bvh/.asf skeleton file with an optional joint map=.)",
          "Cuts a take into clips where the way the body moves changes, as `trajex segment`.",
          std::make_tuple(py::arg("take"), py::kw_only()), segmentKeywords());
   m.def("segment_eval", &segmentEval, py::arg("pred"), py::kw_only(), py::arg("truth"),
-        py::arg("trial"), py::arg("tolerance") = "1s", py::arg("fps") = 120.0,
+        py::arg("trial"), py::arg("tolerance") = "1s", py::arg("fps") = ops::EvaluateRequest{}.fps,
         R"(Scores cuts against labels, as `trajex segment-eval --truth --trial --pred`.
 
 pred: a trajex.Segmentation or a segments CSV written by `trajex segment`; truth: a label CSV
