@@ -135,3 +135,24 @@ def test_wrong_types_and_keywords_are_type_errors(take):
         trajex.exaggerate(take, amount=0.01, keep_fet=True)
     with pytest.raises(TypeError):
         trajex.filter(take, sigma="0.1s")  # mode is required, as --mode is
+
+
+def test_scene_and_benchmark_errors_name_their_file(tmp_path, test_data, cli):
+    scene = test_data / "hostile/scene_age_overflow.json"
+    with pytest.raises(trajex.Error) as raised:
+        trajex.compose(scene)
+    e = raised.value
+    assert e.file == str(scene) and e.line == 1
+    assert "/characters/0/retarget/age" in e.message
+    assert str(e) in cli.run("compose", scene, "-o", tmp_path / "out", expect=2).stderr
+    # A scene whose age is out of range: the JSON field, as the command line names it.
+    bad = write(tmp_path, "old.json", '{"characters": [{"name": "a", "file": "%s", "retarget": '
+                '{"to": "child", "age": 120}}]}' % (test_data.parent.parent / "data/demo/walk.bvh"))
+    with pytest.raises(trajex.Error) as raised:
+        trajex.compose(bad)
+    assert raised.value.file == str(bad)
+    assert str(raised.value) in cli.run("compose", bad, "-o", tmp_path / "out", expect=2).stderr
+
+    with pytest.raises(trajex.Error, match="is not a folder") as raised:
+        trajex.segment_eval_benchmark(tmp_path / "no-benchmark")
+    assert raised.value.file == str(tmp_path / "no-benchmark")

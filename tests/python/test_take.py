@@ -43,6 +43,8 @@ def test_skeleton_and_fps_options(data):
     assert take.skeleton_file == str(path.parent / "02.asf")
 
 
+# The BVH files state no unit: metres are guessed, and said so (test_units_guessed_warns_...).
+@pytest.mark.filterwarnings("ignore:the file does not state its length unit")
 @pytest.mark.parametrize("relative", [
     "asf-amc/02/02_05.amc",
     "bvh/cmu-cgspeed/131_03.bvh",
