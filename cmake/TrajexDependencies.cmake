@@ -32,6 +32,10 @@ endif()
 find_package(TBB QUIET CONFIG)
 trajex_require(TBB_FOUND libtbb-dev "oneTBB")
 
+# tinygltf: glTF 2.0 export (core/io/gltf.h); Debian ships it as a shared library.
+find_package(TinyGLTF QUIET CONFIG)
+trajex_require(TinyGLTF_FOUND libtinygltf-dev "tinygltf (glTF export)")
+
 if(TRAJEX_BUILD_VIS)
   # Debian's VTK 9.1 is built for X11/GLX; its config needs MPI's C component (C is enabled above).
   find_package(VTK 9.1 QUIET COMPONENTS

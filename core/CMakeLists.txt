@@ -19,6 +19,8 @@ add_library(trajex_core
   src/io/atomic_file.cpp
   src/io/bvh_reader.cpp
   src/io/bvh_writer.cpp
+  src/io/gltf_writer.cpp
+  src/io/take_writer.cpp
   src/io/asf_reader.cpp
   src/io/amc_reader.cpp
   src/io/reader.cpp
@@ -30,6 +32,9 @@ add_library(trajex::core ALIAS trajex_core)
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/trajex/core/version.h @ONLY)
 # TBB runs long takes' IK in parallel chunks of frames.
 target_link_libraries(trajex_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
+# glTF export: tinygltf (Debian's shared libtinygltf) writes the container, nlohmann-json (which
+# tinygltf's JSON is) makes names valid UTF-8.
+target_link_libraries(trajex_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 # Eigen's FFT module runs on FFTW when it is there (several times faster than the built-in
 # kissfft on long takes); the results agree either way. FFTW is GPL-2+: set TRAJEX_FFTW=OFF
 # for a build without it.
@@ -54,7 +59,7 @@ add_subdirectory(scene)
 
 # trajex.pc for pkg-config users of the core library. Paths are relative to the .pc file, so the
 # package works from whatever prefix `cmake --install --prefix` put it under.
-set(TRAJEX_PC_REQUIRES "eigen3 tbb")
+set(TRAJEX_PC_REQUIRES "eigen3 tbb tinygltf")
 set(TRAJEX_PC_LIBS "")
 if(TRAJEX_FFTW)
   string(APPEND TRAJEX_PC_REQUIRES " fftw3")

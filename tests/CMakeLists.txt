@@ -20,12 +20,20 @@ function(trajex_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The glTF tests' own reader of glTF files: tinygltf's parser, then code of its own
+# (support/gltf_reader.h), independent of the writer in core.
+add_library(trajex_gltf_reader STATIC support/gltf_reader.cpp)
+target_link_libraries(trajex_gltf_reader PUBLIC TinyGLTF::TinyGLTF Eigen3::Eigen)
+target_include_directories(trajex_gltf_reader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+trajex_set_warnings(trajex_gltf_reader)
+
 trajex_add_test(core_unit_tests LABEL unit
   SOURCES core/choices_test.cpp core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp core/filter_test.cpp core/ik_test.cpp
   LIBS trajex::core)
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
-  LIBS trajex::core)
+    core/gltf_io_test.cpp
+  LIBS trajex::core trajex_gltf_reader)
 # The number parser is internal to the readers; its test reads the private header.
 target_include_directories(core_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 trajex_add_test(core_realdata_tests LABEL realdata

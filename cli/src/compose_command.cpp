@@ -10,6 +10,7 @@
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/csv.h"
+#include "trajex/core/io/take_writer.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/ops/compose.h"
 #include "trajex/ops/report_json.h"
@@ -18,15 +19,49 @@ namespace trajex::cli {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// <name>.bvh of every character and positions.csv with a character column, into `folder`.
+void writeFolder(const ops::ComposeResult& result, const std::vector<ops::Output>& outputs,
+                 const std::string& folder, const std::string& positions) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw core::InputError(folder, 0, "cannot create the folder: " + ec.message());
+  std::string csv = "character,frame,time,joint,x,y,z\n";
+  for (std::size_t i = 0; i < result.characters.size(); ++i) {
+    const ops::ComposedCharacter& c = result.characters[i];
+    const std::string& bvh = outputs[i].path;
+    core::io::writeBvh(bvh, c.take.skeleton, c.take.motion);
+    const core::Trajectories p = core::jointPositions(c.take.skeleton, c.take.motion);
+    const double dt = c.take.motion.frameTime();
+    const std::string character = core::io::csvField(c.name);
+    std::vector<std::string> joints;
+    for (int j = 0; j < p.jointCount(); ++j)
+      joints.push_back(core::io::csvField(c.take.skeleton.name(j)));
+    for (int f = 0; f < p.frameCount(); ++f)
+      for (int j = 0; j < p.jointCount(); ++j) {
+        const Eigen::Vector3d v = p.position(j, f);
+        fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
+                       character, f, f * dt, joints[j], v.x(), v.y(), v.z());
+      }
+    fmt::print("{}: {} ({} frames) -> {}\n", c.name, c.summary, c.take.motion.frameCount(), bvh);
+  }
+  core::io::writeFileAtomically(positions, csv);
+}
+
+}  // namespace
+
 Action addComposeCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "compose", "Build a scene of several characters and write their BVHs and positions");
+  auto* cmd = app.add_subcommand("compose",
+                                 "Build a scene of several characters and write their BVHs and "
+                                 "positions, or one glTF file of them all");
   auto scenePath = std::make_shared<std::string>();
   auto outDir = std::make_shared<std::string>();
   auto report = std::make_shared<std::string>();
   cmd->add_option("SCENE", *scenePath, "Scene JSON (see docs/scene.schema.json)")->required();
   cmd->add_option("-o,--output", *outDir,
-                  "Folder for <name>.bvh of every character and positions.csv")
+                  "Folder for <name>.bvh of every character and positions.csv; or one .glb/.gltf "
+                  "file (glTF 2.0, in metres) with every character as its own skinned figure")
       ->required();
   cmd->add_option("--report", *report,
                   "JSON report: every character, and every contact's gap over its held and its "
@@ -34,10 +69,12 @@ Action addComposeCommand(CLI::App& app) {
   return [scenePath, outDir, report] {
     const scene::Scene s = scene::readScene(*scenePath);
     // Every output is named before anything is built: character names become one file name
-    // each, inside the folder, none the same as another or as an input.
+    // each, inside the folder, none the same as another or as an input. A glTF output is one
+    // file holding every character.
+    const bool oneFile = core::io::holdsSeveralTakes(*outDir);
     std::vector<ops::Output> outputs;
     std::map<std::string, std::string> taken;  // file name → character
-    for (std::size_t i = 0; i < s.characters.size(); ++i) {
+    for (std::size_t i = 0; i < s.characters.size() && !oneFile; ++i) {
       const std::string& name = s.characters[i].name;
       const std::string file = ops::safeFileName(name) + ".bvh";
       const std::string where = *scenePath + ": /characters/" + std::to_string(i) + "/name";
@@ -47,8 +84,12 @@ Action addComposeCommand(CLI::App& app) {
                                    ", as is another character; give the characters other names");
       outputs.push_back({(fs::path(*outDir) / file).string(), core::io::OutputKind::Take, where});
     }
-    const std::string positions = (fs::path(*outDir) / "positions.csv").string();
-    outputs.push_back({positions, core::io::OutputKind::Trajectories, "--output"});
+    const std::string positions =
+        oneFile ? std::string() : (fs::path(*outDir) / "positions.csv").string();
+    if (oneFile)
+      outputs.push_back({*outDir, core::io::OutputKind::Take, "--output"});
+    else
+      outputs.push_back({positions, core::io::OutputKind::Trajectories, "--output"});
     if (!report->empty())
       outputs.push_back(output(*report, core::io::OutputKind::Report, "--report"));
     std::vector<std::string> inputs{*scenePath};
@@ -58,29 +99,17 @@ Action addComposeCommand(CLI::App& app) {
     }
     ops::checkOutputs(outputs, inputs);
     const ops::ComposeResult result = ops::compose(s);
-    std::error_code ec;
-    fs::create_directories(*outDir, ec);
-    if (ec) throw core::InputError(*outDir, 0, "cannot create the folder: " + ec.message());
-    std::string csv = "character,frame,time,joint,x,y,z\n";
-    for (std::size_t i = 0; i < result.characters.size(); ++i) {
-      const ops::ComposedCharacter& c = result.characters[i];
-      const std::string& bvh = outputs[i].path;
-      core::io::writeBvh(bvh, c.take.skeleton, c.take.motion);
-      const core::Trajectories p = core::jointPositions(c.take.skeleton, c.take.motion);
-      const double dt = c.take.motion.frameTime();
-      const std::string character = core::io::csvField(c.name);
-      std::vector<std::string> joints;
-      for (int j = 0; j < p.jointCount(); ++j)
-        joints.push_back(core::io::csvField(c.take.skeleton.name(j)));
-      for (int f = 0; f < p.frameCount(); ++f)
-        for (int j = 0; j < p.jointCount(); ++j) {
-          const Eigen::Vector3d v = p.position(j, f);
-          fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
-                         character, f, f * dt, joints[j], v.x(), v.y(), v.z());
-        }
-      fmt::print("{}: {} ({} frames) -> {}\n", c.name, c.summary, c.take.motion.frameCount(), bvh);
+    if (oneFile) {
+      std::vector<core::io::GltfCharacter> figures;
+      for (const ops::ComposedCharacter& c : result.characters) {
+        figures.push_back({c.name, &c.take.skeleton, &c.take.motion});
+        fmt::print("{}: {} ({} frames) -> {}\n", c.name, c.summary, c.take.motion.frameCount(),
+                   *outDir);
+      }
+      core::io::writeTakes(*outDir, figures, fs::path(*scenePath).stem().string());
+    } else {
+      writeFolder(result, outputs, *outDir, positions);
     }
-    core::io::writeFileAtomically(positions, csv);
     for (const ops::ContactReport& c : result.contacts) {
       const double cm = 100 * c.metresPerUnit;
       fmt::print(
@@ -110,7 +139,7 @@ Action addComposeCommand(CLI::App& app) {
         characters.push_back({{"name", c.name},
                               {"summary", c.summary},
                               {"frames", c.take.motion.frameCount()},
-                              {"bvh", outputs[i].path}});
+                              {oneFile ? "gltf" : "bvh", oneFile ? *outDir : outputs[i].path}});
       }
       for (const ops::ContactReport& c : result.contacts) contacts.push_back(ops::toJson(c));
       core::io::writeFileAtomically(*report, ops::dump({{"scene", *scenePath},
@@ -118,7 +147,8 @@ Action addComposeCommand(CLI::App& app) {
                                                         {"contacts", contacts},
                                                         {"frames_are_zero_based", true}}));
     }
-    fmt::print("wrote {} ({} characters)\n", positions, result.characters.size());
+    fmt::print("wrote {} ({} characters)\n", oneFile ? *outDir : positions,
+               result.characters.size());
     return 0;
   };
 }

@@ -2,23 +2,26 @@
 
 #include "commands.h"
 #include "common.h"
-#include "trajex/core/io/bvh.h"
+#include "trajex/core/io/take_writer.h"
 
 namespace trajex::cli {
 
 Action addConvertCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("convert", "Write a take (BVH or ASF/AMC) as BVH");
+  auto* cmd =
+      app.add_subcommand("convert", "Write a take (BVH or ASF/AMC) as BVH or glTF (.glb, .gltf)");
   auto options = std::make_shared<ops::LoadRequest>();
   auto output = std::make_shared<std::string>();
   addTakeOptions(*cmd, *options);
-  cmd->add_option("-o,--output", *output, "BVH file to write")->required();
+  cmd->add_option("-o,--output", *output,
+                  "File to write, by its extension: .bvh, or .glb/.gltf (glTF 2.0: a skinned "
+                  "figure and its animation, in metres)")
+      ->required();
   return [options, output] {
     const core::io::Take take = ops::load(*options);
     ops::checkOutputs({{*output, core::io::OutputKind::Take, "--output"}}, ops::inputsOf(take));
-    const core::io::Take bvh = core::io::toBvh(take);
-    core::io::writeBvh(*output, bvh.skeleton, bvh.motion);
-    fmt::print("wrote {} ({} joints, {} channels, {} frames)\n", *output, bvh.skeleton.jointCount(),
-               bvh.skeleton.channelCount(), bvh.motion.frameCount());
+    core::io::writeTake(*output, take.skeleton, take.motion);
+    fmt::print("wrote {} ({} joints, {} frames)\n", *output, take.skeleton.jointCount(),
+               take.motion.frameCount());
     return 0;
   };
 }

@@ -5,7 +5,7 @@
 #include "fit_options.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
-#include "trajex/core/io/bvh.h"
+#include "trajex/core/io/take_writer.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/report_json.h"
 
@@ -27,7 +27,7 @@ struct ExaggerateArgs {
 Action addExaggerateCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("exaggerate",
                                  "Exaggerate a take (end-point targets, stretch or cartoon filter) "
-                                 "and keep it rigid with IK; writes BVH");
+                                 "and keep it rigid with IK; writes BVH or glTF");
   auto a = std::make_shared<ExaggerateArgs>();
   addTakeOptions(*cmd, a->take);
   addFitOptions(*cmd, a->fit);
@@ -39,7 +39,8 @@ Action addExaggerateCommand(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "Threads for IK (default: all cores)")
       ->check(numberFrom(0, 1024));
   cmd->add_option("-o,--output", a->output,
-                  "BVH to write (the input's skeleton and channel layout)")
+                  "Take to write: .bvh (the input's skeleton and channel layout) or .glb/.gltf "
+                  "(glTF 2.0, in metres)")
       ->required();
   cmd->add_option("--report", a->report, "JSON report of the filter and the IK");
   return [a] {
@@ -64,7 +65,7 @@ Action addExaggerateCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::ExaggerateResult r = ops::exaggerate(take, ops::positions(take), request);
-    core::io::writeBvh(a->output, r.skeleton, r.motion);
+    core::io::writeTake(a->output, r.skeleton, r.motion);
     if (!a->report.empty())
       core::io::writeFileAtomically(a->report, ops::dump(ops::toJson(r.report, r.skeleton)));
     fmt::print(

@@ -3,7 +3,7 @@
 #include "commands.h"
 #include "common.h"
 #include "trajex/core/io/atomic_file.h"
-#include "trajex/core/io/bvh.h"
+#include "trajex/core/io/take_writer.h"
 #include "trajex/ops/report_json.h"
 #include "trajex/ops/retarget.h"
 
@@ -46,7 +46,9 @@ Action addRetargetCommand(CLI::App& app) {
          "The source actor's stature in metres, for the report (default: measured from the "
          "head top; the motion is scaled by the ratio of the legs' bones)")
       ->check(numberFrom(0.3, 3.0));
-  cmd->add_option("-o,--output", a->output, "BVH to write")->required();
+  cmd->add_option("-o,--output", a->output,
+                  "Take to write: .bvh, or .glb/.gltf (glTF 2.0, in metres)")
+      ->required();
   cmd->add_option("--report", a->report,
                   "JSON report: proportions, stance-foot slide, contact onsets, progress gap");
   return [a] {
@@ -61,7 +63,7 @@ Action addRetargetCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::RetargetResult r = ops::retarget(take, request);
-    core::io::writeBvh(a->output, r.skeleton, r.motion);
+    core::io::writeTake(a->output, r.skeleton, r.motion);
     if (!a->report.empty())
       core::io::writeFileAtomically(a->report, ops::dump(ops::toJson(r.report)));
     if (!r.report.toChild) {

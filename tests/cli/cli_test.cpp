@@ -976,7 +976,7 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
       {"info " + walk + " --skeleton x.asf", "--skeleton"},
       {"positions " + walk + " -o " + o + ".npy", "--output"},
       {"positions " + walk + " --units furlongs -o " + o + ".csv", "--units"},
-      {"convert " + walk + " -o " + o + ".glb", "--output"},
+      {"convert " + walk + " -o " + o + ".fbx", "--output"},
       {"convert " + walk + " -o " + walk, "refusing to overwrite an input file"},
       {"filter " + walk + " --mode blur --sigma 0.1s -o " + o + ".csv", "--mode"},
       {"filter " + walk + " --mode seed --sigma 0.1 -o " + o + ".csv", "--sigma"},
@@ -1047,7 +1047,8 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << c.args << "\n" << r.err;
-    for (const char* ext : {".bvh", ".csv", ".npy", ".glb", ".png", ".jpg", ".txt", ".json"})
+    for (const char* ext :
+         {".bvh", ".csv", ".npy", ".glb", ".gltf", ".fbx", ".png", ".jpg", ".txt", ".json"})
       EXPECT_FALSE(fs::exists(o + ext)) << c.args << " left " << o << ext;
   }
 }

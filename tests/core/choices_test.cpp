@@ -71,14 +71,18 @@ TEST(Formats, ReadersAndWritersByExtension) {
   EXPECT_FALSE(io::isTakeFile("02.asf"));
   EXPECT_EQ(io::takeFilePatterns(), "*.bvh *.amc");
   EXPECT_EQ(io::writerFor("x.BVH", io::OutputKind::Take, "-o").value, io::WriterFormat::Bvh);
-  EXPECT_THROW(io::writerFor("x.glb", io::OutputKind::Take, "-o"), InputError);
+  EXPECT_EQ(io::writerFor("x.glb", io::OutputKind::Take, "-o").value, io::WriterFormat::Glb);
+  EXPECT_EQ(io::writerFor("x.GLTF", io::OutputKind::Take, "-o").value, io::WriterFormat::Gltf);
+  EXPECT_THROW(io::writerFor("x.glb", io::OutputKind::Trajectories, "-o"), InputError);
+  EXPECT_THROW(io::writerFor("x.fbx", io::OutputKind::Take, "-o"), InputError);
   EXPECT_THROW(io::writerFor("x.npy", io::OutputKind::Trajectories, "-o"), InputError);
   EXPECT_THROW(io::writerFor("noextension", io::OutputKind::Image, "-o"), InputError);
   try {
-    (void)io::writerFor("x.glb", io::OutputKind::Take, "--output");
+    (void)io::writerFor("x.fbx", io::OutputKind::Take, "--output");
+    ADD_FAILURE() << "x.fbx was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--output: 'x.glb': trajex writes this output as .bvh, not as .glb");
+              "--output: 'x.fbx': trajex writes this output as .bvh, .glb or .gltf, not as .fbx");
   }
 }
 

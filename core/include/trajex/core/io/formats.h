@@ -60,7 +60,7 @@ namespace trajex::core::io {
 // What an output holds; each writer writes one kind.
 enum class OutputKind { Take, Trajectories, Table, Report, Scene, Image, Video };
 
-enum class WriterFormat { Bvh, PositionsCsv, Csv, Json, SceneJson, Png, Ogv };
+enum class WriterFormat { Bvh, PositionsCsv, Csv, Json, SceneJson, Png, Ogv, Glb, Gltf };
 
 struct WriterRow {
   WriterFormat value;
@@ -82,6 +82,11 @@ inline constexpr WriterRow kWriters[] = {
      ".json", OutputKind::Scene},
     {WriterFormat::Png, "png", "an image", ".png", OutputKind::Image},
     {WriterFormat::Ogv, "ogv", "a video, Ogg Theora", ".ogv", OutputKind::Video},
+    {WriterFormat::Glb, "glb",
+     "a take or a scene as binary glTF 2.0: skinned figures and one animation, in metres", ".glb",
+     OutputKind::Take},
+    {WriterFormat::Gltf, "gltf", "the same as glTF 2.0 JSON with its buffer embedded", ".gltf",
+     OutputKind::Take},
 };
 
 }  // namespace trajex::core::io

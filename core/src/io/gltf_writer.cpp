@@ -1,0 +1,434 @@
+// glTF 2.0 export (gltf.h): the model is laid out here; tinygltf writes the container, its JSON
+// and the base64 of the embedded buffer.
+
+#include <tiny_gltf.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "trajex/core/character_color.h"
+#include "trajex/core/error.h"
+#include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/formats.h"
+#include "trajex/core/io/gltf.h"
+#include "trajex/core/version.h"
+
+namespace trajex::core::io {
+
+namespace {
+
+// tinygltf writes byte offsets as int, and a GLB's chunk lengths are 32-bit.
+constexpr std::size_t kMaxBufferBytes = std::numeric_limits<std::int32_t>::max();
+// A link whose translation moves less than this over the take is a rigid bone.
+constexpr double kRigidToleranceMetres = 1e-6;
+constexpr double kShortestBoneMetres = 1e-3;
+// The octahedron of a bone of length L: its widest ring at 0.2 L from the parent joint, of
+// radius 0.1 L (the proportions of Blender's octahedral bones), so it shows which way it points.
+constexpr double kRingAt = 0.2;
+constexpr double kRingRadius = 0.1;
+constexpr double kRoughness = 0.7;
+
+constexpr int kArrayBuffer = TINYGLTF_TARGET_ARRAY_BUFFER;
+
+// JSON must be UTF-8; names from other systems may not be. nlohmann-json's replacing dump turns
+// invalid bytes into U+FFFD, as trajex's JSON reports do.
+std::string utf8(const std::string& name) {
+  return nlohmann::json::parse(
+             nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+      .get<std::string>();
+}
+
+// The colours are sRGB (what trajex's renders show); glTF's base colour factor is linear.
+double linearFromSrgb(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// One buffer, one buffer view per accessor, every view 4-byte aligned.
+class ModelBuilder {
+ public:
+  explicit ModelBuilder(tinygltf::Model& model) : model_(model) {
+    model_.buffers.resize(1);
+    bytes_ = &model_.buffers[0].data;
+  }
+
+  // Reserves room for `count` elements of `components` values of `T` and returns where they go.
+  template <class T>
+  T* append(std::size_t count, int components, int target, int componentType, int type,
+            int* accessorOut) {
+    const std::size_t start = (bytes_->size() + 3) & ~std::size_t{3};
+    const std::size_t length = count * components * sizeof(T);
+    if (start + length > kMaxBufferBytes)
+      throw InputError(
+          "glTF: the data passes the container's 2 GiB (a take of many millions of frames); "
+          "export a shorter take");
+    bytes_->resize(start + length);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = start;
+    view.byteLength = length;
+    view.target = target;
+    model_.bufferViews.push_back(view);
+    tinygltf::Accessor accessor;
+    accessor.bufferView = static_cast<int>(model_.bufferViews.size()) - 1;
+    accessor.byteOffset = 0;
+    accessor.componentType = componentType;
+    accessor.count = count;
+    accessor.type = type;
+    model_.accessors.push_back(accessor);
+    *accessorOut = static_cast<int>(model_.accessors.size()) - 1;
+    return reinterpret_cast<T*>(bytes_->data() + start);
+  }
+
+  // Float data, copied in; min and max of each component when asked (POSITION and animation
+  // inputs must have them).
+  int addFloats(const std::vector<float>& values, int components, int type, int target,
+                bool bounds) {
+    int accessor = -1;
+    const std::size_t count = values.size() / components;
+    float* out =
+        append<float>(count, components, target, TINYGLTF_COMPONENT_TYPE_FLOAT, type, &accessor);
+    std::memcpy(out, values.data(), values.size() * sizeof(float));
+    if (bounds) {
+      std::vector<double> lo(components, std::numeric_limits<double>::infinity());
+      std::vector<double> hi(components, -std::numeric_limits<double>::infinity());
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const int c = static_cast<int>(i % components);
+        lo[c] = std::min(lo[c], static_cast<double>(values[i]));
+        hi[c] = std::max(hi[c], static_cast<double>(values[i]));
+      }
+      model_.accessors[accessor].minValues = lo;
+      model_.accessors[accessor].maxValues = hi;
+    }
+    return accessor;
+  }
+
+  tinygltf::Model& model() { return model_; }
+
+ private:
+  tinygltf::Model& model_;
+  std::vector<unsigned char>* bytes_;
+};
+
+// The first frame's local transform of each joint, in metres, and the world transforms they
+// make: the bind pose. Kept in double (JSON numbers are doubles): rounding them to float here
+// would gain nothing, and GCC 12.2 folds a double → float → double round trip of vectorised
+// pairs (Eigen's cast<float>().cast<double>() too) into the unrounded value at -O2.
+struct BindPose {
+  std::vector<Eigen::Vector3d> translation;
+  std::vector<Eigen::Quaterniond> rotation;
+  std::vector<Eigen::Isometry3d> world;
+};
+
+BindPose bindPose(const Skeleton& skeleton, const Motion& motion, double metres) {
+  const int n = skeleton.jointCount();
+  BindPose bind;
+  bind.translation.resize(n);
+  bind.rotation.resize(n);
+  bind.world.resize(n);
+  for (int j = 0; j < n; ++j) {
+    bind.translation[j] = motion.localTranslation(j, 0) * metres;
+    bind.rotation[j] = motion.localRotation(j, 0).normalized();
+    Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+    local.translate(bind.translation[j]);
+    local.rotate(bind.rotation[j]);
+    const int p = skeleton.parent(j);
+    bind.world[j] = p < 0 ? local : bind.world[p] * local;
+  }
+  return bind;
+}
+
+// Whether joint j's translation from its parent stays within the rigid tolerance of the first
+// frame's, and whether its float value changes at all (then it needs a sampler).
+struct TranslationMotion {
+  bool rigid = true;
+  bool changes = false;
+};
+TranslationMotion translationMotion(const Motion& motion, int j, double metres) {
+  TranslationMotion out;
+  if (!motion.hasAnimatedTranslation(j)) return out;
+  const Eigen::Vector3d first = motion.localTranslation(j, 0) * metres;
+  const Eigen::Vector3f firstFloat = first.cast<float>();
+  for (int f = 1; f < motion.frameCount(); ++f) {
+    const Eigen::Vector3d t = motion.localTranslation(j, f) * metres;
+    if ((t - first).norm() > kRigidToleranceMetres) out.rigid = false;
+    if (t.cast<float>() != firstFloat) out.changes = true;
+    if (!out.rigid && out.changes) break;
+  }
+  return out;
+}
+
+// Flat-shaded octahedra, one per bone, all skinned with weight 1 to one joint each.
+struct BoneMesh {
+  std::vector<float> positions, normals, weights;
+  std::vector<std::uint16_t> joints;
+  int vertices() const { return static_cast<int>(positions.size() / 3); }
+
+  void addTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   int joint) {
+    const Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+    for (const Eigen::Vector3d* v : {&a, &b, &c}) {
+      for (int k = 0; k < 3; ++k) {
+        positions.push_back(static_cast<float>((*v)[k]));
+        normals.push_back(static_cast<float>(normal[k]));
+      }
+      joints.insert(joints.end(), {static_cast<std::uint16_t>(joint), 0, 0, 0});
+      weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+    }
+  }
+
+  // From `start` (the joint it is skinned to) to `end`. Faces wind counter-clockwise seen from
+  // outside, glTF's front faces.
+  void addBone(const Eigen::Vector3d& start, const Eigen::Vector3d& end, int joint) {
+    const Eigen::Vector3d along = end - start;
+    const double length = along.norm();
+    const Eigen::Vector3d d = along / length;
+    // u, v, d right-handed: ring[i + 1] is ring[i] turned a quarter about d.
+    Eigen::Index least = 0;
+    d.cwiseAbs().minCoeff(&least);
+    const Eigen::Vector3d u = d.cross(Eigen::Vector3d::Unit(least)).normalized();
+    const Eigen::Vector3d v = d.cross(u);
+    const Eigen::Vector3d centre = start + kRingAt * along;
+    const double r = kRingRadius * length;
+    const Eigen::Vector3d ring[4] = {centre + r * u, centre + r * v, centre - r * u,
+                                     centre - r * v};
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d& a = ring[i];
+      const Eigen::Vector3d& b = ring[(i + 1) % 4];
+      addTriangle(start, b, a, joint);
+      addTriangle(end, a, b, joint);
+    }
+  }
+};
+
+void addCharacter(ModelBuilder& builder, tinygltf::Animation& animation, tinygltf::Scene& scene,
+                  const GltfCharacter& character, int index) {
+  tinygltf::Model& model = builder.model();
+  const Skeleton& skeleton = *character.skeleton;
+  const Motion& motion = *character.motion;
+  const std::string name = utf8(character.name);
+  const int n = skeleton.jointCount();
+  const int frames = motion.frameCount();
+  if (frames < 1)
+    throw InputError("glTF: character '" + name + "' has no frames; a figure needs at least one");
+  if (motion.jointCount() != n)
+    throw std::logic_error("writeGltf: motion and skeleton have different joint counts");
+  const double metres = skeleton.lengthUnit().metresPerUnit;
+  const BindPose bind = bindPose(skeleton, motion, metres);
+
+  // Nodes: the character, its joints (in joint order), then the mesh node.
+  const int characterNode = static_cast<int>(model.nodes.size());
+  const int firstJoint = characterNode + 1;
+  model.nodes.resize(model.nodes.size() + 1 + n);
+  model.nodes[characterNode].name = name;
+  for (int j = 0; j < n; ++j) {
+    tinygltf::Node& node = model.nodes[firstJoint + j];
+    node.name = utf8(skeleton.name(j));
+    const Eigen::Vector3d& t = bind.translation[j];
+    if (!t.isZero(0)) node.translation = {t.x(), t.y(), t.z()};  // (else the default)
+    const Eigen::Quaterniond& q = bind.rotation[j];
+    if (q.vec().squaredNorm() > 0) node.rotation = {q.x(), q.y(), q.z(), q.w()};
+    const int p = skeleton.parent(j);
+    model.nodes[p < 0 ? characterNode : firstJoint + p].children.push_back(firstJoint + j);
+  }
+  scene.nodes.push_back(characterNode);
+
+  // The animation: key times, then rotations and changing translations per joint.
+  const std::vector<float> times = gltfKeyTimes(frames, motion.frameTime());
+  const int input = builder.addFloats(times, 1, TINYGLTF_TYPE_SCALAR, 0, true);
+  const char* interpolation = frames == 1 ? "STEP" : "LINEAR";
+  auto addChannel = [&](int output, int joint, const char* path) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = output;
+    sampler.interpolation = interpolation;
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(animation.samplers.size()) - 1;
+    channel.target_node = firstJoint + joint;
+    channel.target_path = path;
+    animation.channels.push_back(channel);
+  };
+  std::vector<char> rigid(n, 1);
+  std::vector<float> values;
+  for (int j = 0; j < n; ++j) {
+    if (skeleton.rotationChannelCount(j) > 0) {
+      values.resize(4 * static_cast<std::size_t>(frames));
+      const std::span<const Eigen::Quaterniond> q = motion.localRotations(j);
+      Eigen::Quaterniond previous = q[0];
+      for (int f = 0; f < frames; ++f) {
+        Eigen::Quaterniond r = q[f].normalized();
+        // q and −q are one rotation; interpolating between neighbours of opposite sign would
+        // turn the long way round.
+        if (r.dot(previous) < 0) r.coeffs() = -r.coeffs();
+        previous = r;
+        float* out = values.data() + 4 * static_cast<std::size_t>(f);
+        out[0] = static_cast<float>(r.x());
+        out[1] = static_cast<float>(r.y());
+        out[2] = static_cast<float>(r.z());
+        out[3] = static_cast<float>(r.w());
+      }
+      addChannel(builder.addFloats(values, 4, TINYGLTF_TYPE_VEC4, 0, false), j, "rotation");
+    }
+    const TranslationMotion moves = translationMotion(motion, j, metres);
+    rigid[j] = moves.rigid;
+    if (moves.changes || skeleton.parent(j) < 0) {
+      values.resize(3 * static_cast<std::size_t>(frames));
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Vector3d t = motion.localTranslation(j, f) * metres;
+        for (int k = 0; k < 3; ++k)
+          values[3 * static_cast<std::size_t>(f) + k] = static_cast<float>(t[k]);
+      }
+      addChannel(builder.addFloats(values, 3, TINYGLTF_TYPE_VEC3, 0, false), j, "translation");
+    }
+  }
+
+  // The figure: one octahedron per rigid bone, in the bind pose.
+  BoneMesh mesh;
+  for (int j = 0; j < n; ++j) {
+    const int p = skeleton.parent(j);
+    const Eigen::Vector3d at = bind.world[j].translation();
+    if (p >= 0 && rigid[j] && bind.translation[j].norm() >= kShortestBoneMetres)
+      mesh.addBone(bind.world[p].translation(), at, p);
+    if (const auto& site = skeleton.joint(j).endSite;
+        site && site->norm() * metres >= kShortestBoneMetres)
+      mesh.addBone(at, bind.world[j] * (*site * metres), j);
+  }
+  if (mesh.vertices() == 0) return;  // a lone joint: nodes and animation only
+
+  std::vector<float> inverseBind(16 * static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Matrix4d m = bind.world[j].inverse().matrix();  // column-major, as glTF's
+    for (int k = 0; k < 16; ++k)
+      inverseBind[16 * static_cast<std::size_t>(j) + k] = static_cast<float>(m.data()[k]);
+  }
+  tinygltf::Skin skin;
+  skin.name = name;
+  skin.skeleton = characterNode;
+  for (int j = 0; j < n; ++j) skin.joints.push_back(firstJoint + j);
+  skin.inverseBindMatrices = builder.addFloats(inverseBind, 16, TINYGLTF_TYPE_MAT4, 0, false);
+  model.skins.push_back(skin);
+
+  tinygltf::Primitive primitive;
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  primitive.attributes["POSITION"] =
+      builder.addFloats(mesh.positions, 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, true);
+  primitive.attributes["NORMAL"] =
+      builder.addFloats(mesh.normals, 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, false);
+  primitive.attributes["WEIGHTS_0"] =
+      builder.addFloats(mesh.weights, 4, TINYGLTF_TYPE_VEC4, kArrayBuffer, false);
+  int joints = -1;
+  if (n <= 256) {
+    auto* out = builder.append<std::uint8_t>(mesh.joints.size() / 4, 4, kArrayBuffer,
+                                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                             TINYGLTF_TYPE_VEC4, &joints);
+    std::transform(mesh.joints.begin(), mesh.joints.end(), out,
+                   [](std::uint16_t v) { return static_cast<std::uint8_t>(v); });
+  } else {
+    auto* out = builder.append<std::uint16_t>(mesh.joints.size() / 4, 4, kArrayBuffer,
+                                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                              TINYGLTF_TYPE_VEC4, &joints);
+    std::copy(mesh.joints.begin(), mesh.joints.end(), out);
+  }
+  primitive.attributes["JOINTS_0"] = joints;
+
+  tinygltf::Material material;
+  material.name = name;
+  const Rgb colour = characterColor(index);
+  material.pbrMetallicRoughness.baseColorFactor = {
+      linearFromSrgb(colour[0]), linearFromSrgb(colour[1]), linearFromSrgb(colour[2]), 1.0};
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = kRoughness;
+  model.materials.push_back(material);
+  primitive.material = static_cast<int>(model.materials.size()) - 1;
+
+  tinygltf::Mesh boneMesh;
+  boneMesh.name = name + " bones";
+  boneMesh.primitives.push_back(primitive);
+  model.meshes.push_back(boneMesh);
+
+  // A skinned mesh's node is a root of the scene without a transform of its own: the joints
+  // place every vertex.
+  tinygltf::Node figure;
+  figure.name = name + " bones";
+  figure.mesh = static_cast<int>(model.meshes.size()) - 1;
+  figure.skin = static_cast<int>(model.skins.size()) - 1;
+  model.nodes.push_back(figure);
+  scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+}
+
+}  // namespace
+
+std::vector<float> gltfKeyTimes(int frames, double frameTime) {
+  std::vector<float> times(frames);
+  for (int f = 0; f < frames; ++f) {
+    times[f] = static_cast<float>(f * frameTime);
+    if (f > 0 && !(times[f] > times[f - 1]))
+      throw InputError("glTF stores key times as 32-bit floats, and frames " +
+                       std::to_string(f - 1) + " and " + std::to_string(f) + " of " +
+                       std::to_string(frames) + " fall on one float time; export a shorter take");
+  }
+  return times;
+}
+
+std::optional<GltfContainer> gltfContainerFor(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  if (ext == ".glb") return GltfContainer::Binary;
+  if (ext == ".gltf") return GltfContainer::Json;
+  return std::nullopt;
+}
+
+namespace {
+tinygltf::Model buildModel(const GltfExport& gltf) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = std::string("trajex ") + kVersion;
+  ModelBuilder builder(model);
+  tinygltf::Scene scene;
+  scene.name = utf8(gltf.animationName);
+  tinygltf::Animation animation;
+  animation.name = scene.name;
+  for (std::size_t i = 0; i < gltf.characters.size(); ++i)
+    addCharacter(builder, animation, scene, gltf.characters[i], static_cast<int>(i));
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  if (!animation.channels.empty()) model.animations.push_back(animation);
+  return model;
+}
+
+void writeModel(const tinygltf::Model& model, std::ostream& out, GltfContainer container) {
+  tinygltf::TinyGLTF writer;
+  const bool binary = container == GltfContainer::Binary;
+  if (!writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/!binary, binary))
+    throw InputError("glTF: tinygltf could not write the model");
+}
+}  // namespace
+
+std::string formatGltf(const GltfExport& gltf, GltfContainer container) {
+  const tinygltf::Model model = buildModel(gltf);
+  std::ostringstream out;
+  writeModel(model, out, container);
+  return std::move(out).str();
+}
+
+void writeGltf(const std::string& path, const GltfExport& gltf) {
+  const std::optional<GltfContainer> container = gltfContainerFor(path);
+  if (!container) throw std::logic_error("writeGltf: '" + path + "' is not .glb or .gltf");
+  try {
+    const tinygltf::Model model = buildModel(gltf);
+    AtomicFile file(path);
+    writeModel(model, file.stream(), *container);
+    file.commit();
+  } catch (const InputError& e) {
+    throw e.within(path);
+  }
+}
+
+}  // namespace trajex::core::io
