@@ -18,9 +18,10 @@
 #include "trajex/batch/batch.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
-#include "trajex/core/io/bvh.h"
 #include "trajex/core/io/csv.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/core/io/positions_csv.h"
+#include "trajex/core/io/take_writer.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/load.h"
 #include "trajex/ops/report_json.h"
@@ -41,6 +42,9 @@ std::string canonicalOptions(const OpOptions& o) {
   std::ostringstream s;
   s.precision(17);
   s << "op=" << core::choiceName(o.op) << " fps=" << o.fps;
+  // Only when it is not the default, so records of BVH batches made before glTF still match.
+  if ((o.op == Op::Exaggerate || o.op == Op::Retarget) && o.takeExtension != ".bvh")
+    s << " take=" << o.takeExtension;
   switch (o.op) {
     case Op::Positions:
       break;
@@ -65,13 +69,15 @@ std::string canonicalOptions(const OpOptions& o) {
 
 std::vector<std::string> outputPaths(const Job& job, const OpOptions& options,
                                      const std::string& outDir) {
+  const bool take = options.op == Op::Exaggerate || options.op == Op::Retarget;
   return {(fs::path(outDir) / job.relative).string() +
-          std::string(core::choiceRow(options.op).extension)};
+          (take ? options.takeExtension : std::string(core::choiceRow(options.op).extension))};
 }
 
 void validateOptions(const OpOptions& o) {
   if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1e5)
     throw core::InputError("--fps", 0, "expected a frame rate above 0 and at most 100000");
+  (void)core::io::writerFor("take" + o.takeExtension, core::io::OutputKind::Take, "--take-format");
   switch (o.op) {
     case Op::Exaggerate:
       if (!std::isnan(o.amount) && (!std::isfinite(o.amount) || o.amount < 0 || o.amount > 100))
@@ -190,7 +196,7 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.keepFeet = o.keepFeet;
       request.threads = o.ikThreads;
       const ops::ExaggerateResult r = ops::exaggerate(take, positions, request);
-      core::io::writeBvh(outputs[0], r.skeleton, r.motion);
+      core::io::writeTake(outputs[0], r.skeleton, r.motion);
       figures = {
           {"bone_change_before_ik", r.report.ik.boneChangeBeforeIk},
           {"bone_error_after_ik", r.report.ik.ik.boneLengthError},
@@ -204,7 +210,7 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.height = o.height;
       request.method = o.method;
       const ops::RetargetResult r = ops::retarget(take, request);
-      core::io::writeBvh(outputs[0], r.skeleton, r.motion);
+      core::io::writeTake(outputs[0], r.skeleton, r.motion);
       const core::RetargetReport& c = r.report.child;
       figures = {{"child_stature_m", c.targetStature},
                  {"foot_skate_m_per_s", c.child.footSkate},

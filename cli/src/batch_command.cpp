@@ -7,6 +7,7 @@
 #include "common.h"
 #include "trajex/batch/batch.h"
 #include "trajex/core/error.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/ops/options.h"
 #ifdef TRAJEX_HAS_MPI
 #include "trajex/batch/mpi_runner.h"
@@ -27,7 +28,16 @@ struct BatchArgs {
   std::string method = "sync";
   std::string segmentMethod{core::choiceRow(segmentation::SegmentRequest{}.method).name};
   bool noKeepFeet = false;
+  std::string takeFormat = "bvh";
 };
+
+// The names of the formats a take is written as (bvh, glb, gltf), from the writer table.
+std::vector<std::string> takeFormatNames() {
+  std::vector<std::string> names;
+  for (const core::io::WriterRow& w : core::io::kWriters)
+    if (w.kind == core::io::OutputKind::Take) names.emplace_back(w.name);
+  return names;
+}
 }  // namespace
 
 Action addBatchCommand(CLI::App& app) {
@@ -55,6 +65,11 @@ Action addBatchCommand(CLI::App& app) {
                   "exaggerate: cartoon amplitude A in s² (default σ²)")
       ->check(finiteNumber());
   cmd->add_flag("--no-keep-feet", a->noKeepFeet, "exaggerate: let the IK move planted feet");
+  cmd->add_option("--take-format", a->takeFormat,
+                  "exaggerate, retarget: write each take as " +
+                      core::joinChoices(takeFormatNames()) + " (glb, gltf: glTF 2.0 in metres)")
+      ->check(CLI::IsMember(takeFormatNames()))
+      ->capture_default_str();
   cmd->add_option("--age", a->options.age, "retarget: the child's age in years")
       ->check(finiteNumber())
       ->capture_default_str();
@@ -82,6 +97,8 @@ Action addBatchCommand(CLI::App& app) {
     a->options.segmentMethod =
         core::parseChoice<segmentation::SegmentMethod>(a->segmentMethod, "--segment-method");
     a->options.keepFeet = !a->noKeepFeet;
+    a->options.takeExtension =
+        std::string(core::findChoice<core::io::WriterFormat>(a->takeFormat)->extension);
     batch::validateOptions(a->options);
     std::vector<batch::Job> jobs =
         a->input.empty() ? batch::readManifest(a->manifest) : batch::discoverJobs(a->input);

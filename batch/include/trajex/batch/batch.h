@@ -43,12 +43,12 @@ struct OpRow {
   Op value;
   std::string_view name;
   std::string_view help;
-  std::string_view extension;  // of its output beside each take's record
+  std::string_view extension;  // of its output beside each take's record (takes: the default)
 };
 inline constexpr OpRow kOps[] = {
     {Op::Positions, "positions", "world joint positions as CSV", ".csv"},
-    {Op::Exaggerate, "exaggerate", "cartoon filter, then IK (BVH)", ".bvh"},
-    {Op::Retarget, "retarget", "retarget to a child (BVH)", ".bvh"},
+    {Op::Exaggerate, "exaggerate", "cartoon filter, then IK (BVH, or glTF: --take-format)", ".bvh"},
+    {Op::Retarget, "retarget", "retarget to a child (BVH, or glTF: --take-format)", ".bvh"},
     {Op::Segment, "segment", "cut into segments (CSV)", ".segments.csv"},
     {Op::Render, "render", "one frame as a PNG", ".png"},
 };
@@ -57,6 +57,9 @@ inline constexpr OpRow kOps[] = {
 struct OpOptions {
   Op op = Op::Positions;
   double fps = 120;  // of AMC takes
+  // exaggerate and retarget: the extension of the take they write, naming its writer (.bvh,
+  // .glb or .gltf: the writers of core::io::OutputKind::Take)
+  std::string takeExtension = ".bvh";
   // exaggerate
   core::Sigma sigma{0.1, core::SigmaUnit::Seconds};
   double amount = std::numeric_limits<double>::quiet_NaN();  // default σ²
