@@ -46,8 +46,8 @@ trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentat
 
 trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::ops)
 trajex_add_test(ops_realdata_tests LABEL realdata SOURCES ops/exaggerate_realdata_test.cpp
-  ops/segment_benchmark_test.cpp
-  LIBS trajex::ops)
+  ops/segment_benchmark_test.cpp ops/gltf_realdata_test.cpp
+  LIBS trajex::ops trajex_gltf_reader)
 
 if(TRAJEX_BUILD_VIS)
   trajex_add_test(vis_render_tests LABEL render SOURCES vis/render_test.cpp LIBS trajex::vis)
@@ -101,6 +101,23 @@ if(TRAJEX_BUILD_CLI)
     target_compile_definitions(batch_tests PRIVATE TRAJEX_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()
   add_dependencies(batch_tests trajex)
+
+  # glTF from the command line, checked as its users would: the Khronos glTF-Validator and
+  # three.js's GLTFLoader under node (tests/js), from the npm packages scripts/setup-js-tools
+  # installs into a folder of the build. Without node or that folder the tests are skipped,
+  # except under CI, where they fail.
+  set(TRAJEX_JS_TOOLS_DIR ${CMAKE_BINARY_DIR}/js-tools CACHE PATH
+      "Folder with the glTF tests' npm tools (scripts/setup-js-tools BUILD_DIR installs them)")
+  find_program(TRAJEX_NODE_EXECUTABLE node)
+  if(NOT TRAJEX_NODE_EXECUTABLE)
+    set(TRAJEX_NODE_EXECUTABLE "")
+  endif()
+  trajex_add_test(gltf_cli_tests LABEL cli SOURCES cli/gltf_cli_test.cpp
+    LIBS trajex_gltf_reader nlohmann_json::nlohmann_json)
+  target_compile_definitions(gltf_cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>"
+    TRAJEX_NODE="${TRAJEX_NODE_EXECUTABLE}" TRAJEX_JS_TOOLS_DIR="${TRAJEX_JS_TOOLS_DIR}"
+    TRAJEX_JS_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js")
+  add_dependencies(gltf_cli_tests trajex)
 endif()
 
 if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
