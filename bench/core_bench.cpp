@@ -2,7 +2,8 @@
 // joint-frames/s, and the memory a loaded clip costs relative to its decoded channel values.
 //
 // Goals (one core): BVH parse >= 300 MB/s, AMC parse >= 200 MB/s, FK >= 20 M joint-frames/s,
-// a clip <= ~2x its decoded size.
+// a clip <= ~2x its decoded size; glTF export of CMU 86_01 (4,579 frames, 31 joints) well
+// under 0.2 s (scripts/bench also times the whole `trajex convert 86_01.amc -o x.glb`).
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,7 @@
 
 #include "trajex/core/io/asf_amc.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/gltf.h"
 #include "trajex/core/kinematics.h"
 
 namespace fs = std::filesystem;
@@ -144,6 +146,29 @@ void BM_ForwardKinematics(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ForwardKinematics)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The glTF file of CMU 86_01 made in memory (the model, tinygltf's JSON and container), .glb and
+// .gltf (base64 data URI); what `trajex convert` adds is loading the take and writing the file.
+void BM_GltfExport86_01(benchmark::State& state) {
+  const fs::path asf = fs::path(dataDir()) / "asf-amc/86/86.asf";
+  const fs::path amc = fs::path(dataDir()) / "asf-amc/86/86_01.amc";
+  if (!fs::exists(asf) || !fs::exists(amc)) {
+    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
+    return;
+  }
+  const io::Take take = io::readAsfAmc(asf.string(), amc.string());
+  const io::GltfCharacter character{"86_01", &take.skeleton, &take.motion};
+  const auto container = state.range(0) ? io::GltfContainer::Json : io::GltfContainer::Binary;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string file = io::formatGltf({{&character, 1}, "86_01"}, container);
+    bytes = file.size();
+    benchmark::DoNotOptimize(file.data());
+  }
+  state.SetLabel(state.range(0) ? ".gltf" : ".glb");
+  state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
+}
+BENCHMARK(BM_GltfExport86_01)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
