@@ -59,7 +59,7 @@ endif()
 if(TARGET trajex_gui)
   add_executable(gui_tests gui/gui_test.cpp)
   # Its own main (a QApplication first), so not GTest::gtest_main.
-  target_link_libraries(gui_tests PRIVATE trajex_gui Qt6::Test GTest::gtest)
+  target_link_libraries(gui_tests PRIVATE trajex_gui Qt6::Test GTest::gtest trajex_gltf_reader)
   target_include_directories(gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(gui_tests PRIVATE
     TRAJEX_DEFAULT_DATA_DIR="${TRAJEX_DEFAULT_DATA_DIR}"

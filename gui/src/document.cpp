@@ -8,6 +8,8 @@
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/io/reader.h"
+#include "trajex/core/io/take_writer.h"
+#include "trajex/ops/load.h"
 #include "trajex/segmentation/segments_io.h"
 #include "ui_steps.h"
 #include "undo_commands.h"
@@ -268,17 +270,49 @@ bool Document::exportClips(const QString& folder) {
   }
 }
 
-bool Document::exportBvh(int character, const QString& path) {
+void Document::checkExport(const QString& path) const {
+  std::vector<std::string> inputs;
+  for (const auto& c : session_.scene().characters) {
+    inputs.push_back(c.file);
+    inputs.push_back(c.skeleton);
+  }
+  inputs.push_back(session_.scenePath().toStdString());
+  ops::checkOutputs({{path.toStdString(), core::io::OutputKind::Take, path.toStdString()}}, inputs);
+}
+
+bool Document::exportTake(int character, const QString& path) {
   const Build* b = session_.build();
   try {
     if (!b || character < 0 || character >= static_cast<int>(b->characters.size()))
       throw core::InputError(path.toStdString(), 0, "no such character to export");
-    for (const auto& c : session_.scene().characters)
-      if (fs::exists(path.toStdString()) && fs::equivalent(path.toStdString(), c.file))
-        throw core::InputError(path.toStdString(), 0, "refusing to overwrite an input file");
+    checkExport(path);
     const auto& c = b->characters[character];
-    core::io::writeBvh(path.toStdString(), c.take.skeleton, c.take.motion);
+    core::io::writeTake(path.toStdString(), c.take.skeleton, c.take.motion);
     emit message("Wrote " + path);
+    return true;
+  } catch (const std::exception& e) {
+    emit failed("Cannot export", QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool Document::exportScene(const QString& path) {
+  const Build* b = session_.build();
+  try {
+    if (!b || b->characters.empty())
+      throw core::InputError(path.toStdString(), 0, "no characters to export");
+    if (!core::io::holdsSeveralTakes(path.toStdString()))
+      throw core::InputError(path.toStdString(), 0,
+                             "a scene is exported as glTF: give the file a .glb or .gltf name");
+    checkExport(path);
+    std::vector<core::io::GltfCharacter> characters;
+    for (const BuiltCharacter& c : b->characters)
+      characters.push_back({c.name, &c.take.skeleton, &c.take.motion});
+    const QString scene = session_.scenePath();
+    const std::string name =
+        QFileInfo(scene.isEmpty() ? path : scene).completeBaseName().toStdString();
+    core::io::writeTakes(path.toStdString(), characters, name);
+    emit message(QString("Wrote %1 (%2 characters)").arg(path).arg(characters.size()));
     return true;
   } catch (const std::exception& e) {
     emit failed("Cannot export", QString::fromStdString(e.what()));

@@ -79,7 +79,10 @@ class Document : public QObject {
   bool exportSegmentsCsv(const QString& path);
   bool exportSegmentsJson(const QString& path);
   bool exportClips(const QString& folder);
-  bool exportBvh(int character, const QString& path);
+  // One character as BVH or glTF, by the path's extension (the take writers of formats.h).
+  bool exportTake(int character, const QString& path);
+  // Every character in one glTF file (.glb or .gltf), each its own skinned figure.
+  bool exportScene(const QString& path);
   bool saveScene(const QString& path);
   // The score as one line, or empty after failed().
   QString compareWithLabels(const QString& labels, const QString& trial, double toleranceS);
@@ -97,6 +100,8 @@ class Document : public QObject {
   void pushScene(const std::optional<scene::Scene>& after, const QString& text);
   void pushSegments(const std::optional<edits::Segments>& after, const QString& text);
   double metresPerUnit() const;
+  // ops::checkOutputs for an export: a take writer's extension, and none of the scene's files.
+  void checkExport(const QString& path) const;
 
   Session session_;
   QUndoStack* undo_;

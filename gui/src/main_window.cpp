@@ -34,6 +34,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/io/formats.h"
 #include "trajex/core/io/reader.h"
+#include "trajex/core/io/take_writer.h"
 #include "trajex/vis/offscreen.h"
 #include "trajex/vis/scene_view.h"
 
@@ -293,10 +294,14 @@ void MainWindow::buildMenus() {
   });
   file->addSeparator();
   QMenu* exportMenu = file->addMenu("&Export");
-  exportMenu->addAction("Character as &BVH…", this, [this] {
+  exportMenu->addAction("Character as &BVH or glTF…", this, [this] {
     const int row = characters_->currentCharacter();
-    const QString path = QFileDialog::getSaveFileName(this, "Export BVH", QString(), "BVH (*.bvh)");
-    if (!path.isEmpty()) exportBvh(row, path);
+    const QString path = saveTakeFileName("Export the character", false);
+    if (!path.isEmpty()) exportTake(row, path);
+  });
+  exportMenu->addAction("Scene as &glTF…", this, [this] {
+    const QString path = saveTakeFileName("Export every character as glTF", true);
+    if (!path.isEmpty()) exportScene(path);
   });
   exportMenu->addAction("3D view as &PNG…", this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Export PNG", QString(), "PNG (*.png)");
@@ -470,6 +475,28 @@ bool MainWindow::writeImage(const QImage& image, const QString& path) {
     return false;
   }
   return true;
+}
+
+QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes) {
+  // One filter per take writer of the format table ("A take: skeleton and motion (*.bvh)"),
+  // only those that hold several characters for a scene.
+  QStringList filters, extensions;
+  for (const core::io::WriterRow& w : core::io::kWriters) {
+    if (w.kind != core::io::OutputKind::Take) continue;
+    const std::string extension(w.extension);
+    if (severalTakes && !core::io::holdsSeveralTakes("x" + extension)) continue;
+    QString help = QString::fromUtf8(w.help.data(), static_cast<int>(w.help.size()));
+    help[0] = help[0].toUpper();
+    filters << QString("%1 (*%2)").arg(help, QString::fromStdString(extension));
+    extensions << QString::fromStdString(extension);
+  }
+  QString selected;
+  QString path =
+      QFileDialog::getSaveFileName(this, title, QString(), filters.join(";;"), &selected);
+  // A name typed without an extension gets the chosen filter's.
+  const int chosen = std::max(0, static_cast<int>(filters.indexOf(selected)));
+  if (!path.isEmpty() && QFileInfo(path).suffix().isEmpty()) path += extensions[chosen];
+  return path;
 }
 
 bool MainWindow::exportViewPng(const QString& path) {

@@ -78,9 +78,10 @@ class MainWindow : public QMainWindow {
   bool exportSegmentsCsv(const QString& path) { return document_.exportSegmentsCsv(path); }
   bool exportSegmentsJson(const QString& path) { return document_.exportSegmentsJson(path); }
   bool exportClips(const QString& folder) { return document_.exportClips(folder); }
-  bool exportBvh(int character, const QString& path) {
-    return document_.exportBvh(character, path);
+  bool exportTake(int character, const QString& path) {
+    return document_.exportTake(character, path);
   }
+  bool exportScene(const QString& path) { return document_.exportScene(path); }
   bool exportViewPng(const QString& path);
   // The whole window as it looks, its VTK views included.
   QImage screenshot();
@@ -129,6 +130,9 @@ class MainWindow : public QMainWindow {
   void updateStatus();
   bool confirmDiscard();
   void fail(const QString& title, const QString& message);
+  // A save dialog for a take (BVH or glTF) or, with severalTakes, a scene (glTF only); the
+  // chosen filter's extension is added to a name typed without one.
+  QString saveTakeFileName(const QString& title, bool severalTakes);
   void addRecent(const QString& path);
   void refreshRecentMenu();
   bool writeImage(const QImage& image, const QString& path);

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "gltf_reader.h"
 #include "main_window.h"
 #include "surface_format.h"
 #include "test_data.h"
@@ -35,6 +36,8 @@
 namespace {
 
 namespace fs = std::filesystem;
+using trajex::gui::Build;
+using trajex::gui::BuiltCharacter;
 using trajex::gui::MainWindow;
 using trajex::gui::VtkSurface;
 
@@ -332,6 +335,51 @@ TEST_F(Gui, AddsAChildAndUndoes) {
   EXPECT_EQ(characters(), 2);
 }
 
+// File > Export: a character as glTF and the whole scene as one glTF file (each character its
+// own figure) through the same writer as the command line, every joint where the 3D view puts
+// it; a scene given a BVH name and a take given a name no writer has are refused and write
+// nothing.
+TEST_F(Gui, ExportsACharacterAndTheSceneAsGltf) {
+  open("asf-amc/02/02_01.amc");
+  window->addChild(6, "sync");
+  settle();
+  ASSERT_EQ(characters(), 2);
+  ASSERT_TRUE(window->exportTake(1, tmp.filePath("child.gltf")))
+      << window->lastError().toStdString();
+  ASSERT_TRUE(window->exportScene(tmp.filePath("scene.glb"))) << window->lastError().toStdString();
+  const Build& b = *window->session().build();
+  const trajex::test::GltfFile child(tmp.filePath("child.gltf").toStdString());
+  const trajex::test::GltfFile scene(tmp.filePath("scene.glb").toStdString());
+  ASSERT_EQ(child.figures().size(), 1u);
+  ASSERT_EQ(scene.figures().size(), 2u);
+  auto worst = [](const trajex::test::GltfFile& file, const trajex::test::GltfFigure& figure,
+                  const BuiltCharacter& c) {
+    const double metres = c.take.skeleton.lengthUnit().metresPerUnit;
+    double error = 0;
+    for (int f = 0; f < c.positions.frameCount(); f += 7) {
+      const auto world = file.worldTransforms(figure.keyTimes.at(f));
+      for (int j = 0; j < c.positions.jointCount(); ++j)
+        error = std::max(error, (Eigen::Vector3d(world[figure.joints[j]].topRightCorner<3, 1>()) -
+                                 metres * c.positions.position(j, f))
+                                    .norm());
+    }
+    return error;
+  };
+  EXPECT_LE(worst(child, child.figures()[0], b.characters[1]), 1e-5);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(scene.figures()[i].name, b.characters[i].name);
+    EXPECT_LE(worst(scene, scene.figures()[i], b.characters[i]), 1e-5) << i;
+  }
+  window->setQuiet(true);
+  EXPECT_FALSE(window->exportScene(tmp.filePath("scene.bvh")));
+  EXPECT_NE(window->lastError().indexOf(".glb or .gltf"), -1) << window->lastError().toStdString();
+  EXPECT_FALSE(window->exportTake(0, tmp.filePath("child.fbx")));
+  EXPECT_NE(window->lastError().indexOf(".bvh, .glb or .gltf"), -1)
+      << window->lastError().toStdString();
+  EXPECT_FALSE(fs::exists(tmp.filePath("scene.bvh").toStdString()));
+  EXPECT_FALSE(fs::exists(tmp.filePath("child.fbx").toStdString()));
+}
+
 TEST_F(Gui, SegmentsAreMadeEditedExportedAndScored) {
   open("asf-amc/86/86_01.amc");
   window->runSegmentation("log", 3, 0.4);
@@ -418,7 +466,9 @@ TEST_F(Gui, AScriptedSessionRaisesNoWarnings) {
   act([&] { window->runSegmentation("ppca", 1, 0.3); });
   act([&] { window->setShowTrajectories(false); });
   act([&] { window->setShowTrajectories(true); });
-  act([&] { ASSERT_TRUE(window->exportBvh(0, tmp.filePath("e.bvh"))); });
+  act([&] { ASSERT_TRUE(window->exportTake(0, tmp.filePath("e.bvh"))); });
+  act([&] { ASSERT_TRUE(window->exportTake(1, tmp.filePath("child.glb"))); });
+  act([&] { ASSERT_TRUE(window->exportScene(tmp.filePath("scene.gltf"))); });
   act([&] { ASSERT_TRUE(window->exportViewPng(tmp.filePath("v.png"))); });
   act([&] {
     ASSERT_TRUE(window->exportPlotPng(MainWindow::TrajectoryPlot, tmp.filePath("p.png")));

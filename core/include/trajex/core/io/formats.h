@@ -85,7 +85,7 @@ inline constexpr WriterRow kWriters[] = {
     {WriterFormat::Glb, "glb",
      "a take or a scene as binary glTF 2.0: skinned figures and one animation, in metres", ".glb",
      OutputKind::Take},
-    {WriterFormat::Gltf, "gltf", "the same as glTF 2.0 JSON with its buffer embedded", ".gltf",
+    {WriterFormat::Gltf, "gltf", "a take or a scene as glTF 2.0 JSON, its buffer embedded", ".gltf",
      OutputKind::Take},
 };
 
