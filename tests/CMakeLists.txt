@@ -20,12 +20,20 @@ function(trajex_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The glTF tests' own reader of glTF files: tinygltf's parser, then code of its own
+# (support/gltf_reader.h), independent of the writer in core.
+add_library(trajex_gltf_reader STATIC support/gltf_reader.cpp)
+target_link_libraries(trajex_gltf_reader PUBLIC TinyGLTF::TinyGLTF Eigen3::Eigen)
+target_include_directories(trajex_gltf_reader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+trajex_set_warnings(trajex_gltf_reader)
+
 trajex_add_test(core_unit_tests LABEL unit
   SOURCES core/choices_test.cpp core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp core/filter_test.cpp core/ik_test.cpp
   LIBS trajex::core)
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
-  LIBS trajex::core)
+    core/gltf_io_test.cpp
+  LIBS trajex::core trajex_gltf_reader)
 # The number parser is internal to the readers; its test reads the private header.
 target_include_directories(core_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 trajex_add_test(core_realdata_tests LABEL realdata
@@ -38,8 +46,8 @@ trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentat
 
 trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::ops)
 trajex_add_test(ops_realdata_tests LABEL realdata SOURCES ops/exaggerate_realdata_test.cpp
-  ops/segment_benchmark_test.cpp
-  LIBS trajex::ops)
+  ops/segment_benchmark_test.cpp ops/gltf_realdata_test.cpp
+  LIBS trajex::ops trajex_gltf_reader)
 
 if(TRAJEX_BUILD_VIS)
   trajex_add_test(vis_render_tests LABEL render SOURCES vis/render_test.cpp LIBS trajex::vis)
@@ -51,7 +59,7 @@ endif()
 if(TARGET trajex_gui)
   add_executable(gui_tests gui/gui_test.cpp)
   # Its own main (a QApplication first), so not GTest::gtest_main.
-  target_link_libraries(gui_tests PRIVATE trajex_gui Qt6::Test GTest::gtest)
+  target_link_libraries(gui_tests PRIVATE trajex_gui Qt6::Test GTest::gtest trajex_gltf_reader)
   target_include_directories(gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(gui_tests PRIVATE
     TRAJEX_DEFAULT_DATA_DIR="${TRAJEX_DEFAULT_DATA_DIR}"
@@ -93,6 +101,23 @@ if(TRAJEX_BUILD_CLI)
     target_compile_definitions(batch_tests PRIVATE TRAJEX_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()
   add_dependencies(batch_tests trajex)
+
+  # glTF from the command line, checked as its users would: the Khronos glTF-Validator and
+  # three.js's GLTFLoader under node (tests/js), from the npm packages scripts/setup-js-tools
+  # installs into a folder of the build. Without node or that folder the tests are skipped,
+  # except under CI, where they fail.
+  set(TRAJEX_JS_TOOLS_DIR ${CMAKE_BINARY_DIR}/js-tools CACHE PATH
+      "Folder with the glTF tests' npm tools (scripts/setup-js-tools BUILD_DIR installs them)")
+  find_program(TRAJEX_NODE_EXECUTABLE node)
+  if(NOT TRAJEX_NODE_EXECUTABLE)
+    set(TRAJEX_NODE_EXECUTABLE "")
+  endif()
+  trajex_add_test(gltf_cli_tests LABEL cli SOURCES cli/gltf_cli_test.cpp
+    LIBS trajex_gltf_reader nlohmann_json::nlohmann_json)
+  target_compile_definitions(gltf_cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>"
+    TRAJEX_NODE="${TRAJEX_NODE_EXECUTABLE}" TRAJEX_JS_TOOLS_DIR="${TRAJEX_JS_TOOLS_DIR}"
+    TRAJEX_JS_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js")
+  add_dependencies(gltf_cli_tests trajex)
 endif()
 
 if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
