@@ -21,10 +21,21 @@ function(trajex_add_test name)
 endfunction()
 
 # The glTF tests' own reader of glTF files: tinygltf's parser, then code of its own
-# (support/gltf_reader.h), independent of the writer in core.
+# (support/gltf_reader.h), independent of the writer in core. Tests that link it also find the
+# node tools (support/js_tools.h): the Khronos glTF-Validator and three.js's GLTFLoader, run by
+# tests/js from the npm packages scripts/setup-js-tools installs into a folder of the build.
+# Without node or that folder those checks are skipped, except under CI, where they fail.
+set(TRAJEX_JS_TOOLS_DIR ${CMAKE_BINARY_DIR}/js-tools CACHE PATH
+    "Folder with the glTF tests' npm tools (scripts/setup-js-tools BUILD_DIR installs them)")
+find_program(TRAJEX_NODE_EXECUTABLE node)
+if(NOT TRAJEX_NODE_EXECUTABLE)
+  set(TRAJEX_NODE_EXECUTABLE "")
+endif()
 add_library(trajex_gltf_reader STATIC support/gltf_reader.cpp)
 target_link_libraries(trajex_gltf_reader PUBLIC TinyGLTF::TinyGLTF Eigen3::Eigen)
 target_include_directories(trajex_gltf_reader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(trajex_gltf_reader PUBLIC TRAJEX_NODE="${TRAJEX_NODE_EXECUTABLE}"
+  TRAJEX_JS_TOOLS_DIR="${TRAJEX_JS_TOOLS_DIR}" TRAJEX_JS_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js")
 trajex_set_warnings(trajex_gltf_reader)
 
 trajex_add_test(core_unit_tests LABEL unit
@@ -102,21 +113,10 @@ if(TRAJEX_BUILD_CLI)
   endif()
   add_dependencies(batch_tests trajex)
 
-  # glTF from the command line, checked as its users would: the Khronos glTF-Validator and
-  # three.js's GLTFLoader under node (tests/js), from the npm packages scripts/setup-js-tools
-  # installs into a folder of the build. Without node or that folder the tests are skipped,
-  # except under CI, where they fail.
-  set(TRAJEX_JS_TOOLS_DIR ${CMAKE_BINARY_DIR}/js-tools CACHE PATH
-      "Folder with the glTF tests' npm tools (scripts/setup-js-tools BUILD_DIR installs them)")
-  find_program(TRAJEX_NODE_EXECUTABLE node)
-  if(NOT TRAJEX_NODE_EXECUTABLE)
-    set(TRAJEX_NODE_EXECUTABLE "")
-  endif()
+  # glTF from the command line, checked as its users would (the validator, three.js).
   trajex_add_test(gltf_cli_tests LABEL cli SOURCES cli/gltf_cli_test.cpp
     LIBS trajex_gltf_reader nlohmann_json::nlohmann_json)
-  target_compile_definitions(gltf_cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>"
-    TRAJEX_NODE="${TRAJEX_NODE_EXECUTABLE}" TRAJEX_JS_TOOLS_DIR="${TRAJEX_JS_TOOLS_DIR}"
-    TRAJEX_JS_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js")
+  target_compile_definitions(gltf_cli_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")
   add_dependencies(gltf_cli_tests trajex)
 endif()
 

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "gltf_reader.h"
+#include "js_tools.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
@@ -34,33 +35,6 @@ std::string slurp(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
-
-// For the shell (the paths here have no quotes of their own).
-std::string quoted(const std::string& s) {
-  std::string out(1, '\'');
-  out.append(s).push_back('\'');
-  return out;
-}
-
-// The folder with node_modules/gltf-validator and three: $TRAJEX_JS_TOOLS, else the build's.
-std::string jsTools() {
-  if (const char* env = std::getenv("TRAJEX_JS_TOOLS"); env && *env) return env;
-  return TRAJEX_JS_TOOLS_DIR;
-}
-bool haveJsTools() {
-  return std::string(TRAJEX_NODE).size() > 0 &&
-         fs::exists(fs::path(jsTools()) / "node_modules" / "gltf-validator") &&
-         fs::exists(fs::path(jsTools()) / "node_modules" / "three");
-}
-
-#define TRAJEX_REQUIRE_JS_TOOLS()                                                               \
-  if (!haveJsTools()) {                                                                         \
-    if (::trajex::test::runningInCi())                                                          \
-      FAIL() << "node or the npm tools are missing in " << jsTools()                            \
-             << " (run scripts/setup-js-tools); CI must have them";                             \
-    GTEST_SKIP() << "node or the glTF tools are missing (scripts/setup-js-tools BUILD_DIR, or " \
-                    "set TRAJEX_JS_TOOLS)";                                                     \
-  }
 
 class GltfCli : public ::testing::Test {
  protected:
@@ -86,8 +60,8 @@ class GltfCli : public ::testing::Test {
   }
   Result run(const std::string& args) { return shell(std::string(TRAJEX_CLI) + " " + args); }
   Result node(const std::string& script, const std::string& args) {
-    return shell("TRAJEX_JS_TOOLS=" + quoted(jsTools()) + " " + TRAJEX_NODE + " " +
-                 quoted(std::string(TRAJEX_JS_SCRIPTS_DIR) + "/" + script) + " " + args);
+    const trajex::test::NodeRun r = trajex::test::runNode(script, args);
+    return {r.code, r.out, ""};
   }
 
   std::string path(const std::string& name) const { return (dir / name).string(); }
@@ -96,17 +70,7 @@ class GltfCli : public ::testing::Test {
     return path(name);
   }
 
-  // The validator on all the files at once: exit 0 (no error, no warning in any), and one line
-  // per file saying so. The infos and hints it reports are printed.
-  void expectValid(const std::vector<std::string>& files) {
-    std::string args;
-    for (const std::string& f : files) args.append(" ").append(quoted(f));
-    const Result r = node("validate_gltf.mjs", args);
-    EXPECT_EQ(r.code, 0) << r.out << r.err;
-    for (const std::string& f : files)
-      EXPECT_NE(r.out.find(f + ": 0 errors, 0 warnings"), std::string::npos) << r.out << r.err;
-    std::cout << r.out;
-  }
+  void expectValid(const std::vector<std::string>& files) { trajex::test::expectValidGltf(files); }
 
   fs::path dir;
 };

@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "gltf_reader.h"
+#include "js_tools.h"
 #include "test_data.h"
 #include "trajex/core/io/take_writer.h"
 #include "trajex/core/joint_names.h"
@@ -108,17 +109,22 @@ void expectFrameTimes(const GltfFigure& figure, const core::Motion& motion) {
 TEST_F(GltfRealData, EveryJointOnEveryFrameIsWhereTrajexPositionsPutsIt) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   double worstOverall = 0;
+  std::vector<std::string> written;
   for (const char* path : kTakes) {
     SCOPED_TRACE(path);
     const core::io::Take take = loadTake(dir + "/" + path);
-    // .glb for every take, .gltf (the buffer as a data URI) for one of each source.
-    const std::string stem = fs::path(path).stem().string();
+    // .glb for every take, .gltf (the buffer as a data URI) for one of each source; named
+    // after the take's path, since two sources hold a 02_01.
+    const std::string stem =
+        fs::path(path).parent_path().filename().string() + "_" + fs::path(path).stem().string();
     std::vector<std::string> outputs = {(folder / (stem + ".glb")).string()};
-    if (stem == "02_01" || stem == "131_01" || stem == "dataset-1_punch_normal_001")
-      outputs.push_back((folder / (stem + ".gltf")).string());
+    for (const char* withJson :
+         {"02_02_01", "cmu-cgspeed_131_01", "bandai-namco_dataset-1_punch_normal_001"})
+      if (stem == withJson) outputs.push_back((folder / (stem + ".gltf")).string());
     const core::Trajectories expected = positions(take);
     for (const std::string& output : outputs) {
       core::io::writeTake(output, take.skeleton, take.motion);
+      written.push_back(output);
       const GltfFile file(output);
       ASSERT_EQ(file.figures().size(), 1u);
       const GltfFigure& figure = file.figures()[0];
@@ -134,6 +140,9 @@ TEST_F(GltfRealData, EveryJointOnEveryFrameIsWhereTrajexPositionsPutsIt) {
     }
   }
   RecordProperty("worst_error_m", std::to_string(worstOverall));
+  // And every one of those files passes the Khronos glTF-Validator.
+  TRAJEX_REQUIRE_JS_TOOLS();
+  test::expectValidGltf(written);
 }
 
 // A rigid link: the child's translation from its parent stays within 1 µm of the first frame's
@@ -276,6 +285,7 @@ TEST_F(GltfRealData, AComposedSceneHoldsEveryCharacterWhereComposePutsIt) {
                             R"(", "offset": [18, 0, 0], "retarget": {"to": "child", "age": 6}}]})",
                         scenePath);
   const ComposeResult result = compose(s);
+  ASSERT_EQ(result.characters.size(), 2u);
   std::vector<core::io::GltfCharacter> characters;
   for (const ComposedCharacter& c : result.characters)
     characters.push_back({c.name, &c.take.skeleton, &c.take.motion});
@@ -297,6 +307,8 @@ TEST_F(GltfRealData, AComposedSceneHoldsEveryCharacterWhereComposePutsIt) {
   }
   EXPECT_NE(file.figures()[0].skin, file.figures()[1].skin);
   EXPECT_NE(file.figures()[0].meshNode, file.figures()[1].meshNode);
+  TRAJEX_REQUIRE_JS_TOOLS();
+  test::expectValidGltf({output});
 }
 
 }  // namespace
