@@ -7,6 +7,7 @@ add_library(trajex_core
   src/motion.cpp
   src/kinematics.cpp
   src/joint_names.cpp
+  src/output_units.cpp
   src/bvh_layout.cpp
   src/log_kernel.cpp
   src/convolution.cpp

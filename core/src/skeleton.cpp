@@ -211,6 +211,17 @@ LengthUnit guessLengthUnit(double restHeight) {
   };
   LengthUnit best{1.0, false, "metres (guessed)"};
   if (!(restHeight > 0) || !std::isfinite(restHeight)) return best;
+  // A metric unit in which the figure is a person, from a small child to a tall adult (0.75 to
+  // 2.5 m; the metric units are 10x apart, so at most one fits), wins: trajex writes BVH in
+  // metres and centimetres (--units), 2-year-olds 0.77 m across among them, and nearness to
+  // 1.7 m alone would read a figure under 1.07 m in centimetres as inches. (An inch file of a
+  // figure over 1.9 m, 75 units, reads as centimetres.)
+  for (const Candidate& c : kCandidates) {
+    const bool metric = c.metres == 1.0 || c.metres == 0.01 || c.metres == 0.001;
+    const double metres = restHeight * c.metres;
+    if (metric && metres >= 0.75 && metres <= 2.5)
+      return {c.metres, false, std::string(c.name) + " (guessed from the rest pose's size)"};
+  }
   double bestDistance = std::numeric_limits<double>::infinity();
   for (const Candidate& c : kCandidates) {
     const double distance = std::abs(std::log(restHeight * c.metres / 1.7));

@@ -58,6 +58,36 @@ TEST(Bvh, SeveralRootsAreSupported) {
   EXPECT_LT(maxDifference(jointPositions(back.skeleton, back.motion), p), 1e-12);
 }
 
+TEST(Bvh, LengthScaleScalesEveryLengthAndNoAngle) {
+  // Six channels on both joints (as the Bandai Namco files have), an end site and a turn: every
+  // offset, end site and position channel is scaled, the rotations are not.
+  const std::string text =
+      "HIERARCHY\nROOT a\n{\nOFFSET 1 2 3\nCHANNELS 6 Xposition Yposition Zposition Zrotation "
+      "Xrotation Yrotation\nJOINT b\n{\nOFFSET 0 10 0\nCHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 4 0\n}\n}\n}\nMOTION\nFrames: 2\n"
+      "Frame Time: 0.0333333\n7 8 9 30 0 0 0.5 10 0 0 45 0\n-7 8 9 0 20 0 0 11 1 10 0 0\n";
+  const Take t = parseBvh(text, "six.bvh");
+  const double scale = 0.0254;
+  const Take s = parseBvh(formatBvh(t.skeleton, t.motion, {.lengthScale = scale}), "scaled.bvh");
+  for (int j = 0; j < 2; ++j)
+    EXPECT_EQ(s.skeleton.joint(j).offset, t.skeleton.joint(j).offset * scale);
+  EXPECT_EQ(*s.skeleton.joint(1).endSite, *t.skeleton.joint(1).endSite * scale);
+  for (int f = 0; f < 2; ++f)
+    for (int c = 0; c < 12; ++c) {
+      const bool position = c % 6 < 3;
+      EXPECT_EQ(s.motion.channels()(f, c), t.motion.channels()(f, c) * (position ? scale : 1.0))
+          << f << ' ' << c;
+    }
+  // So every joint (and end site) is where it was, scaled.
+  const Trajectories p = jointPositions(t.skeleton, t.motion);
+  const Trajectories q = jointPositions(s.skeleton, s.motion);
+  EXPECT_LT((q.data() - p.data() * scale).cwiseAbs().maxCoeff(),
+            1e-15 * p.data().cwiseAbs().maxCoeff());
+  // Scale 1 writes the same text as before.
+  EXPECT_EQ(formatBvh(t.skeleton, t.motion, {.lengthScale = 1.0}), formatBvh(t.skeleton, t.motion));
+  EXPECT_THROW(formatBvh(t.skeleton, t.motion, {.lengthScale = 0.0}), std::logic_error);
+}
+
 TEST(Bvh, RoundTripIsExactForEveryRotationOrder) {
   for (const EulerOrder& order : kAllEulerOrders) {
     std::string channels;

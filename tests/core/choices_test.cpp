@@ -10,6 +10,7 @@
 #include "trajex/core/convolution.h"
 #include "trajex/core/filter_modes.h"
 #include "trajex/core/io/formats.h"
+#include "trajex/core/output_units.h"
 #include "trajex/core/retarget.h"
 
 namespace trajex::core {
@@ -39,6 +40,7 @@ TEST(Choices, TablesAreWellFormed) {
   expectWellFormed<RetargetMethod>();
   expectWellFormed<io::Format>();
   expectWellFormed<io::WriterFormat>();
+  expectWellFormed<OutputUnits>();
 }
 
 TEST(Choices, AnUnknownNameIsAnInputErrorNamingTheOptionAndTheChoices) {

@@ -83,6 +83,15 @@ TEST(Skeleton, GuessesLengthUnitsFromTheRestPoseSize) {
   EXPECT_DOUBLE_EQ(guessLengthUnit(67).metresPerUnit, 0.0254);
   EXPECT_DOUBLE_EQ(guessLengthUnit(30).metresPerUnit, 0.0254 / 0.45);
   EXPECT_FALSE(guessLengthUnit(30).known);
+  // A child trajex wrote in centimetres (retarget --units cm; a 2-year-old's rest pose is 0.77
+  // to 0.92 m across) or metres reads back so, though inches would be nearer to an adult's size.
+  EXPECT_DOUBLE_EQ(guessLengthUnit(76).metresPerUnit, 0.01);
+  EXPECT_DOUBLE_EQ(guessLengthUnit(106).metresPerUnit, 0.01);
+  EXPECT_DOUBLE_EQ(guessLengthUnit(0.76).metresPerUnit, 1.0);
+  // An adult of up to 1.9 m in inches is still inches; CMU's own units stay CMU units.
+  EXPECT_DOUBLE_EQ(guessLengthUnit(74).metresPerUnit, 0.0254);
+  EXPECT_DOUBLE_EQ(guessLengthUnit(24).metresPerUnit, 0.0254 / 0.45);
+  EXPECT_DOUBLE_EQ(guessLengthUnit(3.2).metresPerUnit, 1.0);  // a tall figure in metres
 }
 
 }  // namespace

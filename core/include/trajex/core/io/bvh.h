@@ -24,6 +24,9 @@ Take parseBvh(std::string_view text, const std::string& name);
 
 struct BvhWriteOptions {
   int precision = 0;  // significant digits; 0 = shortest text that reads back exactly
+  // Multiplies every length written: offsets, end sites and every translation channel (the
+  // root's and any other joint's); rotations are unchanged. See core/output_units.h.
+  double lengthScale = 1.0;
 };
 
 // Writes a BVH-compatible skeleton and its motion (see toBvh for other skeletons). The file is
