@@ -24,6 +24,8 @@ add_library(trajex_core
   src/io/amc_reader.cpp
   src/io/reader.cpp
   src/io/positions_csv.cpp
+  src/io/positions_npy.cpp
+  src/io/trajectories_file.cpp
   src/io/csv.cpp
 )
 add_library(trajex::core ALIAS trajex_core)

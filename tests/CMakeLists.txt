@@ -25,6 +25,7 @@ trajex_add_test(core_unit_tests LABEL unit
   LIBS trajex::core)
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
+    core/npy_test.cpp
   LIBS trajex::core)
 # The number parser is internal to the readers; its test reads the private header.
 target_include_directories(core_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

@@ -74,7 +74,9 @@ TEST(Formats, ReadersAndWritersByExtension) {
   EXPECT_EQ(io::takeFilePatterns(), "*.bvh *.amc");
   EXPECT_EQ(io::writerFor("x.BVH", io::OutputKind::Take, "-o").value, io::WriterFormat::Bvh);
   EXPECT_THROW(io::writerFor("x.glb", io::OutputKind::Take, "-o"), InputError);
-  EXPECT_THROW(io::writerFor("x.npy", io::OutputKind::Trajectories, "-o"), InputError);
+  EXPECT_THROW(io::writerFor("x.parquet", io::OutputKind::Trajectories, "-o"), InputError);
+  EXPECT_EQ(io::writerFor("x.npy", io::OutputKind::Trajectories, "-o").value,
+            io::WriterFormat::PositionsNpy);
   EXPECT_THROW(io::writerFor("noextension", io::OutputKind::Image, "-o"), InputError);
   try {
     (void)io::writerFor("x.glb", io::OutputKind::Take, "--output");

@@ -58,9 +58,20 @@ struct Choices<io::Format> {
 namespace trajex::core::io {
 
 // What an output holds; each writer writes one kind.
-enum class OutputKind { Take, Trajectories, Table, Report, Scene, Image, Video };
+// JointNames: the names beside a NumPy array of trajectories.
+enum class OutputKind { Take, Trajectories, Table, Report, Scene, Image, Video, JointNames };
 
-enum class WriterFormat { Bvh, PositionsCsv, Csv, Json, SceneJson, Png, Ogv };
+enum class WriterFormat {
+  Bvh,
+  PositionsCsv,
+  Csv,
+  Json,
+  SceneJson,
+  Png,
+  Ogv,
+  PositionsNpy,
+  JointNames
+};
 
 struct WriterRow {
   WriterFormat value;
@@ -82,6 +93,12 @@ inline constexpr WriterRow kWriters[] = {
      ".json", OutputKind::Scene},
     {WriterFormat::Png, "png", "an image", ".png", OutputKind::Image},
     {WriterFormat::Ogv, "ogv", "a video, Ogg Theora", ".ogv", OutputKind::Video},
+    {WriterFormat::PositionsNpy, "positions-npy",
+     "joint trajectories as a NumPy array: frames x joints x 3 float64 (NPY 1.0), with "
+     "OUT.joints.txt",
+     ".npy", OutputKind::Trajectories},
+    {WriterFormat::JointNames, "joint-names", "the joint names beside a .npy, one per line", ".txt",
+     OutputKind::JointNames},
 };
 
 }  // namespace trajex::core::io
