@@ -4,6 +4,7 @@ add_library(trajex_segmentation src/segmentation.cpp src/pose_features.cpp src/b
   src/segment_take.cpp
   src/segments_io.cpp)
 add_library(trajex::segmentation ALIAS trajex_segmentation)
-target_link_libraries(trajex_segmentation PUBLIC trajex::core PRIVATE nlohmann_json::nlohmann_json)
+# nlohmann-json is public: formatSegmentsJson takes extra keys as a JSON object.
+target_link_libraries(trajex_segmentation PUBLIC trajex::core nlohmann_json::nlohmann_json)
 trajex_set_warnings(trajex_segmentation)
 trajex_install_library(trajex_segmentation)

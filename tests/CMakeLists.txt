@@ -148,5 +148,20 @@ if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
     render ${DEMO} --frame 150 --size 640x360)
 endif()
 
+if(TRAJEX_BUILD_CLI)
+  # --units on every command that writes BVH, and positions as NumPy arrays; then the arrays read
+  # by numpy.load itself (Debian's python3-numpy and python3-pytest, under TRAJEX_PYTHON3).
+  trajex_add_test(cli_units_tests LABEL cli SOURCES cli/units_npy_test.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_units_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")
+  add_dependencies(cli_units_tests trajex)
+  set(TRAJEX_PYTHON3 /usr/bin/python3 CACHE FILEPATH
+      "Python 3 with NumPy and pytest, for the tests that read trajex's outputs with NumPy")
+  add_test(NAME cli.npy_read_by_numpy
+    COMMAND ${TRAJEX_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli/npy_test.py)
+  set_tests_properties(cli.npy_read_by_numpy PROPERTIES LABELS cli
+    ENVIRONMENT "TRAJEX_CLI=$<TARGET_FILE:trajex>;TRAJEX_DEFAULT_DATA_DIR=${TRAJEX_DEFAULT_DATA_DIR};TRAJEX_PROJECT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()
+
 add_subdirectory(fuzz)
 add_subdirectory(install)

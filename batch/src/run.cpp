@@ -37,10 +37,19 @@ namespace trajex::batch {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+bool writesLengths(Op op) {
+  return op == Op::Positions || op == Op::Exaggerate || op == Op::Retarget;
+}
+}  // namespace
+
 std::string canonicalOptions(const OpOptions& o) {
   std::ostringstream s;
   s.precision(17);
   s << "op=" << core::choiceName(o.op) << " fps=" << o.fps;
+  // Named only when chosen, so records written before --units existed still match.
+  if (o.units != core::OutputUnits::File && writesLengths(o.op))
+    s << " units=" << core::choiceName(o.units);
   switch (o.op) {
     case Op::Positions:
       break;
@@ -72,6 +81,11 @@ std::vector<std::string> outputPaths(const Job& job, const OpOptions& options,
 void validateOptions(const OpOptions& o) {
   if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1e5)
     throw core::InputError("--fps", 0, "expected a frame rate above 0 and at most 100000");
+  if (o.units != core::OutputUnits::File && !writesLengths(o.op))
+    throw core::InputError("--units", 0,
+                           std::string(core::choiceName(o.op)) +
+                               " writes no lengths; --units is for positions, exaggerate and "
+                               "retarget");
   switch (o.op) {
     case Op::Exaggerate:
       if (!std::isnan(o.amount) && (!std::isfinite(o.amount) || o.amount < 0 || o.amount > 100))
@@ -174,11 +188,18 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
   const double fps = take.motion.fps();
   const core::Trajectories positions = ops::positions(take);
   std::vector<std::pair<std::string, double>> figures;
+  // Every op that writes lengths says what unit they are in.
+  auto metresPerUnit = [&](const core::Skeleton& written) {
+    figures.emplace_back("metres_per_unit",
+                         core::outputLengthUnit(o.units, written.lengthUnit()).metresPerUnit);
+  };
   switch (o.op) {
     case Op::Positions:
-      core::io::writePositionsCsv(outputs[0], ops::jointNames(take.skeleton), positions,
-                                  take.motion.frameTime());
+      core::io::writePositionsCsv(
+          outputs[0], ops::jointNames(take.skeleton), positions, take.motion.frameTime(),
+          {.scale = core::lengthScale(o.units, take.skeleton.lengthUnit())});
       figures.emplace_back("joints", take.skeleton.jointCount());
+      metresPerUnit(take.skeleton);
       break;
     case Op::Exaggerate: {
       ops::ExaggerateRequest request;
@@ -190,12 +211,14 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.keepFeet = o.keepFeet;
       request.threads = o.ikThreads;
       const ops::ExaggerateResult r = ops::exaggerate(take, positions, request);
-      core::io::writeBvh(outputs[0], r.skeleton, r.motion);
+      core::io::writeBvh(outputs[0], r.skeleton, r.motion,
+                         {.lengthScale = core::lengthScale(o.units, r.skeleton.lengthUnit())});
       figures = {
           {"bone_change_before_ik", r.report.ik.boneChangeBeforeIk},
           {"bone_error_after_ik", r.report.ik.ik.boneLengthError},
           {"tracking_rms", r.report.ik.trackingRms},
           {"foot_skate_after_m_per_s", r.report.ik.ik.footSkateResult * r.report.metresPerUnit}};
+      metresPerUnit(r.skeleton);
       break;
     }
     case Op::Retarget: {
@@ -204,13 +227,15 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.height = o.height;
       request.method = o.method;
       const ops::RetargetResult r = ops::retarget(take, request);
-      core::io::writeBvh(outputs[0], r.skeleton, r.motion);
+      core::io::writeBvh(outputs[0], r.skeleton, r.motion,
+                         {.lengthScale = core::lengthScale(o.units, r.skeleton.lengthUnit())});
       const core::RetargetReport& c = r.report.child;
       figures = {{"child_stature_m", c.targetStature},
                  {"foot_skate_m_per_s", c.child.footSkate},
                  {"source_foot_skate_m_per_s", c.source.footSkate},
                  {"progress_gap_end_m", c.progressGapEnd},
                  {"bone_error_after_ik", c.boneLengthError}};
+      metresPerUnit(r.skeleton);
       break;
     }
     case Op::Segment: {
@@ -369,6 +394,7 @@ void writeSummary(const std::string& outDir, const OpOptions& options,
   }
   const json summary = {{"op", core::choiceName(options.op)},
                         {"options", canonicalOptions(options)},
+                        {"units", core::choiceName(options.units)},
                         {"takes", results.size()},
                         {"failed", failed},
                         {"results", rows}};

@@ -26,6 +26,7 @@ struct BatchArgs {
   std::string sigma = "0.1s";
   std::string method = "sync";
   std::string segmentMethod{core::choiceRow(segmentation::SegmentRequest{}.method).name};
+  std::string units = "file";
   bool noKeepFeet = false;
 };
 }  // namespace
@@ -50,6 +51,7 @@ Action addBatchCommand(CLI::App& app) {
   cmd->add_option("--fps", a->options.fps, "Frame rate of AMC takes")
       ->check(positiveNumber())
       ->capture_default_str();
+  addUnitsOption(*cmd, a->units, "the CSV or BVH written (positions, exaggerate, retarget)");
   cmd->add_option("--sigma", a->sigma, "exaggerate: cartoon filter width")->capture_default_str();
   cmd->add_option("--amount", a->options.amount,
                   "exaggerate: cartoon amplitude A in s² (default σ²)")
@@ -82,6 +84,7 @@ Action addBatchCommand(CLI::App& app) {
     a->options.segmentMethod =
         core::parseChoice<segmentation::SegmentMethod>(a->segmentMethod, "--segment-method");
     a->options.keepFeet = !a->noKeepFeet;
+    a->options.units = parseUnits(a->units);
     batch::validateOptions(a->options);
     std::vector<batch::Job> jobs =
         a->input.empty() ? batch::readManifest(a->manifest) : batch::discoverJobs(a->input);

@@ -50,4 +50,22 @@ void addTakeOptions(CLI::App& command, ops::LoadRequest& take) {
       ->check(numberFrom(1e-3, 1e5));
 }
 
+CLI::Option* addUnitsOption(CLI::App& command, std::string& units, const std::string& what) {
+  return addChoiceOption<core::OutputUnits>(command, "--units", units,
+                                            "Length unit of " + what + ":")
+      ->capture_default_str();
+}
+
+core::OutputUnits parseUnits(const std::string& units) {
+  return core::parseChoice<core::OutputUnits>(units, "--units");
+}
+
+double unitsScale(core::OutputUnits units, const core::Skeleton& skeleton) {
+  const core::LengthUnit& file = skeleton.lengthUnit();
+  if (units != core::OutputUnits::File && !file.known)
+    fmt::print(stderr, "trajex: note: the file does not state its length unit; using {}\n",
+               file.description);
+  return core::lengthScale(units, file);
+}
+
 }  // namespace trajex::cli

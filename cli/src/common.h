@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "trajex/core/choices.h"
+#include "trajex/core/output_units.h"
 #include "trajex/ops/load.h"
 
 namespace trajex::cli {
@@ -37,6 +38,14 @@ CLI::Option* addChoiceOption(CLI::App& command, const std::string& name, std::st
   return command.add_option(name, value, help + "\n" + core::choiceHelp<E>("    "))
       ->check(CLI::IsMember(core::choiceNames<E>()));
 }
+
+// --units file|m|cm, for every command that writes lengths (BVH, positions): `what` names
+// what is written in them.
+CLI::Option* addUnitsOption(CLI::App& command, std::string& units, const std::string& what);
+core::OutputUnits parseUnits(const std::string& units);
+// The factor that turns `skeleton`'s lengths into `units`. A note on stderr says so when metres
+// or centimetres are asked of a take whose own unit was only guessed.
+double unitsScale(core::OutputUnits units, const core::Skeleton& skeleton);
 
 // An output path with the option that names it, for ops::checkOutputs.
 inline ops::Output output(const std::string& path, core::io::OutputKind kind,

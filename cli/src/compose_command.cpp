@@ -24,6 +24,7 @@ Action addComposeCommand(CLI::App& app) {
   auto scenePath = std::make_shared<std::string>();
   auto outDir = std::make_shared<std::string>();
   auto report = std::make_shared<std::string>();
+  auto unitsName = std::make_shared<std::string>("file");
   cmd->add_option("SCENE", *scenePath, "Scene JSON (see docs/scene.schema.json)")->required();
   cmd->add_option("-o,--output", *outDir,
                   "Folder for <name>.bvh of every character and positions.csv")
@@ -31,7 +32,10 @@ Action addComposeCommand(CLI::App& app) {
   cmd->add_option("--report", *report,
                   "JSON report: every character, and every contact's gap over its held and its "
                   "blend frames (file units and metres)");
-  return [scenePath, outDir, report] {
+  addUnitsOption(*cmd, *unitsName,
+                 "every character's BVH and positions.csv (file: each character's own)");
+  return [scenePath, outDir, report, unitsName] {
+    const core::OutputUnits units = parseUnits(*unitsName);
     const scene::Scene s = scene::readScene(*scenePath);
     // Every output is named before anything is built: character names become one file name
     // each, inside the folder, none the same as another or as an input.
@@ -65,7 +69,8 @@ Action addComposeCommand(CLI::App& app) {
     for (std::size_t i = 0; i < result.characters.size(); ++i) {
       const ops::ComposedCharacter& c = result.characters[i];
       const std::string& bvh = outputs[i].path;
-      core::io::writeBvh(bvh, c.take.skeleton, c.take.motion);
+      const double scale = unitsScale(units, c.take.skeleton);
+      core::io::writeBvh(bvh, c.take.skeleton, c.take.motion, {.lengthScale = scale});
       const core::Trajectories p = core::jointPositions(c.take.skeleton, c.take.motion);
       const double dt = c.take.motion.frameTime();
       const std::string character = core::io::csvField(c.name);
@@ -74,7 +79,7 @@ Action addComposeCommand(CLI::App& app) {
         joints.push_back(core::io::csvField(c.take.skeleton.name(j)));
       for (int f = 0; f < p.frameCount(); ++f)
         for (int j = 0; j < p.jointCount(); ++j) {
-          const Eigen::Vector3d v = p.position(j, f);
+          const Eigen::Vector3d v = p.position(j, f) * scale;
           fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
                          character, f, f * dt, joints[j], v.x(), v.y(), v.z());
         }
@@ -107,16 +112,25 @@ Action addComposeCommand(CLI::App& app) {
       nlohmann::json characters = nlohmann::json::array(), contacts = nlohmann::json::array();
       for (std::size_t i = 0; i < result.characters.size(); ++i) {
         const ops::ComposedCharacter& c = result.characters[i];
+        const core::LengthUnit& unit = c.take.skeleton.lengthUnit();
         characters.push_back({{"name", c.name},
                               {"summary", c.summary},
                               {"frames", c.take.motion.frameCount()},
-                              {"bvh", outputs[i].path}});
+                              {"bvh", outputs[i].path},
+                              {"metres_per_unit", unit.metresPerUnit},
+                              {"output", ops::lengthOutputJson(outputs[i].path, units, unit)}});
       }
       for (const ops::ContactReport& c : result.contacts) contacts.push_back(ops::toJson(c));
-      core::io::writeFileAtomically(*report, ops::dump({{"scene", *scenePath},
-                                                        {"characters", characters},
-                                                        {"contacts", contacts},
-                                                        {"frames_are_zero_based", true}}));
+      core::io::writeFileAtomically(
+          *report,
+          ops::dump({{"scene", *scenePath},
+                     {"units", core::choiceName(units)},
+                     {"length_units",
+                      "a character's metres_per_unit is its take's; its output's that of its BVH "
+                      "and its rows of positions.csv; a contact's lengths are in its own"},
+                     {"characters", characters},
+                     {"contacts", contacts},
+                     {"frames_are_zero_based", true}}));
     }
     fmt::print("wrote {} ({} characters)\n", positions, result.characters.size());
     return 0;

@@ -19,6 +19,7 @@ struct ExaggerateArgs {
   bool keepFeet = false;
   bool jointLimits = false;
   int threads = 0;
+  std::string units = "file";
   std::string output;
   std::string report;
 };
@@ -41,8 +42,10 @@ Action addExaggerateCommand(CLI::App& app) {
   cmd->add_option("-o,--output", a->output,
                   "BVH to write (the input's skeleton and channel layout)")
       ->required();
+  addUnitsOption(*cmd, a->units, "the BVH's offsets and translations");
   cmd->add_option("--report", a->report, "JSON report of the filter and the IK");
   return [a] {
+    const core::OutputUnits units = parseUnits(a->units);
     ops::ExaggerateRequest request;
     const bool whole = !std::isnan(a->filter.amount) || !a->filter.mode.empty();
     if (whole == a->fit.given())
@@ -64,9 +67,13 @@ Action addExaggerateCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::ExaggerateResult r = ops::exaggerate(take, ops::positions(take), request);
-    core::io::writeBvh(a->output, r.skeleton, r.motion);
-    if (!a->report.empty())
-      core::io::writeFileAtomically(a->report, ops::dump(ops::toJson(r.report, r.skeleton)));
+    core::io::writeBvh(a->output, r.skeleton, r.motion,
+                       {.lengthScale = unitsScale(units, r.skeleton)});
+    if (!a->report.empty()) {
+      nlohmann::json report = ops::toJson(r.report, r.skeleton);
+      report["output"] = ops::lengthOutputJson(a->output, units, r.skeleton.lengthUnit());
+      core::io::writeFileAtomically(a->report, ops::dump(report));
+    }
     fmt::print(
         "wrote {} ({} frames); bone-length change {:.2f} % before IK, {:.1e} after; tracking RMS "
         "{:.3g}\n",

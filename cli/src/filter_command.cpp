@@ -4,7 +4,7 @@
 #include "common.h"
 #include "fit_options.h"
 #include "trajex/core/error.h"
-#include "trajex/core/io/positions_csv.h"
+#include "trajex/core/io/trajectories_file.h"
 #include "trajex/ops/filter.h"
 #include "trajex/ops/options.h"
 
@@ -29,7 +29,10 @@ Action addFilterCommand(CLI::App& app) {
   addFilterOptions(*cmd, a->filter, "The filter:");
   cmd->get_option("--mode")->required();
   cmd->get_option("--sigma")->required();
-  cmd->add_option("-o,--output", a->output, "Trajectory CSV (frame,time,joint,x,y,z)")->required();
+  cmd->add_option("-o,--output", a->output,
+                  "Trajectory CSV (frame,time,joint,x,y,z) or .npy (frames x joints x 3; with "
+                  "--frames a:b its row 0 is frame a)")
+      ->required();
   cmd->add_option("--response", a->response,
                   "LoG response CSV (frame,time,joint,rx,ry,rz,magnitude)");
   cmd->add_option(
@@ -47,14 +50,14 @@ Action addFilterCommand(CLI::App& app) {
     }
     const core::io::Take take = ops::load(a->take);
     using core::io::OutputKind;
-    ops::checkOutputs({output(a->output, OutputKind::Trajectories, "--output"),
-                       output(a->response, OutputKind::Table, "--response"),
-                       output(a->bones, OutputKind::Table, "--bone-lengths")},
-                      ops::inputsOf(take));
+    std::vector<ops::Output> outputs = ops::trajectoriesOutputs(a->output, "--output");
+    outputs.push_back(output(a->response, OutputKind::Table, "--response"));
+    outputs.push_back(output(a->bones, OutputKind::Table, "--bone-lengths"));
+    ops::checkOutputs(outputs, ops::inputsOf(take));
     request.response = !a->response.empty();
     request.boneLengths = !a->bones.empty();
     const ops::FilterResult r = ops::filter(take, ops::positions(take), request);
-    core::io::writePositionsCsv(a->output, ops::jointNames(take.skeleton), r.filtered,
+    core::io::writeTrajectories(a->output, ops::jointNames(take.skeleton), r.filtered,
                                 take.motion.frameTime(), {.firstFrame = r.firstFrame});
     if (r.response) writeResponseCsv(a->response, take, *r.response, r.firstFrame);
     if (r.bones) {

@@ -15,6 +15,7 @@ struct RetargetArgs {
   std::string to;
   ops::RetargetRequest request;
   std::string method = "sync";
+  std::string units = "file";
   std::string output;
   std::string report;
 };
@@ -47,9 +48,11 @@ Action addRetargetCommand(CLI::App& app) {
          "head top; the motion is scaled by the ratio of the legs' bones)")
       ->check(numberFrom(0.3, 3.0));
   cmd->add_option("-o,--output", a->output, "BVH to write")->required();
+  addUnitsOption(*cmd, a->units, "the BVH's offsets and translations");
   cmd->add_option("--report", a->report,
                   "JSON report: proportions, stance-foot slide, contact onsets, progress gap");
   return [a] {
+    const core::OutputUnits units = parseUnits(a->units);
     ops::RetargetRequest request = a->request;
     request.method = core::parseChoice<core::RetargetMethod>(a->method, "--method");
     if (a->to != "child") request.skeletonFile = a->to;
@@ -61,9 +64,13 @@ Action addRetargetCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::RetargetResult r = ops::retarget(take, request);
-    core::io::writeBvh(a->output, r.skeleton, r.motion);
-    if (!a->report.empty())
-      core::io::writeFileAtomically(a->report, ops::dump(ops::toJson(r.report)));
+    core::io::writeBvh(a->output, r.skeleton, r.motion,
+                       {.lengthScale = unitsScale(units, r.skeleton)});
+    if (!a->report.empty()) {
+      nlohmann::json report = ops::toJson(r.report);
+      report["output"] = ops::lengthOutputJson(a->output, units, r.skeleton.lengthUnit());
+      core::io::writeFileAtomically(a->report, ops::dump(report));
+    }
     if (!r.report.toChild) {
       const core::SkeletonRetargetReport& s = r.report.skeleton;
       fmt::print("wrote {} ({} joint pairs, scale {:.3f}, tracking RMS {:.3g})\n", a->output,

@@ -23,6 +23,7 @@ struct SegmentArgs {
   std::string json;
   std::string cue;
   std::string clips;
+  std::string units = "file";
 };
 }  // namespace
 
@@ -37,8 +38,10 @@ Action addSegmentCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--json", a->json, "Segments as JSON");
   cmd->add_option("--cue", a->cue, "The cue as CSV (frame,time,cue)");
-  cmd->add_option("--export-clips", a->clips, "Folder for one BVH per segment");
+  auto* clips = cmd->add_option("--export-clips", a->clips, "Folder for one BVH per segment");
+  addUnitsOption(*cmd, a->units, "the exported clips")->needs(clips);
   return [a] {
+    const core::OutputUnits units = parseUnits(a->units);
     const segmentation::SegmentRequest request = segmentRequest(a->method);
     const core::io::Take take = ops::load(a->take);
     using core::io::OutputKind;
@@ -49,9 +52,14 @@ Action addSegmentCommand(CLI::App& app) {
     const ops::SegmentResult result = ops::segment(take, ops::positions(take), request);
     const double dt = take.motion.frameTime();
     core::io::writeFileAtomically(a->output, segmentation::formatSegmentsCsv(result.segments, dt));
-    if (!a->json.empty())
+    if (!a->json.empty()) {
+      // Segments hold no lengths; the units say what the take and the clips are in.
+      nlohmann::json extra = {{"metres_per_unit", take.skeleton.lengthUnit().metresPerUnit}};
+      if (!a->clips.empty())
+        extra["clips"] = ops::lengthOutputJson(a->clips, units, take.skeleton.lengthUnit());
       core::io::writeFileAtomically(
-          a->json, segmentation::formatSegmentsJson(result.segments, dt, take.motionPath));
+          a->json, segmentation::formatSegmentsJson(result.segments, dt, take.motionPath, extra));
+    }
     if (!a->cue.empty()) {
       std::string csv = "frame,time,cue\n";
       for (std::size_t f = 0; f < result.cue.values.size(); ++f)
@@ -63,6 +71,7 @@ Action addSegmentCommand(CLI::App& app) {
       std::error_code ec;
       std::filesystem::create_directories(a->clips, ec);
       if (ec) throw core::InputError(a->clips, 0, "cannot create the folder: " + ec.message());
+      const double scale = unitsScale(units, take.skeleton);
       const core::io::Take bvh = core::io::toBvh(take);
       const std::string stem = std::filesystem::path(take.motionPath).stem().string();
       for (std::size_t i = 0; i < result.segments.size(); ++i) {
@@ -70,7 +79,8 @@ Action addSegmentCommand(CLI::App& app) {
         const std::string path =
             (std::filesystem::path(a->clips) / fmt::format("{}_segment{:02}.bvh", stem, i))
                 .string();
-        core::io::writeBvh(path, bvh.skeleton, bvh.motion.slice(s.first, s.last - s.first + 1));
+        core::io::writeBvh(path, bvh.skeleton, bvh.motion.slice(s.first, s.last - s.first + 1),
+                           {.lengthScale = scale});
       }
     }
     fmt::print("wrote {} ({} segments, {} cuts)\n", a->output, result.segments.size(),

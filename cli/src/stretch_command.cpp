@@ -4,7 +4,7 @@
 #include "common.h"
 #include "fit_options.h"
 #include "trajex/core/io/atomic_file.h"
-#include "trajex/core/io/positions_csv.h"
+#include "trajex/core/io/trajectories_file.h"
 #include "trajex/ops/report_json.h"
 
 namespace trajex::cli {
@@ -25,7 +25,9 @@ Action addStretchCommand(CLI::App& app) {
   auto a = std::make_shared<StretchArgs>();
   addTakeOptions(*cmd, a->take);
   addFitOptions(*cmd, a->fit);
-  cmd->add_option("-o,--output", a->output, "Trajectory CSV (frame,time,joint,x,y,z)")->required();
+  cmd->add_option("-o,--output", a->output,
+                  "Trajectory CSV (frame,time,joint,x,y,z) or .npy (frames x joints x 3)")
+      ->required();
   cmd->add_option("--report", a->report,
                   "JSON report: method, σ weight, rotation and end-point error per joint");
   return [a] {
@@ -33,15 +35,15 @@ Action addStretchCommand(CLI::App& app) {
     const core::io::Take take = ops::load(a->take);
     std::vector<std::string> inputs = ops::inputsOf(take);
     inputs.push_back(a->fit.targetsJson);
-    ops::checkOutputs({output(a->output, core::io::OutputKind::Trajectories, "--output"),
-                       output(a->report, core::io::OutputKind::Report, "--report")},
-                      inputs);
+    std::vector<ops::Output> outputs = ops::trajectoriesOutputs(a->output, "--output");
+    outputs.push_back(output(a->report, core::io::OutputKind::Report, "--report"));
+    ops::checkOutputs(outputs, inputs);
     const ops::FitResult result = ops::fitEndPoints(take, ops::positions(take), request);
     nlohmann::json report = ops::toJson(result.report);
     report.erase("mode");
     report["file"] = take.motionPath;
     report["frames_are_zero_based"] = true;
-    core::io::writePositionsCsv(a->output, ops::jointNames(take.skeleton), result.positions,
+    core::io::writeTrajectories(a->output, ops::jointNames(take.skeleton), result.positions,
                                 take.motion.frameTime());
     if (!a->report.empty()) core::io::writeFileAtomically(a->report, ops::dump(report));
     fmt::print("wrote {} ({} segment(s), largest end-point error {:.3g})\n", a->output,

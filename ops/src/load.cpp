@@ -8,6 +8,7 @@
 
 #include "trajex/core/error.h"
 #include "trajex/core/io/reader.h"
+#include "trajex/core/io/trajectories_file.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/core/limits.h"
 
@@ -94,6 +95,16 @@ bool isCharacterDevice(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
 }
 }  // namespace
+
+std::vector<Output> trajectoriesOutputs(const std::string& path, const std::string& option) {
+  std::vector<Output> out;
+  if (path.empty()) return out;
+  for (const std::string& file : core::io::trajectoriesFiles(path))
+    out.push_back(
+        {file, out.empty() ? core::io::OutputKind::Trajectories : core::io::OutputKind::JointNames,
+         out.empty() ? option : option + " (its joint names)"});
+  return out;
+}
 
 void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs) {
   // Each path is resolved once and looked up in maps, so a scene with thousands of characters

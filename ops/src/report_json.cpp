@@ -105,6 +105,7 @@ json toJson(const RetargetReport& r) {
     json pairs = json::object();
     for (const auto& [from, to] : r.skeleton.pairs) pairs[from] = to;
     return {{"file", r.file},
+            {"metres_per_unit", r.metresPerUnit},
             {"target_skeleton", r.targetSkeleton},
             {"joint_pairs", pairs},
             {"scale", r.skeleton.scale},
@@ -121,6 +122,7 @@ json toJson(const RetargetReport& r) {
                 {"contact_onsets", g.contactOnsets}};
   };
   return {{"file", r.file},
+          {"metres_per_unit", r.metresPerUnit},
           {"method", core::choiceName(r.method)},
           {"child_age_years", r.childAge},
           {"child_stature_m", p.targetStature},
@@ -178,6 +180,15 @@ json gapJson(const GapStats& s, double metresPerUnit) {
 }
 
 }  // namespace
+
+json lengthOutputJson(const std::string& path, core::OutputUnits units,
+                      const core::LengthUnit& file) {
+  const core::LengthUnit written = core::outputLengthUnit(units, file);
+  return {{"file", path},
+          {"units", core::choiceName(units)},
+          {"metres_per_unit", written.metresPerUnit},
+          {"length_known", written.known}};
+}
 
 json toJson(const ContactReport& c) {
   auto range = [](int from, int to) { return from <= to ? json{from, to} : json(nullptr); };

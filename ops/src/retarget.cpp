@@ -82,6 +82,7 @@ RetargetResult retarget(const core::io::Take& take, const RetargetRequest& reque
     out.report.toChild = false;
     out.report.targetSkeleton = request.skeletonFile;
     out.report.skeleton = r.report;
+    out.report.metresPerUnit = out.skeleton.lengthUnit().metresPerUnit;
     return out;
   }
   if (!request.mapFile.empty())
@@ -97,6 +98,7 @@ RetargetResult retarget(const core::io::Take& take, const RetargetRequest& reque
   out.motion = std::move(r.motion);
   out.report.childAge = child.ageYears;
   out.report.child = r.report;
+  out.report.metresPerUnit = out.skeleton.lengthUnit().metresPerUnit;
   return out;
 }
 

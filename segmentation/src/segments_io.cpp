@@ -27,7 +27,7 @@ std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frame
 }
 
 std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
-                               const std::string& file) {
+                               const std::string& file, const nlohmann::json& extra) {
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = 0; i < segments.size(); ++i)
     list.push_back({{"segment", i},
@@ -36,8 +36,10 @@ std::string formatSegmentsJson(const std::vector<Segment>& segments, double fram
                     {"start_s", segments[i].first * frameTime},
                     {"end_s", segments[i].last * frameTime},
                     {"score", segments[i].score}});
-  const nlohmann::json out = {
-      {"file", file}, {"frames_are_zero_based", true}, {"segments", std::move(list)}};
+  nlohmann::json out = {{"file", file}};
+  if (extra.is_object()) out.update(extra);
+  out["frames_are_zero_based"] = true;
+  out["segments"] = std::move(list);
   // Bytes that are not UTF-8 (a file name from another system) are replaced, not an error.
   return out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -974,7 +974,7 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
       {"info " + o + ".bvh", "no such file"},
       {"info", "FILE"},
       {"info " + walk + " --skeleton x.asf", "--skeleton"},
-      {"positions " + walk + " -o " + o + ".npy", "--output"},
+      {"positions " + walk + " -o " + o + ".npz", "--output"},
       {"positions " + walk + " --units furlongs -o " + o + ".csv", "--units"},
       {"convert " + walk + " -o " + o + ".glb", "--output"},
       {"convert " + walk + " -o " + walk, "refusing to overwrite an input file"},

@@ -20,6 +20,7 @@
 
 #include "trajex/core/choices.h"
 #include "trajex/core/log_kernel.h"
+#include "trajex/core/output_units.h"
 #include "trajex/core/retarget.h"
 #include "trajex/segmentation/segment_take.h"
 
@@ -57,6 +58,8 @@ inline constexpr OpRow kOps[] = {
 struct OpOptions {
   Op op = Op::Positions;
   double fps = 120;  // of AMC takes
+  // positions, exaggerate, retarget: the length unit of the CSV or BVH written
+  core::OutputUnits units = core::OutputUnits::File;
   // exaggerate
   core::Sigma sigma{0.1, core::SigmaUnit::Seconds};
   double amount = std::numeric_limits<double>::quiet_NaN();  // default σ²

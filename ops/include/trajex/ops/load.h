@@ -37,6 +37,10 @@ struct Output {
   std::string option;
 };
 
+// The outputs of a trajectories file named by `option`: the file and, for a NumPy array, the
+// joint names written beside it (core/io/trajectories_file.h).
+std::vector<Output> trajectoriesOutputs(const std::string& path, const std::string& option);
+
 // Before anything is computed: every output has an extension a writer of its kind writes, none
 // is one of the inputs, and no two are the same file. InputError naming the option otherwise.
 void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs);

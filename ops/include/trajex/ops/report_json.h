@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "trajex/core/output_units.h"
 #include "trajex/ops/compose.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/filter.h"
@@ -23,6 +24,12 @@ nlohmann::json toJson(const RetargetReport& report);
 nlohmann::json toJson(const EvaluateReport& report);
 nlohmann::json toJson(const ContactReport& report);
 nlohmann::json toJson(const BenchmarkReport& report);
+
+// A file written in chosen length units (--units): {"file", "units", "metres_per_unit",
+// "length_known"}, for the reports of commands whose outputs hold lengths. A report's own
+// lengths stay in the take's units (its "metres_per_unit"), whatever the outputs are in.
+nlohmann::json lengthOutputJson(const std::string& path, core::OutputUnits units,
+                                const core::LengthUnit& file);
 
 // Text of a JSON document as trajex writes it: indented, one newline at the end, bytes that are
 // not UTF-8 (names from other systems) replaced rather than an error.

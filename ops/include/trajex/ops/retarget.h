@@ -28,6 +28,8 @@ struct RetargetRequest {
 struct RetargetReport {
   std::string file;
   core::RetargetMethod method = core::RetargetMethod::Sync;
+  // Of the result's skeleton: the report's lengths not in metres are in its units.
+  double metresPerUnit = 1;
   bool toChild = true;
   double childAge = 0;
   core::RetargetReport child;  // to a child

@@ -4,6 +4,7 @@
 // files segmentations are scored against. Kept apart from the algorithms, which never touch files.
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -11,10 +12,13 @@
 
 namespace trajex::segmentation {
 
-// CSV `segment,start_frame,end_frame,start_s,end_s,score` (0-based, inclusive) and JSON.
+// CSV `segment,start_frame,end_frame,start_s,end_s,score` (0-based, inclusive) and JSON. The
+// keys of `extra` (an object: the take's metres_per_unit, the clips exported with it) are added
+// to the JSON's top level.
 std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime);
 std::string formatSegmentsJson(const std::vector<Segment>& segments, double frameTime,
-                               const std::string& file);
+                               const std::string& file,
+                               const nlohmann::json& extra = nlohmann::json::object());
 // Reads trajex's own segment CSV back as cut frames (the end of every segment but the last).
 std::vector<int> readPredictedCuts(const std::string& csvPath, int* frames = nullptr);
 // The same from the file's text; errors name `csvPath`.
