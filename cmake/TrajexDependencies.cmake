@@ -40,6 +40,14 @@ if(TRAJEX_BUILD_VIS)
     RenderingContext2D RenderingContextOpenGL2 InteractionStyle ChartsCore ViewsContext2D
     IOImage IOMovie IOOggTheora ImagingCore)
   trajex_require(VTK_FOUND libvtk9-dev "VTK 9.1 (with the components trajex renders with)")
+  # MP4 (H.264) and WebM (VP9) video on FFmpeg's libraries (vis/CMakeLists.txt makes the
+  # imported target).
+  find_package(PkgConfig QUIET)
+  trajex_require(PKG_CONFIG_FOUND pkg-config "pkg-config")
+  pkg_check_modules(_TRAJEX_FFMPEG_PROBE QUIET libavcodec libavformat libswscale libavutil)
+  trajex_require(_TRAJEX_FFMPEG_PROBE_FOUND
+    "libavcodec-dev libavformat-dev libswscale-dev libavutil-dev"
+    "FFmpeg's libavcodec, libavformat, libswscale and libavutil")
 endif()
 
 if(TRAJEX_BUILD_GUI)
@@ -54,6 +62,13 @@ if(BUILD_TESTING)
   find_package(GTest QUIET CONFIG)
   trajex_require(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
   include(GoogleTest)
+  if(TRAJEX_BUILD_VIS)
+    # The video tests check trajex's MP4 and WebM files with FFmpeg's own programs.
+    find_program(TRAJEX_FFPROBE ffprobe)
+    find_program(TRAJEX_FFMPEG ffmpeg)
+    trajex_require(TRAJEX_FFPROBE ffmpeg "ffprobe (the video tests)")
+    trajex_require(TRAJEX_FFMPEG ffmpeg "ffmpeg (the video tests)")
+  endif()
 endif()
 
 if(TRAJEX_BUILD_BENCH)

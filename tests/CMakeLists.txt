@@ -163,5 +163,14 @@ if(TRAJEX_BUILD_CLI)
     ENVIRONMENT "TRAJEX_CLI=$<TARGET_FILE:trajex>;TRAJEX_DEFAULT_DATA_DIR=${TRAJEX_DEFAULT_DATA_DIR};TRAJEX_PROJECT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()
 
+if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
+  # MP4 and WebM through FFmpeg, checked with ffprobe and decoded with ffmpeg (Debian's ffmpeg).
+  trajex_add_test(vis_video_tests LABEL render SOURCES vis/video_test.cpp
+    LIBS trajex::vis VTK::CommonCore VTK::CommonDataModel)
+  target_compile_definitions(vis_video_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>"
+    TRAJEX_FFPROBE="${TRAJEX_FFPROBE}" TRAJEX_FFMPEG="${TRAJEX_FFMPEG}")
+  add_dependencies(vis_video_tests trajex)
+endif()
+
 add_subdirectory(fuzz)
 add_subdirectory(install)

@@ -48,7 +48,8 @@ Action addRenderCommand(CLI::App& app) {
   cmd->add_option("--size", a->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--show", a->show, "Comma-separated: trajectories, ghosts, labels");
   addImageOutputOptions(*cmd, a->output, a->compare,
-                        "PNG for one frame; .ogv video or a folder of PNGs for --frames");
+                        "PNG for one frame; a video (.mp4 H.264, .webm VP9, .ogv Theora) or a "
+                        "folder of PNGs for --frames");
   return [a] {
     const auto [width, height] = parseSizeOption(a->size);
     bool trajectories = false, ghosts = false, labels = false;
@@ -64,7 +65,11 @@ Action addRenderCommand(CLI::App& app) {
             "--show", 0, "unknown item '" + item + "'; expected trajectories, ghosts or labels");
     }
     const bool range = !a->frames.empty();
-    const bool video = range && core::io::extensionOf(a->output) == ".ogv";
+    // A range goes to a video when the output's extension names a video format.
+    bool video = false;
+    for (const core::io::WriterRow& w : core::io::kWriters)
+      video = video || (range && w.kind == core::io::OutputKind::Video &&
+                        w.extension == core::io::extensionOf(a->output));
     // One frame is a PNG; a range is a video or a folder of PNGs.
     std::vector<ops::Output> outputs;
     if (!range || video)
@@ -74,6 +79,7 @@ Action addRenderCommand(CLI::App& app) {
     const ops::ShowRequest request = showRequest(a->input);
     // The output's format is checked before anything is computed; its inputs once known.
     ops::checkOutputs(outputs, {a->input.take.file, a->input.take.skeleton});
+    if (video) vis::VideoWriter::check(a->output, "--output");
     const ops::ShowInput input = ops::showInput(request);
     ops::checkOutputs(outputs, input.inputPaths);
     const int frameCount = input.frameCount();
@@ -116,6 +122,11 @@ Action addRenderCommand(CLI::App& app) {
         // of its frame times.
         const double videoFps = a->videoFps > 0 ? a->videoFps : 1 / input.frameTime;
         vis::VideoWriter writer(a->output, videoFps);
+        if (core::io::extensionOf(a->output) != ".ogv" && (width % 2 || height % 2))
+          fmt::print(stderr,
+                     "trajex: note: {}x{} is encoded as {}x{} (H.264 and VP9 in 4:2:0 take even "
+                     "sizes; the last column or bottom row is left out)\n",
+                     width, height, width & ~1, height & ~1);
         for (int f : ops::videoFrames(first, last, input.frameTime, videoFps)) {
           view.setFrame(f);
           writer.add(window.capture());

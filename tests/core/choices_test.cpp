@@ -77,6 +77,7 @@ TEST(Formats, ReadersAndWritersByExtension) {
   EXPECT_THROW(io::writerFor("x.parquet", io::OutputKind::Trajectories, "-o"), InputError);
   EXPECT_EQ(io::writerFor("x.npy", io::OutputKind::Trajectories, "-o").value,
             io::WriterFormat::PositionsNpy);
+  EXPECT_EQ(io::writerFor("x.MP4", io::OutputKind::Video, "-o").value, io::WriterFormat::Mp4);
   EXPECT_THROW(io::writerFor("noextension", io::OutputKind::Image, "-o"), InputError);
   try {
     (void)io::writerFor("x.glb", io::OutputKind::Take, "--output");

@@ -19,9 +19,11 @@
 #include <string_view>
 #include <thread>
 
+#include "ffmpeg_encoder.h"
 #include "theora_encoder.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/atomic_file.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/vis/display.h"
 
 namespace trajex::vis {
@@ -126,17 +128,30 @@ Image readPng(const std::string& path) {
 // through a short queue, and only the worker touches the encoder.
 struct VideoWriter::Impl {
   std::string path;
+  core::io::WriterFormat format = core::io::WriterFormat::Ogv;
   std::unique_ptr<core::io::AtomicFile> file;  // refuses what may not be replaced, up front
   double fps = 30;
-  std::unique_ptr<TheoraEncoder> encoder;
+  std::unique_ptr<VideoEncoder> encoder;
   int frames = 0;
 
   std::mutex mutex;
   std::condition_variable changed;
   std::deque<vtkSmartPointer<vtkImageData>> queue;
   bool closing = false, failed = false;
+  std::string error;  // why the encoder failed
   std::thread worker;
 
+  // The encoder of the output's format, for frames of the first frame's size.
+  std::unique_ptr<VideoEncoder> makeEncoder(int width, int height) {
+    if (format == core::io::WriterFormat::Ogv)
+      return std::make_unique<TheoraEncoder>(file->stream(), width, height, fps);
+    return std::make_unique<FfmpegEncoder>(file->descriptor(), format, width, height, fps);
+  }
+  void fail(const std::exception& e) {
+    std::lock_guard lock(mutex);
+    if (!failed) error = e.what();
+    failed = true;
+  }
   void encode() {
     for (;;) {
       vtkSmartPointer<vtkImageData> frame;
@@ -152,19 +167,17 @@ struct VideoWriter::Impl {
         if (!encoder) {
           int d[3];
           frame->GetDimensions(d);
-          encoder = std::make_unique<TheoraEncoder>(file->stream(), d[0], d[1], fps);
+          encoder = makeEncoder(d[0], d[1]);
         }
         encoder->add(frame);
-      } catch (const std::exception&) {
-        std::lock_guard lock(mutex);
-        failed = true;
+      } catch (const std::exception& e) {
+        fail(e);
       }
     }
     try {
       if (encoder && !failed) encoder->finish();
-    } catch (const std::exception&) {
-      std::lock_guard lock(mutex);
-      failed = true;
+    } catch (const std::exception& e) {
+      fail(e);
     }
   }
   void stop() {
@@ -175,11 +188,24 @@ struct VideoWriter::Impl {
     changed.notify_all();
     if (worker.joinable()) worker.join();
   }
+  [[noreturn]] void throwFailure() {
+    throw core::InputError(path, 0,
+                           "the video encoder failed" + (error.empty() ? "" : ": " + error));
+  }
 };
+
+void VideoWriter::check(const std::string& path, const std::string& option) {
+  const core::io::WriterFormat format =
+      core::io::writerFor(path, core::io::OutputKind::Video, option).value;
+  if (format != core::io::WriterFormat::Ogv) FfmpegEncoder::checkAvailable(format, option);
+}
 
 VideoWriter::VideoWriter(const std::string& path, double fps) : impl_(std::make_unique<Impl>()) {
   if (!(fps > 0)) throw core::InputError("the video frame rate must be positive");
+  // A missing encoder is known before any frame is rendered.
+  check(path, path);
   impl_->path = path;
+  impl_->format = core::io::writerFor(path, core::io::OutputKind::Video, path).value;
   impl_->file = std::make_unique<core::io::AtomicFile>(path);
   impl_->fps = fps;
   impl_->worker = std::thread([this] { impl_->encode(); });
@@ -194,7 +220,10 @@ void VideoWriter::add(vtkImageData* frame) {
   copy->DeepCopy(frame);
   std::unique_lock lock(impl_->mutex);
   impl_->changed.wait(lock, [&] { return impl_->queue.size() < 3 || impl_->failed; });
-  if (impl_->failed) throw core::InputError(impl_->path, 0, "the video encoder failed");
+  if (impl_->failed) {
+    lock.unlock();
+    impl_->throwFailure();
+  }
   impl_->queue.push_back(copy);
   ++impl_->frames;
   lock.unlock();
@@ -204,7 +233,7 @@ void VideoWriter::add(vtkImageData* frame) {
 void VideoWriter::finish() {
   if (impl_->frames == 0) throw core::InputError("a video needs at least one frame");
   impl_->stop();
-  if (impl_->failed) throw core::InputError(impl_->path, 0, "the video encoder failed");
+  if (impl_->failed) impl_->throwFailure();
   impl_->encoder.reset();
   impl_->file->commit();
 }

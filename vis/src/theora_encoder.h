@@ -8,20 +8,20 @@
 #include <ostream>
 #include <vector>
 
-class vtkImageData;
+#include "video_encoder.h"
 
 namespace trajex::vis {
 
-class TheoraEncoder {
+class TheoraEncoder : public VideoEncoder {
  public:
   // Frames must all be width x height RGB (VTK's bottom-up rows). The stream goes to `out`
   // (an AtomicFile's, so the video appears whole or not at all), which must outlive the encoder.
   TheoraEncoder(std::ostream& out, int width, int height, double fps);
-  ~TheoraEncoder();
+  ~TheoraEncoder() override;
   TheoraEncoder(const TheoraEncoder&) = delete;
   TheoraEncoder& operator=(const TheoraEncoder&) = delete;
-  void add(vtkImageData* frame);  // throws std::runtime_error on a size change or write error
-  void finish();
+  void add(vtkImageData* frame) override;  // std::runtime_error on a size change or write error
+  void finish() override;
 
  private:
   void submit(bool last);

@@ -205,6 +205,10 @@ std::ostream& AtomicFile::stream() {
   return *impl_->out;
 }
 
+int AtomicFile::descriptor() const {
+  return impl_->fd;
+}
+
 void AtomicFile::commit() {
   Impl& m = *impl_;
   m.out->flush();

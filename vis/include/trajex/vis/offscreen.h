@@ -1,7 +1,7 @@
 #pragma once
 
 // Rendering views to images without a window on screen, and writing them: PNG (atomically, as
-// every trajex output), PNG sequences and Ogg Theora video.
+// every trajex output), PNG sequences and video (Ogg Theora, MP4 with H.264, WebM with VP9).
 
 #include <memory>
 #include <string>
@@ -43,10 +43,16 @@ std::pair<int, int> parseSize(const std::string& text);
 void writePng(const std::string& path, vtkImageData* image);
 Image readPng(const std::string& path);
 
-// An Ogg Theora video written frame by frame to a temporary file, renamed into place by
-// finish(); destroyed unfinished, it leaves nothing behind.
+// A video written frame by frame to a temporary file, renamed into place by finish();
+// destroyed unfinished, it leaves nothing behind. The format is the path's extension: .ogv
+// (Ogg Theora), .mp4 (H.264) or .webm (VP9); see ffmpeg_encoder.h for the last two, and what
+// happens to odd frame sizes there. Every frame must have the first frame's size.
 class VideoWriter {
  public:
+  // Whether a video can be written to `path`, before anything is rendered: core::InputError
+  // naming `option` for an extension no video format has, or an encoder this system lacks.
+  static void check(const std::string& path, const std::string& option);
+  // Throws core::InputError for another extension, or when this FFmpeg lacks the encoder.
   VideoWriter(const std::string& path, double fps);
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;

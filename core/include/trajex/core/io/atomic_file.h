@@ -26,6 +26,10 @@ class AtomicFile {
   ~AtomicFile();  // removes the temporary file unless committed
 
   std::ostream& stream();
+  // The open file itself (the temporary file, read-write; or the device, write-only), for a
+  // writer that seeks or reads back what it wrote, such as a video muxer. Use it or stream(),
+  // not both; commit() syncs and renames it as it is.
+  int descriptor() const;
   void commit();  // flushes, syncs, closes and renames; throws InputError on failure
 
  private:

@@ -70,7 +70,9 @@ enum class WriterFormat {
   Png,
   Ogv,
   PositionsNpy,
-  JointNames
+  JointNames,
+  Mp4,
+  Webm
 };
 
 struct WriterRow {
@@ -99,6 +101,8 @@ inline constexpr WriterRow kWriters[] = {
      ".npy", OutputKind::Trajectories},
     {WriterFormat::JointNames, "joint-names", "the joint names beside a .npy, one per line", ".txt",
      OutputKind::JointNames},
+    {WriterFormat::Mp4, "mp4", "a video, H.264 in MP4 (FFmpeg)", ".mp4", OutputKind::Video},
+    {WriterFormat::Webm, "webm", "a video, VP9 in WebM (FFmpeg)", ".webm", OutputKind::Video},
 };
 
 }  // namespace trajex::core::io
