@@ -206,7 +206,10 @@ struct TrajexFfmpegVideo {
   std::int64_t next = 0;
   bool finished = false;
 
-  TrajexFfmpegVideo(int fd, int format, int width, int height, double fps);
+  TrajexFfmpegVideo() = default;
+  // Sets everything up and writes the container's header; on failure the destructor frees what
+  // was made.
+  void open(int fd, int format, int width, int height, double fps);
   ~TrajexFfmpegVideo() {
     sws_freeContext(scale);
     av_packet_free(&packet);
@@ -257,8 +260,12 @@ std::string unavailable(int format) {
 
 }  // namespace
 
-TrajexFfmpegVideo::TrajexFfmpegVideo(int fd_, int formatId, int width_, int height_, double fps)
-    : fd(fd_), frameWidth(width_), frameHeight(height_), width(width_ & ~1), height(height_ & ~1) {
+void TrajexFfmpegVideo::open(int fd_, int formatId, int width_, int height_, double fps) {
+  fd = fd_;
+  frameWidth = width_;
+  frameHeight = height_;
+  width = width_ & ~1;
+  height = height_ & ~1;
   installLog();
   const FfmpegFormat& f = formatRow(formatId);
   if (width < 2 || height < 2)
@@ -397,7 +404,13 @@ int apiAvailable(int format, char* error, int size) {
 TrajexFfmpegVideo* apiOpen(int fd, int format, int width, int height, double fps, char* error,
                            int size) {
   TrajexFfmpegVideo* video = nullptr;
-  guarded([&] { video = new TrajexFfmpegVideo(fd, format, width, height, fps); }, error, size);
+  guarded(
+      [&] {
+        auto made = std::make_unique<TrajexFfmpegVideo>();
+        made->open(fd, format, width, height, fps);
+        video = made.release();
+      },
+      error, size);
   return video;
 }
 
