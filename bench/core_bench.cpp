@@ -1,8 +1,10 @@
 // Reader and kinematics throughput: BVH and AMC parsing in MB/s, forward kinematics in
-// joint-frames/s, and the memory a loaded clip costs relative to its decoded channel values.
+// joint-frames/s, the memory a loaded clip costs relative to its decoded channel values, and
+// the positions writers (CSV against the NumPy array) on CMU 86_01.
 //
 // Goals (one core): BVH parse >= 300 MB/s, AMC parse >= 200 MB/s, FK >= 20 M joint-frames/s,
-// a clip <= ~2x its decoded size.
+// a clip <= ~2x its decoded size; the NumPy array made at least 5x faster than the CSV (the
+// whole `trajex positions` process is timed against each other in scripts/bench).
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +14,8 @@
 
 #include "trajex/core/io/asf_amc.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/positions_csv.h"
+#include "trajex/core/io/positions_npy.h"
 #include "trajex/core/kinematics.h"
 
 namespace fs = std::filesystem;
@@ -144,6 +148,55 @@ void BM_ForwardKinematics(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ForwardKinematics)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The positions of CMU 86_01 (4,579 frames x 31 joints), made once.
+const Trajectories* positions86(benchmark::State& state, std::vector<std::string>& names) {
+  static const Trajectories* cached = nullptr;
+  static std::vector<std::string> cachedNames;
+  const fs::path asf = fs::path(dataDir()) / "asf-amc/86/86.asf";
+  const fs::path amc = fs::path(dataDir()) / "asf-amc/86/86_01.amc";
+  if (!fs::exists(asf) || !fs::exists(amc)) {
+    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
+    return nullptr;
+  }
+  if (!cached) {
+    const Skeleton skeleton = io::readAsf(asf.string());
+    const Motion motion = io::parseAmc(slurp(amc), amc.string(), skeleton);
+    cached = new Trajectories(jointPositions(skeleton, motion));
+    for (int j = 0; j < skeleton.jointCount(); ++j) cachedNames.push_back(skeleton.name(j));
+  }
+  names = cachedNames;
+  return cached;
+}
+
+// The text or bytes of the file, in memory (the write itself is one call either way).
+void BM_PositionsCsv86_01(benchmark::State& state) {
+  std::vector<std::string> names;
+  const Trajectories* p = positions86(state, names);
+  if (!p) return;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = io::formatPositionsCsv(names, *p, 1.0 / 120);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_PositionsCsv86_01)->Unit(benchmark::kMillisecond);
+
+void BM_PositionsNpy86_01(benchmark::State& state) {
+  std::vector<std::string> names;
+  const Trajectories* p = positions86(state, names);
+  if (!p) return;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string file = io::formatPositionsNpy(*p);
+    bytes = file.size();
+    benchmark::DoNotOptimize(file.data());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_PositionsNpy86_01)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

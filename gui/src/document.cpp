@@ -268,7 +268,7 @@ bool Document::exportClips(const QString& folder) {
   }
 }
 
-bool Document::exportBvh(int character, const QString& path) {
+bool Document::exportBvh(int character, const QString& path, core::OutputUnits units) {
   const Build* b = session_.build();
   try {
     if (!b || character < 0 || character >= static_cast<int>(b->characters.size()))
@@ -277,7 +277,8 @@ bool Document::exportBvh(int character, const QString& path) {
       if (fs::exists(path.toStdString()) && fs::equivalent(path.toStdString(), c.file))
         throw core::InputError(path.toStdString(), 0, "refusing to overwrite an input file");
     const auto& c = b->characters[character];
-    core::io::writeBvh(path.toStdString(), c.take.skeleton, c.take.motion);
+    core::io::writeBvh(path.toStdString(), c.take.skeleton, c.take.motion,
+                       {.lengthScale = core::lengthScale(units, c.take.skeleton.lengthUnit())});
     emit message("Wrote " + path);
     return true;
   } catch (const std::exception& e) {

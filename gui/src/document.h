@@ -12,6 +12,7 @@
 
 #include "scene_edits.h"
 #include "session.h"
+#include "trajex/core/output_units.h"
 
 class QUndoStack;
 
@@ -79,7 +80,9 @@ class Document : public QObject {
   bool exportSegmentsCsv(const QString& path);
   bool exportSegmentsJson(const QString& path);
   bool exportClips(const QString& folder);
-  bool exportBvh(int character, const QString& path);
+  // The character's BVH with its lengths in `units` (the take's own, metres, centimetres).
+  bool exportBvh(int character, const QString& path,
+                 core::OutputUnits units = core::OutputUnits::File);
   bool saveScene(const QString& path);
   // The score as one line, or empty after failed().
   QString compareWithLabels(const QString& labels, const QString& trial, double toleranceS);

@@ -295,8 +295,16 @@ void MainWindow::buildMenus() {
   QMenu* exportMenu = file->addMenu("&Export");
   exportMenu->addAction("Character as &BVH…", this, [this] {
     const int row = characters_->currentCharacter();
-    const QString path = QFileDialog::getSaveFileName(this, "Export BVH", QString(), "BVH (*.bvh)");
-    if (!path.isEmpty()) exportBvh(row, path);
+    // BVH has no field for its unit: the file type chosen in the dialog says which one.
+    QStringList filters;
+    for (const core::OutputUnitsRow& u : core::kOutputUnits)
+      filters << "BVH, lengths in " +
+                     QString::fromUtf8(u.help.data(), static_cast<int>(u.help.size())) + " (*.bvh)";
+    QString chosen = filters.front();
+    const QString path =
+        QFileDialog::getSaveFileName(this, "Export BVH", QString(), filters.join(";;"), &chosen);
+    const auto units = core::kOutputUnits[std::max<qsizetype>(0, filters.indexOf(chosen))].value;
+    if (!path.isEmpty()) exportBvh(row, path, units);
   });
   exportMenu->addAction("3D view as &PNG…", this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Export PNG", QString(), "PNG (*.png)");
@@ -322,8 +330,19 @@ void MainWindow::buildMenus() {
            "expected first:last inside the take, e.g. 0:" + QString::number(frameCount() - 1));
       return;
     }
+    // Every video format trajex writes, chosen by the extension.
+    QStringList filters, patterns;
+    for (const core::io::WriterRow& w : core::io::kWriters)
+      if (w.kind == core::io::OutputKind::Video) {
+        const QString pattern =
+            "*" + QString::fromUtf8(w.extension.data(), static_cast<int>(w.extension.size()));
+        patterns << pattern;
+        filters << QString::fromUtf8(w.help.data(), static_cast<int>(w.help.size())) + " (" +
+                       pattern + ")";
+      }
+    filters.prepend("Videos (" + patterns.join(' ') + ")");
     const QString path =
-        QFileDialog::getSaveFileName(this, "Export video", QString(), "Ogg Theora (*.ogv)");
+        QFileDialog::getSaveFileName(this, "Export video", QString(), filters.join(";;"));
     if (!path.isEmpty()) exportVideo(first, last, path);
   });
   file->addSeparator();

@@ -78,8 +78,9 @@ class MainWindow : public QMainWindow {
   bool exportSegmentsCsv(const QString& path) { return document_.exportSegmentsCsv(path); }
   bool exportSegmentsJson(const QString& path) { return document_.exportSegmentsJson(path); }
   bool exportClips(const QString& folder) { return document_.exportClips(folder); }
-  bool exportBvh(int character, const QString& path) {
-    return document_.exportBvh(character, path);
+  bool exportBvh(int character, const QString& path,
+                 core::OutputUnits units = core::OutputUnits::File) {
+    return document_.exportBvh(character, path, units);
   }
   bool exportViewPng(const QString& path);
   // The whole window as it looks, its VTK views included.

@@ -25,6 +25,7 @@
 #include "main_window.h"
 #include "surface_format.h"
 #include "test_data.h"
+#include "trajex/core/io/bvh.h"
 #include "trajex/vis/chart_view.h"
 #include "trajex/vis/image_compare.h"
 #include "trajex/vis/offscreen.h"
@@ -424,6 +425,15 @@ TEST_F(Gui, AScriptedSessionRaisesNoWarnings) {
     ASSERT_TRUE(window->exportPlotPng(MainWindow::TrajectoryPlot, tmp.filePath("p.png")));
   });
   act([&] { ASSERT_TRUE(window->exportVideo(0, 60, tmp.filePath("v.ogv"))); });
+  act([&] { ASSERT_TRUE(window->exportVideo(0, 60, tmp.filePath("v.mp4"))); });
+  act([&] {
+    // The BVH in metres reads back in metres.
+    ASSERT_TRUE(window->exportBvh(0, tmp.filePath("m.bvh"), trajex::core::OutputUnits::Metres));
+    EXPECT_DOUBLE_EQ(trajex::core::io::readBvh(tmp.filePath("m.bvh").toStdString())
+                         .skeleton.lengthUnit()
+                         .metresPerUnit,
+                     1.0);
+  });
   act([&] { ASSERT_TRUE(window->saveScene(tmp.filePath("s.json"))); });
   act([&] { window->removeExaggeration(); });
   act([&] {
