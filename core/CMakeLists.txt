@@ -7,6 +7,7 @@ add_library(trajex_core
   src/motion.cpp
   src/kinematics.cpp
   src/joint_names.cpp
+  src/output_units.cpp
   src/bvh_layout.cpp
   src/log_kernel.cpp
   src/convolution.cpp
@@ -25,6 +26,8 @@ add_library(trajex_core
   src/io/amc_reader.cpp
   src/io/reader.cpp
   src/io/positions_csv.cpp
+  src/io/positions_npy.cpp
+  src/io/trajectories_file.cpp
   src/io/csv.cpp
 )
 add_library(trajex::core ALIAS trajex_core)

@@ -44,6 +44,7 @@ trajex_add_test(core_unit_tests LABEL unit
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
     core/gltf_io_test.cpp
+    core/npy_test.cpp
   LIBS trajex::core trajex_gltf_reader)
 # The number parser is internal to the readers; its test reads the private header.
 target_include_directories(core_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
@@ -175,5 +176,29 @@ endif()
 if(TRAJEX_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+if(TRAJEX_BUILD_CLI)
+  # --units on every command that writes BVH, and positions as NumPy arrays; then the arrays read
+  # by numpy.load itself (Debian's python3-numpy and python3-pytest, under TRAJEX_PYTHON3).
+  trajex_add_test(cli_units_tests LABEL cli SOURCES cli/units_npy_test.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_units_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>")
+  add_dependencies(cli_units_tests trajex)
+  set(TRAJEX_PYTHON3 /usr/bin/python3 CACHE FILEPATH
+      "Python 3 with NumPy and pytest, for the tests that read trajex's outputs with NumPy")
+  add_test(NAME cli.npy_read_by_numpy
+    COMMAND ${TRAJEX_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli/npy_test.py)
+  set_tests_properties(cli.npy_read_by_numpy PROPERTIES LABELS cli
+    ENVIRONMENT "TRAJEX_CLI=$<TARGET_FILE:trajex>;TRAJEX_DEFAULT_DATA_DIR=${TRAJEX_DEFAULT_DATA_DIR};TRAJEX_PROJECT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()
+
+if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
+  # MP4 and WebM through FFmpeg, checked with ffprobe and decoded with ffmpeg (Debian's ffmpeg).
+  trajex_add_test(vis_video_tests LABEL render SOURCES vis/video_test.cpp
+    LIBS trajex::vis VTK::CommonCore VTK::CommonDataModel)
+  target_compile_definitions(vis_video_tests PRIVATE TRAJEX_CLI="$<TARGET_FILE:trajex>"
+    TRAJEX_FFPROBE="${TRAJEX_FFPROBE}" TRAJEX_FFMPEG="${TRAJEX_FFMPEG}")
+  add_dependencies(vis_video_tests trajex)
+endif()
+
 add_subdirectory(fuzz)
 add_subdirectory(install)

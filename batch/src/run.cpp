@@ -38,6 +38,12 @@ namespace trajex::batch {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+bool writesLengths(Op op) {
+  return op == Op::Positions || op == Op::Exaggerate || op == Op::Retarget;
+}
+}  // namespace
+
 std::string canonicalOptions(const OpOptions& o) {
   std::ostringstream s;
   s.precision(17);
@@ -45,6 +51,9 @@ std::string canonicalOptions(const OpOptions& o) {
   // Only when it is not the default, so records of BVH batches made before glTF still match.
   if ((o.op == Op::Exaggerate || o.op == Op::Retarget) && o.takeExtension != ".bvh")
     s << " take=" << o.takeExtension;
+  // Named only when chosen, so records written before --units existed still match.
+  if (o.units != core::OutputUnits::File && writesLengths(o.op))
+    s << " units=" << core::choiceName(o.units);
   switch (o.op) {
     case Op::Positions:
       break;
@@ -78,6 +87,16 @@ void validateOptions(const OpOptions& o) {
   if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1e5)
     throw core::InputError("--fps", 0, "expected a frame rate above 0 and at most 100000");
   (void)core::io::writerFor("take" + o.takeExtension, core::io::OutputKind::Take, "--take-format");
+  if (o.units != core::OutputUnits::File && !writesLengths(o.op))
+    throw core::InputError("--units", 0,
+                           std::string(core::choiceName(o.op)) +
+                               " writes no lengths; --units is for positions, exaggerate and "
+                               "retarget");
+  if (o.units == core::OutputUnits::Centimetres && o.op != Op::Positions &&
+      o.takeExtension != ".bvh")
+    throw core::InputError("--units", 0,
+                           "a glTF take is in metres, as the glTF standard says; --units cm is "
+                           "for BVH and CSV");
   switch (o.op) {
     case Op::Exaggerate:
       if (!std::isnan(o.amount) && (!std::isfinite(o.amount) || o.amount < 0 || o.amount > 100))
@@ -180,11 +199,20 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
   const double fps = take.motion.fps();
   const core::Trajectories positions = ops::positions(take);
   std::vector<std::pair<std::string, double>> figures;
+  // Every op that writes lengths says what unit they are in; a glTF take is in metres.
+  const core::OutputUnits takeUnits =
+      o.takeExtension == ".bvh" ? o.units : core::OutputUnits::Metres;
+  auto metresPerUnit = [&](const core::Skeleton& written, core::OutputUnits units) {
+    figures.emplace_back("metres_per_unit",
+                         core::outputLengthUnit(units, written.lengthUnit()).metresPerUnit);
+  };
   switch (o.op) {
     case Op::Positions:
-      core::io::writePositionsCsv(outputs[0], ops::jointNames(take.skeleton), positions,
-                                  take.motion.frameTime());
+      core::io::writePositionsCsv(
+          outputs[0], ops::jointNames(take.skeleton), positions, take.motion.frameTime(),
+          {.scale = core::lengthScale(o.units, take.skeleton.lengthUnit())});
       figures.emplace_back("joints", take.skeleton.jointCount());
+      metresPerUnit(take.skeleton, o.units);
       break;
     case Op::Exaggerate: {
       ops::ExaggerateRequest request;
@@ -196,12 +224,14 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.keepFeet = o.keepFeet;
       request.threads = o.ikThreads;
       const ops::ExaggerateResult r = ops::exaggerate(take, positions, request);
-      core::io::writeTake(outputs[0], r.skeleton, r.motion);
+      core::io::writeTake(outputs[0], r.skeleton, r.motion,
+                          core::lengthScale(o.units, r.skeleton.lengthUnit()));
       figures = {
           {"bone_change_before_ik", r.report.ik.boneChangeBeforeIk},
           {"bone_error_after_ik", r.report.ik.ik.boneLengthError},
           {"tracking_rms", r.report.ik.trackingRms},
           {"foot_skate_after_m_per_s", r.report.ik.ik.footSkateResult * r.report.metresPerUnit}};
+      metresPerUnit(r.skeleton, takeUnits);
       break;
     }
     case Op::Retarget: {
@@ -210,13 +240,15 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
       request.height = o.height;
       request.method = o.method;
       const ops::RetargetResult r = ops::retarget(take, request);
-      core::io::writeTake(outputs[0], r.skeleton, r.motion);
+      core::io::writeTake(outputs[0], r.skeleton, r.motion,
+                          core::lengthScale(o.units, r.skeleton.lengthUnit()));
       const core::RetargetReport& c = r.report.child;
       figures = {{"child_stature_m", c.targetStature},
                  {"foot_skate_m_per_s", c.child.footSkate},
                  {"source_foot_skate_m_per_s", c.source.footSkate},
                  {"progress_gap_end_m", c.progressGapEnd},
                  {"bone_error_after_ik", c.boneLengthError}};
+      metresPerUnit(r.skeleton, takeUnits);
       break;
     }
     case Op::Segment: {
@@ -375,6 +407,7 @@ void writeSummary(const std::string& outDir, const OpOptions& options,
   }
   const json summary = {{"op", core::choiceName(options.op)},
                         {"options", canonicalOptions(options)},
+                        {"units", core::choiceName(options.units)},
                         {"takes", results.size()},
                         {"failed", failed},
                         {"results", rows}};

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include "trajex/core/error.h"
+#include "trajex/core/io/take_writer.h"
+
 namespace trajex::cli {
 
 namespace {
@@ -48,6 +51,34 @@ void addTakeOptions(CLI::App& command, ops::LoadRequest& take) {
   command.add_option("--fps", take.fps, "Frame rate of an AMC take (AMC stores none)")
       ->capture_default_str()
       ->check(numberFrom(ops::kFrameRateBounds));
+}
+
+CLI::Option* addUnitsOption(CLI::App& command, std::string& units, const std::string& what) {
+  return addChoiceOption<core::OutputUnits>(command, "--units", units,
+                                            "Length unit of " + what + ":")
+      ->capture_default_str();
+}
+
+core::OutputUnits parseUnits(const std::string& units) {
+  return core::parseChoice<core::OutputUnits>(units, "--units");
+}
+
+core::OutputUnits takeUnits(core::OutputUnits units, const std::string& path) {
+  if (!core::io::holdsSeveralTakes(path)) return units;
+  if (units == core::OutputUnits::Centimetres)
+    throw core::InputError("--units", 0,
+                           "'" + path +
+                               "' is glTF, which is in metres as the glTF standard says; --units "
+                               "cm is for BVH and CSV outputs");
+  return core::OutputUnits::Metres;
+}
+
+double unitsScale(core::OutputUnits units, const core::Skeleton& skeleton) {
+  const core::LengthUnit& file = skeleton.lengthUnit();
+  if (units != core::OutputUnits::File && !file.known)
+    fmt::print(stderr, "trajex: note: the file does not state its length unit; using {}\n",
+               file.description);
+  return core::lengthScale(units, file);
 }
 
 }  // namespace trajex::cli

@@ -21,9 +21,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// <name>.bvh of every character and positions.csv with a character column, into `folder`.
+// <name>.bvh of every character and positions.csv with a character column, into `folder`, in
+// `units`.
 void writeFolder(const ops::ComposeResult& result, const std::vector<ops::Output>& outputs,
-                 const std::string& folder, const std::string& positions) {
+                 const std::string& folder, const std::string& positions, core::OutputUnits units) {
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw core::InputError(folder, 0, "cannot create the folder: " + ec.message());
@@ -31,7 +32,8 @@ void writeFolder(const ops::ComposeResult& result, const std::vector<ops::Output
   for (std::size_t i = 0; i < result.characters.size(); ++i) {
     const ops::ComposedCharacter& c = result.characters[i];
     const std::string& bvh = outputs[i].path;
-    core::io::writeBvh(bvh, c.take.skeleton, c.take.motion);
+    const double scale = unitsScale(units, c.take.skeleton);
+    core::io::writeBvh(bvh, c.take.skeleton, c.take.motion, {.lengthScale = scale});
     const core::Trajectories p = core::jointPositions(c.take.skeleton, c.take.motion);
     const double dt = c.take.motion.frameTime();
     const std::string character = core::io::csvField(c.name);
@@ -40,7 +42,7 @@ void writeFolder(const ops::ComposeResult& result, const std::vector<ops::Output
       joints.push_back(core::io::csvField(c.take.skeleton.name(j)));
     for (int f = 0; f < p.frameCount(); ++f)
       for (int j = 0; j < p.jointCount(); ++j) {
-        const Eigen::Vector3d v = p.position(j, f);
+        const Eigen::Vector3d v = p.position(j, f) * scale;
         fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
                        character, f, f * dt, joints[j], v.x(), v.y(), v.z());
       }
@@ -58,6 +60,7 @@ Action addComposeCommand(CLI::App& app) {
   auto scenePath = std::make_shared<std::string>();
   auto outDir = std::make_shared<std::string>();
   auto report = std::make_shared<std::string>();
+  auto unitsName = std::make_shared<std::string>("file");
   cmd->add_option("SCENE", *scenePath, "Scene JSON (see docs/scene.schema.json)")->required();
   cmd->add_option("-o,--output", *outDir,
                   "Folder for <name>.bvh of every character and positions.csv; or one .glb/.gltf "
@@ -66,12 +69,15 @@ Action addComposeCommand(CLI::App& app) {
   cmd->add_option("--report", *report,
                   "JSON report: every character, and every contact's gap over its held and its "
                   "blend frames (file units and metres)");
-  return [scenePath, outDir, report] {
+  addUnitsOption(*cmd, *unitsName,
+                 "every character's BVH and positions.csv (file: each character's own)");
+  return [scenePath, outDir, report, unitsName] {
     const scene::Scene s = scene::readScene(*scenePath);
     // Every output is named before anything is built: character names become one file name
     // each, inside the folder, none the same as another or as an input. A glTF output is one
     // file holding every character.
     const bool oneFile = core::io::holdsSeveralTakes(*outDir);
+    const core::OutputUnits units = takeUnits(parseUnits(*unitsName), *outDir);
     std::vector<ops::Output> outputs;
     std::map<std::string, std::string> taken;  // file name → character
     for (std::size_t i = 0; i < s.characters.size() && !oneFile; ++i) {
@@ -108,7 +114,7 @@ Action addComposeCommand(CLI::App& app) {
       }
       core::io::writeTakes(*outDir, figures, fs::path(*scenePath).stem().string());
     } else {
-      writeFolder(result, outputs, *outDir, positions);
+      writeFolder(result, outputs, *outDir, positions, units);
     }
     for (const ops::ContactReport& c : result.contacts) {
       const double cm = 100 * c.metresPerUnit;
@@ -134,8 +140,16 @@ Action addComposeCommand(CLI::App& app) {
     }
     if (!report->empty()) {
       nlohmann::json json = ops::composeReport(result, *scenePath);
-      for (std::size_t i = 0; i < result.characters.size(); ++i)
-        json["characters"][i][oneFile ? "gltf" : "bvh"] = oneFile ? *outDir : outputs[i].path;
+      json["units"] = core::choiceName(units);
+      json["length_units"] =
+          "a character's metres_per_unit is its take's; its output's that of its BVH and its rows "
+          "of positions.csv (a glTF file is in metres); a contact's lengths are in its own";
+      for (std::size_t i = 0; i < result.characters.size(); ++i) {
+        const std::string& file = oneFile ? *outDir : outputs[i].path;
+        json["characters"][i][oneFile ? "gltf" : "bvh"] = file;
+        json["characters"][i]["output"] =
+            ops::lengthOutputJson(file, units, result.characters[i].take.skeleton.lengthUnit());
+      }
       core::io::writeFileAtomically(*report, ops::dump(json));
     }
     fmt::print("wrote {} ({} characters)\n", oneFile ? *outDir : positions,

@@ -14,6 +14,7 @@ namespace {
 struct ExaggerateCommandArgs {
   ops::LoadRequest take;
   ops::ExaggerateArgs exaggerate;
+  std::string units = "file";
   std::string output;
   std::string report;
 };
@@ -37,8 +38,10 @@ Action addExaggerateCommand(CLI::App& app) {
                   "Take to write: .bvh (the input's skeleton and channel layout) or .glb/.gltf "
                   "(glTF 2.0, in metres)")
       ->required();
+  addUnitsOption(*cmd, a->units, kTakeUnitsWhat);
   cmd->add_option("--report", a->report, "JSON report of the filter and the IK");
   return [a] {
+    const core::OutputUnits units = takeUnits(parseUnits(a->units), a->output);
     const ops::ExaggerateRequest request = ops::exaggerateRequest(a->exaggerate);
     const core::io::Take take = ops::load(a->take);
     std::vector<std::string> inputs = ops::inputsOf(take);
@@ -47,9 +50,12 @@ Action addExaggerateCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::ExaggerateResult r = ops::exaggerate(take, ops::positions(take), request);
-    core::io::writeTake(a->output, r.skeleton, r.motion);
-    if (!a->report.empty())
-      core::io::writeFileAtomically(a->report, ops::dump(ops::toJson(r.report, r.skeleton)));
+    core::io::writeTake(a->output, r.skeleton, r.motion, unitsScale(units, r.skeleton));
+    if (!a->report.empty()) {
+      nlohmann::json report = ops::toJson(r.report, r.skeleton);
+      report["output"] = ops::lengthOutputJson(a->output, units, r.skeleton.lengthUnit());
+      core::io::writeFileAtomically(a->report, ops::dump(report));
+    }
     fmt::print(
         "wrote {} ({} frames); bone-length change {:.2f} % before IK, {:.1e} after; tracking RMS "
         "{:.3g}\n",

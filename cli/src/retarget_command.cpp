@@ -13,6 +13,7 @@ namespace {
 struct RetargetCommandArgs {
   ops::LoadRequest take;
   ops::RetargetArgs retarget;
+  std::string units = "file";
   std::string output;
   std::string report;
 };
@@ -49,9 +50,11 @@ Action addRetargetCommand(CLI::App& app) {
   cmd->add_option("-o,--output", a->output,
                   "Take to write: .bvh, or .glb/.gltf (glTF 2.0, in metres)")
       ->required();
+  addUnitsOption(*cmd, a->units, kTakeUnitsWhat);
   cmd->add_option("--report", a->report,
                   "JSON report: proportions, stance-foot slide, contact onsets, progress gap");
   return [a] {
+    const core::OutputUnits units = takeUnits(parseUnits(a->units), a->output);
     const ops::RetargetRequest request = ops::retargetRequest(a->retarget);
     const core::io::Take take = ops::load(a->take);
     std::vector<std::string> inputs = ops::inputsOf(take);
@@ -61,9 +64,12 @@ Action addRetargetCommand(CLI::App& app) {
                        output(a->report, core::io::OutputKind::Report, "--report")},
                       inputs);
     const ops::RetargetResult r = ops::retarget(take, request);
-    core::io::writeTake(a->output, r.skeleton, r.motion);
-    if (!a->report.empty())
-      core::io::writeFileAtomically(a->report, ops::dump(ops::toJson(r.report)));
+    core::io::writeTake(a->output, r.skeleton, r.motion, unitsScale(units, r.skeleton));
+    if (!a->report.empty()) {
+      nlohmann::json report = ops::toJson(r.report);
+      report["output"] = ops::lengthOutputJson(a->output, units, r.skeleton.lengthUnit());
+      core::io::writeFileAtomically(a->report, ops::dump(report));
+    }
     if (!r.report.toChild) {
       const core::SkeletonRetargetReport& s = r.report.skeleton;
       fmt::print("wrote {} ({} joint pairs, scale {:.3f}, tracking RMS {:.3g})\n", a->output,

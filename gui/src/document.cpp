@@ -280,14 +280,16 @@ void Document::checkExport(const QString& path) const {
   ops::checkOutputs({{path.toStdString(), core::io::OutputKind::Take, path.toStdString()}}, inputs);
 }
 
-bool Document::exportTake(int character, const QString& path) {
+bool Document::exportTake(int character, const QString& path, core::OutputUnits units) {
   const Build* b = session_.build();
   try {
     if (!b || character < 0 || character >= static_cast<int>(b->characters.size()))
       throw core::InputError(path.toStdString(), 0, "no such character to export");
     checkExport(path);
     const auto& c = b->characters[character];
-    core::io::writeTake(path.toStdString(), c.take.skeleton, c.take.motion);
+    // A glTF file is in metres whatever `units` says (its writer converts).
+    core::io::writeTake(path.toStdString(), c.take.skeleton, c.take.motion,
+                        core::lengthScale(units, c.take.skeleton.lengthUnit()));
     emit message("Wrote " + path);
     return true;
   } catch (const std::exception& e) {

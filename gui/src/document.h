@@ -12,6 +12,7 @@
 
 #include "scene_edits.h"
 #include "session.h"
+#include "trajex/core/output_units.h"
 
 class QUndoStack;
 
@@ -79,8 +80,10 @@ class Document : public QObject {
   bool exportSegmentsCsv(const QString& path);
   bool exportSegmentsJson(const QString& path);
   bool exportClips(const QString& folder);
-  // One character as BVH or glTF, by the path's extension (the take writers of formats.h).
-  bool exportTake(int character, const QString& path);
+  // One character as BVH or glTF, by the path's extension (the take writers of formats.h); a
+  // BVH with its lengths in `units` (the take's own, metres, centimetres), a glTF in metres.
+  bool exportTake(int character, const QString& path,
+                  core::OutputUnits units = core::OutputUnits::File);
   // Every character in one glTF file (.glb or .gltf), each its own skinned figure.
   bool exportScene(const QString& path);
   bool saveScene(const QString& path);

@@ -296,8 +296,9 @@ void MainWindow::buildMenus() {
   QMenu* exportMenu = file->addMenu("&Export");
   exportMenu->addAction("Character as &BVH or glTF…", this, [this] {
     const int row = characters_->currentCharacter();
-    const QString path = saveTakeFileName("Export the character", false);
-    if (!path.isEmpty()) exportTake(row, path);
+    core::OutputUnits units = core::OutputUnits::File;
+    const QString path = saveTakeFileName("Export the character", false, &units);
+    if (!path.isEmpty()) exportTake(row, path, units);
   });
   exportMenu->addAction("Scene as &glTF…", this, [this] {
     const QString path = saveTakeFileName("Export every character as glTF", true);
@@ -327,8 +328,19 @@ void MainWindow::buildMenus() {
            "expected first:last inside the take, e.g. 0:" + QString::number(frameCount() - 1));
       return;
     }
+    // Every video format trajex writes, chosen by the extension.
+    QStringList filters, patterns;
+    for (const core::io::WriterRow& w : core::io::kWriters)
+      if (w.kind == core::io::OutputKind::Video) {
+        const QString pattern =
+            "*" + QString::fromUtf8(w.extension.data(), static_cast<int>(w.extension.size()));
+        patterns << pattern;
+        filters << QString::fromUtf8(w.help.data(), static_cast<int>(w.help.size())) + " (" +
+                       pattern + ")";
+      }
+    filters.prepend("Videos (" + patterns.join(' ') + ")");
     const QString path =
-        QFileDialog::getSaveFileName(this, "Export video", QString(), "Ogg Theora (*.ogv)");
+        QFileDialog::getSaveFileName(this, "Export video", QString(), filters.join(";;"));
     if (!path.isEmpty()) exportVideo(first, last, path);
   });
   file->addSeparator();
@@ -477,18 +489,36 @@ bool MainWindow::writeImage(const QImage& image, const QString& path) {
   return true;
 }
 
-QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes) {
+QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes,
+                                     core::OutputUnits* units) {
   // One filter per take writer of the format table ("A take: skeleton and motion (*.bvh)"),
-  // only those that hold several characters for a scene.
+  // only those that hold several characters for a scene. BVH has no field for its unit, so
+  // with `units` asked for, the BVH filter comes once per unit of the unit table and the one
+  // chosen says which; glTF is in metres.
+  auto text = [](std::string_view s) {
+    return QString::fromUtf8(s.data(), static_cast<int>(s.size()));
+  };
   QStringList filters, extensions;
+  std::vector<core::OutputUnits> filterUnits;
   for (const core::io::WriterRow& w : core::io::kWriters) {
     if (w.kind != core::io::OutputKind::Take) continue;
     const std::string extension(w.extension);
-    if (severalTakes && !core::io::holdsSeveralTakes("x" + extension)) continue;
-    QString help = QString::fromUtf8(w.help.data(), static_cast<int>(w.help.size()));
+    const bool gltf = core::io::holdsSeveralTakes("x" + extension);
+    if (severalTakes && !gltf) continue;
+    QString help = text(w.help);
     help[0] = help[0].toUpper();
-    filters << QString("%1 (*%2)").arg(help, QString::fromStdString(extension));
-    extensions << QString::fromStdString(extension);
+    const QString pattern = QString::fromStdString(extension);
+    if (units && !gltf) {
+      for (const core::OutputUnitsRow& u : core::kOutputUnits) {
+        filters << QString("%1, lengths in %2 (*%3)").arg(help, text(u.help), pattern);
+        extensions << pattern;
+        filterUnits.push_back(u.value);
+      }
+      continue;
+    }
+    filters << QString("%1 (*%2)").arg(help, pattern);
+    extensions << pattern;
+    filterUnits.push_back(core::OutputUnits::File);
   }
   QString selected;
   QString path =
@@ -496,6 +526,7 @@ QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes) {
   // A name typed without an extension gets the chosen filter's.
   const int chosen = std::max(0, static_cast<int>(filters.indexOf(selected)));
   if (!path.isEmpty() && QFileInfo(path).suffix().isEmpty()) path += extensions[chosen];
+  if (units) *units = filterUnits[chosen];
   return path;
 }
 

@@ -78,8 +78,9 @@ class MainWindow : public QMainWindow {
   bool exportSegmentsCsv(const QString& path) { return document_.exportSegmentsCsv(path); }
   bool exportSegmentsJson(const QString& path) { return document_.exportSegmentsJson(path); }
   bool exportClips(const QString& folder) { return document_.exportClips(folder); }
-  bool exportTake(int character, const QString& path) {
-    return document_.exportTake(character, path);
+  bool exportTake(int character, const QString& path,
+                  core::OutputUnits units = core::OutputUnits::File) {
+    return document_.exportTake(character, path, units);
   }
   bool exportScene(const QString& path) { return document_.exportScene(path); }
   bool exportViewPng(const QString& path);
@@ -131,8 +132,10 @@ class MainWindow : public QMainWindow {
   bool confirmDiscard();
   void fail(const QString& title, const QString& message);
   // A save dialog for a take (BVH or glTF) or, with severalTakes, a scene (glTF only); the
-  // chosen filter's extension is added to a name typed without one.
-  QString saveTakeFileName(const QString& title, bool severalTakes);
+  // chosen filter's extension is added to a name typed without one. With `units`, the BVH
+  // filter is offered once per length unit and the chosen one's is returned there.
+  QString saveTakeFileName(const QString& title, bool severalTakes,
+                           core::OutputUnits* units = nullptr);
   void addRecent(const QString& path);
   void refreshRecentMenu();
   bool writeImage(const QImage& image, const QString& path);

@@ -105,6 +105,7 @@ json toJson(const RetargetReport& r) {
     json pairs = json::object();
     for (const auto& [from, to] : r.skeleton.pairs) pairs[from] = to;
     return {{"file", r.file},
+            {"metres_per_unit", r.metresPerUnit},
             {"target_skeleton", r.targetSkeleton},
             {"joint_pairs", pairs},
             {"scale", r.skeleton.scale},
@@ -121,6 +122,7 @@ json toJson(const RetargetReport& r) {
                 {"contact_onsets", g.contactOnsets}};
   };
   return {{"file", r.file},
+          {"metres_per_unit", r.metresPerUnit},
           {"method", core::choiceName(r.method)},
           {"child_age_years", r.childAge},
           {"child_stature_m", p.targetStature},
@@ -178,6 +180,15 @@ json gapJson(const GapStats& s, double metresPerUnit) {
 }
 
 }  // namespace
+
+json lengthOutputJson(const std::string& path, core::OutputUnits units,
+                      const core::LengthUnit& file) {
+  const core::LengthUnit written = core::outputLengthUnit(units, file);
+  return {{"file", path},
+          {"units", core::choiceName(units)},
+          {"metres_per_unit", written.metresPerUnit},
+          {"length_known", written.known}};
+}
 
 json toJson(const ContactReport& c) {
   auto range = [](int from, int to) { return from <= to ? json{from, to} : json(nullptr); };
@@ -265,8 +276,10 @@ json stretchReport(const FitReport& report, const std::string& file) {
 json composeReport(const ComposeResult& result, const std::string& scenePath) {
   json characters = json::array(), contacts = json::array();
   for (const ComposedCharacter& c : result.characters)
-    characters.push_back(
-        {{"name", c.name}, {"summary", c.summary}, {"frames", c.take.motion.frameCount()}});
+    characters.push_back({{"name", c.name},
+                          {"summary", c.summary},
+                          {"frames", c.take.motion.frameCount()},
+                          {"metres_per_unit", c.take.skeleton.lengthUnit().metresPerUnit}});
   for (const ContactReport& c : result.contacts) contacts.push_back(toJson(c));
   return {{"scene", scenePath},
           {"characters", characters},

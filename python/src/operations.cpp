@@ -323,8 +323,9 @@ Segmentation segment(Take& take, const std::string& method, const py::object& si
   Segmentation out;
   out.frames = k.motion.frameCount();
   // The --json file's own text, read back: the dict is that file, by construction.
-  const nlohmann::json json = nlohmann::json::parse(
-      segmentation::formatSegmentsJson(r.segments, k.motion.frameTime(), k.motionPath));
+  const nlohmann::json json = nlohmann::json::parse(segmentation::formatSegmentsJson(
+      r.segments, k.motion.frameTime(), k.motionPath,
+      {{"metres_per_unit", k.skeleton.lengthUnit().metresPerUnit}}));
   out.report = toPython(json);
   out.segments = out.report["segments"];
   out.cuts = py::cast(r.cuts);

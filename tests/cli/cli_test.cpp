@@ -12,48 +12,23 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "process.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Result = trajex::test::ProcessResult;
+using trajex::test::slurp;
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("trajex-cli-" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-           std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+  void SetUp() override { dir = trajex::test::freshTestFolder("cli"); }
   void TearDown() override { fs::remove_all(dir); }
 
   Result run(const std::string& args) {
-    const fs::path out = dir / "stdout.txt";
-    const fs::path err = dir / "stderr.txt";
-    const std::string cmd =
-        std::string(TRAJEX_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return trajex::test::runShell(std::string(TRAJEX_CLI) + " " + args, dir);
   }
 
   fs::path write(const std::string& name, const std::string& content) {
@@ -974,7 +949,7 @@ TEST_F(Cli, EveryUserMistakeExitsTwo) {
       {"info " + o + ".bvh", "no such file"},
       {"info", "FILE"},
       {"info " + walk + " --skeleton x.asf", "--skeleton"},
-      {"positions " + walk + " -o " + o + ".npy", "--output"},
+      {"positions " + walk + " -o " + o + ".npz", "--output"},
       {"positions " + walk + " --units furlongs -o " + o + ".csv", "--units"},
       {"convert " + walk + " -o " + o + ".fbx", "--output"},
       {"convert " + walk + " -o " + walk, "refusing to overwrite an input file"},

@@ -17,47 +17,22 @@
 
 #include "gltf_reader.h"
 #include "js_tools.h"
+#include "process.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Result = trajex::test::ProcessResult;
+using trajex::test::slurp;
 
 class GltfCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("trajex-gltf-cli-" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-           std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+  void SetUp() override { dir = trajex::test::freshTestFolder("gltf-cli"); }
   void TearDown() override { fs::remove_all(dir); }
 
-  Result shell(const std::string& command) {
-    const fs::path out = dir / "stdout.txt";
-    const fs::path err = dir / "stderr.txt";
-    const int status = std::system((command + " >" + out.string() + " 2>" + err.string()).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  Result shell(const std::string& command) { return trajex::test::runShell(command, dir); }
   Result run(const std::string& args) { return shell(std::string(TRAJEX_CLI) + " " + args); }
   Result node(const std::string& script, const std::string& args) {
     const trajex::test::NodeRun r = trajex::test::runNode(script, args);
@@ -281,6 +256,20 @@ TEST_F(GltfCli, BatchWritesGltfWithTakeFormatAndResumesIt) {
   EXPECT_TRUE(fs::exists(path("out/walks/walk.bvh")));
 }
 
+TEST_F(GltfCli, ReportsSayAGltfOutputIsInMetres) {
+  // The walk is in CMU units; its glTF is in metres whether --units names them or not.
+  for (const std::string units : {"", " --units m"}) {
+    SCOPED_TRACE(units);
+    ASSERT_EQ(run("retarget " + kWalk + " --to child --age 6" + units + " -o " + path("c.glb") +
+                  " --report " + path("c.json"))
+                  .code,
+              0);
+    const nlohmann::json output = nlohmann::json::parse(slurp(path("c.json")))["output"];
+    EXPECT_EQ(output["units"], "m") << output.dump();
+    EXPECT_EQ(output["metres_per_unit"], 1.0) << output.dump();
+  }
+}
+
 TEST_F(GltfCli, BadGltfOutputsAreRefusedBeforeAnyWork) {
   fs::create_directories(dir / "folder.glb");
   const std::string scene =
@@ -299,6 +288,14 @@ TEST_F(GltfCli, BadGltfOutputsAreRefusedBeforeAnyWork) {
            {"batch --input " + path("folder.glb") + " --op exaggerate --take-format fbx -o " +
                 path("out"),
             "--take-format"},
+           // glTF is in metres by its standard: centimetres are refused, not silently ignored.
+           {"convert " + kWalk + " --units cm -o " + path("x.glb"), "--units: '"},
+           {"compose " + scene + " --units cm -o " + path("scene.gltf"), "metres"},
+           {"batch --input " + path("folder.glb") +
+                " --op retarget --take-format glb --units cm "
+                "-o " +
+                path("out"),
+            "--units"},
        }) {
     SCOPED_TRACE(c.args);
     const Result r = run(c.args);

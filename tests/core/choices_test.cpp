@@ -10,6 +10,7 @@
 #include "trajex/core/convolution.h"
 #include "trajex/core/filter_modes.h"
 #include "trajex/core/io/formats.h"
+#include "trajex/core/output_units.h"
 #include "trajex/core/retarget.h"
 
 namespace trajex::core {
@@ -39,6 +40,7 @@ TEST(Choices, TablesAreWellFormed) {
   expectWellFormed<RetargetMethod>();
   expectWellFormed<io::Format>();
   expectWellFormed<io::WriterFormat>();
+  expectWellFormed<OutputUnits>();
 }
 
 TEST(Choices, AnUnknownNameIsAnInputErrorNamingTheOptionAndTheChoices) {
@@ -75,7 +77,10 @@ TEST(Formats, ReadersAndWritersByExtension) {
   EXPECT_EQ(io::writerFor("x.GLTF", io::OutputKind::Take, "-o").value, io::WriterFormat::Gltf);
   EXPECT_THROW(io::writerFor("x.glb", io::OutputKind::Trajectories, "-o"), InputError);
   EXPECT_THROW(io::writerFor("x.fbx", io::OutputKind::Take, "-o"), InputError);
-  EXPECT_THROW(io::writerFor("x.npy", io::OutputKind::Trajectories, "-o"), InputError);
+  EXPECT_THROW(io::writerFor("x.parquet", io::OutputKind::Trajectories, "-o"), InputError);
+  EXPECT_EQ(io::writerFor("x.npy", io::OutputKind::Trajectories, "-o").value,
+            io::WriterFormat::PositionsNpy);
+  EXPECT_EQ(io::writerFor("x.MP4", io::OutputKind::Video, "-o").value, io::WriterFormat::Mp4);
   EXPECT_THROW(io::writerFor("noextension", io::OutputKind::Image, "-o"), InputError);
   try {
     (void)io::writerFor("x.fbx", io::OutputKind::Take, "--output");

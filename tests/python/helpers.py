@@ -1,7 +1,9 @@
 """Comparisons the module's tests share."""
 
 import csv
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -38,6 +40,20 @@ def assert_positions_match_csv(positions, joint_names, frame_time, path, first_f
         p = positions[f, j]
         assert row[3:] == [csv_text(p[0]), csv_text(p[1]), csv_text(p[2])], (
             f"frame {f}, joint {joint_names[j]}: {row[3:]} in the CSV, {list(p)} here")
+
+
+def cli_report(path):
+    """A report the command line wrote, without what it says of the files it wrote beside it
+    (the module writes none): the output's unit and, for a scene, each character's file."""
+    report = json.loads(Path(path).read_text())
+    report.pop("output", None)
+    if "scene" in report:
+        report.pop("units", None)
+        report.pop("length_units", None)
+        for character in report["characters"]:
+            for key in ("bvh", "gltf", "output"):
+                character.pop(key, None)
+    return report
 
 
 def assert_same_report(ours, theirs, path="report", rel=0.0):

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import trajex
-from helpers import assert_positions_match_csv, assert_same_report, csv_text
+from helpers import assert_positions_match_csv, assert_same_report, cli_report, csv_text
 
 # BVH files hold the shortest text that reads back to each channel value, so a take written by
 # the command line reads back to the same channels; positions computed again from them differ
@@ -37,7 +37,7 @@ def test_exaggerate_a_stretched_punch(punch, cli, tmp_path):
     bvh, report = tmp_path / "punch.bvh", tmp_path / "punch.json"
     cli.run("exaggerate", punch.file, "--stretch", 3, "--joints", "rwrist", "--frames", "300:420",
             "-o", bvh, "--report", report)
-    assert_same_report(out.report, json.loads(report.read_text()))
+    assert_same_report(out.report, cli_report(report))
     assert_take_matches_bvh(out.take, bvh)
     # The report's end point is met by the positions handed back.
     end = out.report["ik"]["target_end_points"][0]
@@ -58,7 +58,7 @@ def test_exaggerate_with_a_filter_and_held_feet(data, cli, tmp_path):
     bvh, report = tmp_path / "walk.bvh", tmp_path / "walk.json"
     cli.run("exaggerate", walk.file, "--amount", 0.01, "--sigma", "0.1s", "--keep-feet", "-o", bvh,
             "--report", report)
-    assert_same_report(out.report, json.loads(report.read_text()))
+    assert_same_report(out.report, cli_report(report))
     assert out.report["ik"]["keep_feet"] is True
     assert_take_matches_bvh(out.take, bvh)
 
@@ -69,7 +69,7 @@ def test_stretch(punch, cli, tmp_path):
     positions, report = tmp_path / "stretch.csv", tmp_path / "stretch.json"
     cli.run("stretch", punch.file, "--target", "rwrist=1.3178,23.8183,2.1640", "--frames",
             "300:420", "-o", positions, "--report", report)
-    assert_same_report(out.report, json.loads(report.read_text()))
+    assert_same_report(out.report, cli_report(report))
     assert_positions_match_csv(out.positions, punch.joint_names, punch.frame_time, positions)
     assert out.positions.base is not None and not out.positions.flags.owndata
 
@@ -109,7 +109,7 @@ def test_retarget_to_a_child(data, cli, tmp_path):
     bvh, report = tmp_path / "child.bvh", tmp_path / "child.json"
     cli.run("retarget", walk.file, "--to", "child", "--age", 6, "--method", "sync", "-o", bvh,
             "--report", report)
-    assert_same_report(out.report, json.loads(report.read_text()))
+    assert_same_report(out.report, cli_report(report))
     assert_take_matches_bvh(out.take, bvh)
 
 
@@ -118,9 +118,7 @@ def test_compose_a_scene(project_data, cli, tmp_path):
     scene = trajex.compose(scene_file)
     folder, report = tmp_path / "scene", tmp_path / "scene.json"
     cli.run("compose", scene_file, "-o", folder, "--report", report)
-    theirs = json.loads(report.read_text())
-    for character in theirs["characters"]:
-        del character["bvh"]  # the files the command line wrote
+    theirs = cli_report(report)
     assert_same_report(scene.report, theirs)
     assert [c.name for c in scene.characters] == ["adult", "child"]
     assert scene.contacts == scene.report["contacts"] and scene.contacts[0]["held_within_tolerance"]

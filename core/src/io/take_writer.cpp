@@ -7,7 +7,8 @@
 
 namespace trajex::core::io {
 
-void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& motion) {
+void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+               double bvhLengthScale) {
   if (holdsSeveralTakes(path)) {
     const GltfCharacter character{std::filesystem::path(path).stem().string(), &skeleton, &motion};
     writeTakes(path, {&character, 1}, character.name);
@@ -16,14 +17,14 @@ void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& 
   // Everything else is BVH, as before glTF existed: a character device such as /dev/null has
   // no extension and is written through.
   if (skeleton.isBvhCompatible()) {
-    writeBvh(path, skeleton, motion);
+    writeBvh(path, skeleton, motion, {.lengthScale = bvhLengthScale});
     return;
   }
   Take take;
   take.skeleton = skeleton;
   take.motion = motion;
   const Take bvh = toBvh(take);
-  writeBvh(path, bvh.skeleton, bvh.motion);
+  writeBvh(path, bvh.skeleton, bvh.motion, {.lengthScale = bvhLengthScale});
 }
 
 bool holdsSeveralTakes(const std::string& path) {

@@ -20,6 +20,7 @@
 
 #include "trajex/core/choices.h"
 #include "trajex/core/log_kernel.h"
+#include "trajex/core/output_units.h"
 #include "trajex/core/retarget.h"
 #include "trajex/segmentation/segment_take.h"
 
@@ -60,6 +61,8 @@ struct OpOptions {
   // exaggerate and retarget: the extension of the take they write, naming its writer (.bvh,
   // .glb or .gltf: the writers of core::io::OutputKind::Take)
   std::string takeExtension = ".bvh";
+  // positions, exaggerate, retarget: the length unit of the CSV or BVH written
+  core::OutputUnits units = core::OutputUnits::File;
   // exaggerate
   core::Sigma sigma{0.1, core::SigmaUnit::Seconds};
   double amount = std::numeric_limits<double>::quiet_NaN();  // default σ²

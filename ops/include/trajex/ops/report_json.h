@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "trajex/core/output_units.h"
 #include "trajex/ops/compose.h"
 #include "trajex/ops/exaggerate.h"
 #include "trajex/ops/filter.h"
@@ -29,6 +30,11 @@ nlohmann::json stretchReport(const FitReport& report, const std::string& file);
 // `trajex compose --report`: every character (name, summary, frames) and every contact; the
 // command line adds the BVH file it wrote for each character ("bvh").
 nlohmann::json composeReport(const ComposeResult& result, const std::string& scenePath);
+// A file written in chosen length units (--units): {"file", "units", "metres_per_unit",
+// "length_known"}, for the reports of commands whose outputs hold lengths. A report's own
+// lengths stay in the take's units (its "metres_per_unit"), whatever the outputs are in.
+nlohmann::json lengthOutputJson(const std::string& path, core::OutputUnits units,
+                                const core::LengthUnit& file);
 
 // Text of a JSON document as trajex writes it: indented, one newline at the end, bytes that are
 // not UTF-8 (names from other systems) replaced rather than an error.

@@ -58,9 +58,24 @@ struct Choices<io::Format> {
 namespace trajex::core::io {
 
 // What an output holds; each writer writes one kind.
-enum class OutputKind { Take, Trajectories, Table, Report, Scene, Image, Video };
+// JointNames: the names beside a NumPy array of trajectories.
+enum class OutputKind { Take, Trajectories, Table, Report, Scene, Image, Video, JointNames };
 
-enum class WriterFormat { Bvh, PositionsCsv, Csv, Json, SceneJson, Png, Ogv, Glb, Gltf };
+enum class WriterFormat {
+  Bvh,
+  PositionsCsv,
+  Csv,
+  Json,
+  SceneJson,
+  Png,
+  Ogv,
+  Glb,
+  Gltf,
+  PositionsNpy,
+  JointNames,
+  Mp4,
+  Webm
+};
 
 struct WriterRow {
   WriterFormat value;
@@ -87,6 +102,14 @@ inline constexpr WriterRow kWriters[] = {
      OutputKind::Take},
     {WriterFormat::Gltf, "gltf", "a take or a scene as glTF 2.0 JSON, its buffer embedded", ".gltf",
      OutputKind::Take},
+    {WriterFormat::PositionsNpy, "positions-npy",
+     "joint trajectories as a NumPy array: frames x joints x 3 float64 (NPY 1.0), with "
+     "OUT.joints.txt",
+     ".npy", OutputKind::Trajectories},
+    {WriterFormat::JointNames, "joint-names", "the joint names beside a .npy, one per line", ".txt",
+     OutputKind::JointNames},
+    {WriterFormat::Mp4, "mp4", "a video, H.264 in MP4 (FFmpeg)", ".mp4", OutputKind::Video},
+    {WriterFormat::Webm, "webm", "a video, VP9 in WebM (FFmpeg)", ".webm", OutputKind::Video},
 };
 
 }  // namespace trajex::core::io

@@ -15,8 +15,10 @@ namespace trajex::core::io {
 
 // One take: glTF for .glb and .gltf, BVH otherwise. BVH: a skeleton that is not BVH-compatible
 // (ASF) is written in the CMU layout (toBvh). glTF: one figure, named, like its animation, after
-// the file's stem.
-void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& motion);
+// the file's stem. BVH lengths are multiplied by `bvhLengthScale` (--units, see
+// core/output_units.h); glTF is in metres whatever the take's unit, as the standard says.
+void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+               double bvhLengthScale = 1.0);
 
 // True when `path` names a take format that holds several characters in one file (glTF).
 bool holdsSeveralTakes(const std::string& path);
