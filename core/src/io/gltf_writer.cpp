@@ -19,6 +19,7 @@
 #include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/formats.h"
 #include "trajex/core/io/gltf.h"
+#include "trajex/core/limits.h"
 #include "trajex/core/version.h"
 
 namespace trajex::core::io {
@@ -37,6 +38,7 @@ constexpr double kRingRadius = 0.1;
 constexpr double kRoughness = 0.7;
 
 constexpr int kArrayBuffer = TINYGLTF_TARGET_ARRAY_BUFFER;
+static_assert(kMaxJoints <= 65536, "JOINTS_0 holds joint indices in 16 bits");
 
 // JSON must be UTF-8; names from other systems may not be. nlohmann-json's replacing dump turns
 // invalid bytes into U+FFFD, as trajex's JSON reports do.
@@ -51,7 +53,8 @@ double linearFromSrgb(double c) {
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
-// One buffer, one buffer view per accessor, every view 4-byte aligned.
+// One buffer, one buffer view per accessor, every view 4-byte aligned (glTF's alignment of
+// vertex attributes and matrices).
 class ModelBuilder {
  public:
   explicit ModelBuilder(tinygltf::Model& model) : model_(model) {
@@ -59,17 +62,20 @@ class ModelBuilder {
     bytes_ = &model_.buffers[0].data;
   }
 
-  // Reserves room for `count` elements of `components` values of `T` and returns where they go.
+  // An accessor of `count` elements of `components` values of T, copied in as bytes, in a
+  // buffer view of its own; min and max of each component when asked (POSITION and animation
+  // inputs must have them).
   template <class T>
-  T* append(std::size_t count, int components, int target, int componentType, int type,
-            int* accessorOut) {
+  int add(const std::vector<T>& values, int components, int componentType, int type, int target,
+          bool bounds = false) {
     const std::size_t start = (bytes_->size() + 3) & ~std::size_t{3};
-    const std::size_t length = count * components * sizeof(T);
+    const std::size_t length = values.size() * sizeof(T);
     if (start + length > kMaxBufferBytes)
       throw InputError(
           "glTF: the data passes the container's 2 GiB (a take of many millions of frames); "
           "export a shorter take");
     bytes_->resize(start + length);
+    std::memcpy(bytes_->data() + start, values.data(), length);
     tinygltf::BufferView view;
     view.buffer = 0;
     view.byteOffset = start;
@@ -80,36 +86,27 @@ class ModelBuilder {
     accessor.bufferView = static_cast<int>(model_.bufferViews.size()) - 1;
     accessor.byteOffset = 0;
     accessor.componentType = componentType;
-    accessor.count = count;
+    accessor.count = values.size() / components;
     accessor.type = type;
-    model_.accessors.push_back(accessor);
-    *accessorOut = static_cast<int>(model_.accessors.size()) - 1;
-    return reinterpret_cast<T*>(bytes_->data() + start);
-  }
-
-  // Float data, copied in; min and max of each component when asked (POSITION and animation
-  // inputs must have them).
-  int addFloats(const std::vector<float>& values, int components, int type, int target,
-                bool bounds) {
-    int accessor = -1;
-    const std::size_t count = values.size() / components;
-    float* out =
-        append<float>(count, components, target, TINYGLTF_COMPONENT_TYPE_FLOAT, type, &accessor);
-    std::memcpy(out, values.data(), values.size() * sizeof(float));
     if (bounds) {
-      std::vector<double> lo(components, std::numeric_limits<double>::infinity());
-      std::vector<double> hi(components, -std::numeric_limits<double>::infinity());
+      accessor.minValues.assign(components, std::numeric_limits<double>::infinity());
+      accessor.maxValues.assign(components, -std::numeric_limits<double>::infinity());
       for (std::size_t i = 0; i < values.size(); ++i) {
-        const int c = static_cast<int>(i % components);
-        lo[c] = std::min(lo[c], static_cast<double>(values[i]));
-        hi[c] = std::max(hi[c], static_cast<double>(values[i]));
+        double& lo = accessor.minValues[i % components];
+        double& hi = accessor.maxValues[i % components];
+        lo = std::min(lo, static_cast<double>(values[i]));
+        hi = std::max(hi, static_cast<double>(values[i]));
       }
-      model_.accessors[accessor].minValues = lo;
-      model_.accessors[accessor].maxValues = hi;
     }
-    return accessor;
+    model_.accessors.push_back(accessor);
+    return static_cast<int>(model_.accessors.size()) - 1;
+  }
+  int addFloats(const std::vector<float>& values, int components, int type, int target = 0,
+                bool bounds = false) {
+    return add(values, components, TINYGLTF_COMPONENT_TYPE_FLOAT, type, target, bounds);
   }
 
+  void reserve(std::size_t bytes) { bytes_->reserve(std::min(bytes, kMaxBufferBytes)); }
   tinygltf::Model& model() { return model_; }
 
  private:
@@ -324,18 +321,16 @@ void addCharacter(ModelBuilder& builder, tinygltf::Animation& animation, tinyglt
       builder.addFloats(mesh.normals, 3, TINYGLTF_TYPE_VEC3, kArrayBuffer, false);
   primitive.attributes["WEIGHTS_0"] =
       builder.addFloats(mesh.weights, 4, TINYGLTF_TYPE_VEC4, kArrayBuffer, false);
+  // Joint indices as bytes while they fit (every skeleton of the shared takes), else 16 bits
+  // (trajex's joint limit is 10,000).
   int joints = -1;
   if (n <= 256) {
-    auto* out = builder.append<std::uint8_t>(mesh.joints.size() / 4, 4, kArrayBuffer,
-                                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                             TINYGLTF_TYPE_VEC4, &joints);
-    std::transform(mesh.joints.begin(), mesh.joints.end(), out,
-                   [](std::uint16_t v) { return static_cast<std::uint8_t>(v); });
+    const std::vector<std::uint8_t> small(mesh.joints.begin(), mesh.joints.end());
+    joints = builder.add(small, 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4,
+                         kArrayBuffer);
   } else {
-    auto* out = builder.append<std::uint16_t>(mesh.joints.size() / 4, 4, kArrayBuffer,
-                                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                              TINYGLTF_TYPE_VEC4, &joints);
-    std::copy(mesh.joints.begin(), mesh.joints.end(), out);
+    joints = builder.add(mesh.joints, 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4,
+                         kArrayBuffer);
   }
   primitive.attributes["JOINTS_0"] = joints;
 
@@ -391,6 +386,16 @@ tinygltf::Model buildModel(const GltfExport& gltf) {
   model.asset.version = "2.0";
   model.asset.generator = std::string("trajex ") + kVersion;
   ModelBuilder builder(model);
+  // Room for everything at once, so a long take's buffer is not copied as it grows: per frame
+  // a time and at most a rotation and a translation per joint, per joint an inverse bind
+  // matrix and at most two bones of 24 vertices (44 bytes each), and the alignment.
+  std::size_t bytes = 0;
+  for (const GltfCharacter& c : gltf.characters) {
+    const std::size_t n = c.skeleton->jointCount();
+    bytes += 4 * static_cast<std::size_t>(c.motion->frameCount()) * (1 + 7 * n) +
+             n * (64 + 2 * 24 * 44 + 8 * 3);
+  }
+  builder.reserve(bytes);
   tinygltf::Scene scene;
   scene.name = utf8(gltf.animationName);
   tinygltf::Animation animation;
