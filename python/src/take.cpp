@@ -8,8 +8,8 @@
 
 #include "arrays.h"
 #include "json_to_python.h"
-#include "trajex/core/io/bvh.h"
 #include "trajex/core/io/formats.h"
+#include "trajex/core/io/take_writer.h"
 #include "trajex/ops/load.h"
 #include "trajex/ops/request_args.h"
 
@@ -66,12 +66,8 @@ py::array positions(py::object self, const std::string& units) {
 void save(const Take& t, const std::filesystem::path& path) {
   const std::string out = path.string();
   ops::checkOutputs({{out, core::io::OutputKind::Take, "path"}}, ops::inputsOf(t.take()));
-  if (core::io::writerFor(out, core::io::OutputKind::Take, "path").value !=
-      core::io::WriterFormat::Bvh)
-    throw core::InputError("path", 0, "Take.save writes BVH; give a .bvh file");
   py::gil_scoped_release release;
-  const core::io::Take bvh = core::io::toBvh(t.take());
-  core::io::writeBvh(out, bvh.skeleton, bvh.motion);
+  core::io::writeTake(out, t.take().skeleton, t.take().motion);
 }
 
 }  // namespace
@@ -155,8 +151,9 @@ of the take's buffer (no copy). Angles in the file's unit; see channel_names.)")
           },
           "'JOINT.Xrotation' for every column of channels().")
       .def("save", &save, py::arg("path"),
-           "Writes the take as BVH (what `trajex convert` writes): atomically, never over the "
-           "take's own files.")
+           "Writes the take as `trajex convert -o PATH` does, in the format the extension names: "
+           ".bvh, or .glb/.gltf (glTF 2.0, in metres); atomically, never over the take's own "
+           "files.")
       .def("__repr__", [](const Take& t) {
         const core::io::Take& k = t.take();
         return "<trajex.Take " + (k.motionPath.empty() ? std::string("(computed)") : k.motionPath) +

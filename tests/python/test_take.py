@@ -141,5 +141,20 @@ def test_save_writes_the_take_as_bvh(data, tmp_path):
     with pytest.raises(trajex.Error, match="refusing to overwrite an input") as refused:
         again.save(out)
     assert refused.value.file == "path"
-    with pytest.raises(trajex.Error, match=r"\.bvh"):
+    with pytest.raises(trajex.Error, match=r"\.bvh") as refused:
         take.save(tmp_path / "02_05.csv")
+    assert refused.value.file == "path"
+
+
+def test_save_writes_what_trajex_convert_writes(data, cli, tmp_path):
+    path = amc(data, "02_05")
+    take = trajex.load(path)
+    ours, theirs = tmp_path / "module", tmp_path / "cli"
+    ours.mkdir()
+    theirs.mkdir()
+    # The same file names: glTF names the figure and its animation after the file's stem.
+    for name in ("02_05.bvh", "02_05.glb", "02_05.gltf"):
+        take.save(ours / name)
+        cli.run("convert", path, "-o", theirs / name)
+        assert (ours / name).read_bytes() == (theirs / name).read_bytes(), name
+    assert (ours / "02_05.glb").read_bytes()[:4] == b"glTF"
