@@ -1,6 +1,7 @@
 // Which takes a batch runs: a folder tree or a manifest.
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -165,6 +166,13 @@ void checkJobs(std::vector<Job>& jobs, const OpOptions& options, const std::stri
             "its output " + p + " is also written by " + it->second + "; rename one of the takes");
     }
   }
+}
+
+bool launchedWithSeveralRanks() {
+  // OpenMPI's mpirun, then PMI launchers such as Slurm's srun.
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_NTASKS"})
+    if (const char* v = std::getenv(name); v && std::atoi(v) > 1) return true;
+  return false;
 }
 
 }  // namespace trajex::batch

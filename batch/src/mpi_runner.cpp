@@ -12,19 +12,7 @@ namespace trajex::batch {
 namespace {
 constexpr int kTagReady = 1;  // worker → root: a result (or nothing yet), give me work
 constexpr int kTagWork = 2;   // root → worker: a job index, or −1 to stop
-
-int envInt(const char* name) {
-  const char* v = std::getenv(name);
-  return v ? std::atoi(v) : 0;
-}
 }  // namespace
-
-bool launchedWithSeveralRanks() {
-  // OpenMPI's mpirun, then PMI launchers such as Slurm's srun.
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_NTASKS"})
-    if (envInt(name) > 1) return true;
-  return false;
-}
 
 MpiOutcome runMpi(const std::vector<Job>& jobs, const OpOptions& options, const std::string& outDir,
                   bool resume) {

@@ -1,6 +1,7 @@
 #include "app.h"
 
 #include <string>
+#include <utility>
 
 #include "trajex/core/version.h"
 
@@ -41,6 +42,17 @@ CommandLine makeApp() {
 #ifdef TRAJEX_HAS_VIS
   add(addRenderCommand);
   add(addPlotCommand);
+#elif defined(TRAJEX_FULL_PROGRAM_RENDERS)
+  // Listed for --help; main() hands them to trajex-full before parsing (full_program.h), so
+  // these take any arguments and never run.
+  for (const auto& [name, description] :
+       {std::pair{"render", kRenderDescription}, std::pair{"plot", kPlotDescription}}) {
+    CLI::App* command = app.add_subcommand(name, description);
+    command->prefix_command();
+    command->footer("Runs in trajex-full (trajex with rendering); see `trajex " +
+                    std::string(name) + " --help` for its options.");
+    cli.actions.emplace_back(command, [] { return 1; });
+  }
 #endif
   return cli;
 }

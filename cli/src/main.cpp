@@ -7,10 +7,16 @@
 
 #include "app.h"
 #include "common.h"
+#ifdef TRAJEX_HANDS_ON_TO_FULL
+#include "full_program.h"
+#endif
 #include "trajex/core/error.h"
 
 int main(int argc, char** argv) {
   using namespace trajex::cli;
+#ifdef TRAJEX_HANDS_ON_TO_FULL
+  if (const char* what = needsFullProgram(argc, argv)) return runFullProgram(what, argv);
+#endif
   const CommandLine cli = makeApp();
   CLI::App& app = *cli.app;
 

@@ -31,9 +31,7 @@ struct PlotArgs {
 }  // namespace
 
 Action addPlotCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plot",
-                                 "Plot trajectories, LoG responses, bone-length change or "
-                                 "segments of a take to a PNG");
+  auto* cmd = app.add_subcommand("plot", kPlotDescription);
   auto a = std::make_shared<PlotArgs>();
   addTakeOptions(*cmd, a->take);
   addChoiceOption<ops::PlotKind>(*cmd, "--kind", a->kind, "What to plot:")->required();

@@ -30,8 +30,7 @@ struct RenderArgs {
 }  // namespace
 
 Action addRenderCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "render", "Render characters, trajectories and ghosts offscreen to PNG, PNGs or video");
+  auto* cmd = app.add_subcommand("render", kRenderDescription);
   auto a = std::make_shared<RenderArgs>();
   addRenderInputOptions(*cmd, a->input);
   auto* frame =

@@ -887,6 +887,43 @@ TEST_F(Cli, RenderAndPlotCompareWithABaseline) {
   EXPECT_TRUE(fs::exists(diff));
 }
 
+// What the dynamic loader loads for the commands that do not draw (LD_DEBUG=libs lists each
+// library as it initialises it): no VTK, Qt or MPI, which cost every command some 50 ms.
+TEST_F(Cli, CommandsThatDoNotDrawLoadNoVtkQtOrMpi) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  for (const std::string& args : {std::string("--version"), "info " + walk,
+                                  "positions " + walk + " -o " + (dir / "p.npy").string()}) {
+    SCOPED_TRACE(args);
+    const Result r =
+        trajex::test::runShell("LD_DEBUG=libs " + std::string(TRAJEX_CLI) + " " + args, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_NE(r.err.find("calling init: "), std::string::npos) << "LD_DEBUG listed nothing";
+    ASSERT_NE(r.err.find("libstdc++"), std::string::npos) << r.err;
+    for (const char* unwanted : {"libvtk", "libQt", "libmpi", "libopen-rte", "libX11", "libGL"})
+      EXPECT_EQ(r.err.find(unwanted), std::string::npos) << unwanted << " loaded:\n" << r.err;
+  }
+}
+
+#ifdef TRAJEX_HAS_VIS
+// Render and plot run in trajex-full; without it trajex says where it looked.
+TEST_F(Cli, RenderAndPlotRunInTheFullProgram) {
+  Result r = run("plot --help");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("--kind"), std::string::npos) << r.out;
+  r = run("--help");
+  EXPECT_NE(r.out.find("render"), std::string::npos) << r.out;
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  r = trajex::test::runShell("TRAJEX_FULL_PROGRAM=" + (dir / "missing").string() + " " +
+                                 TRAJEX_CLI + " render " + walk + " --frame 1 -o " +
+                                 (dir / "f.png").string(),
+                             dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("render runs in trajex-full"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((dir / "missing").string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f.png"));
+}
+#endif
+
 TEST_F(Cli, RenderWithoutADisplaySaysHowToRunIt) {
   const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
   const fs::path png = dir / "frame.png";

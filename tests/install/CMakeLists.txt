@@ -13,6 +13,11 @@ if(TARGET trajex-gui)
   list(APPEND programs trajex-gui)
 endif()
 list(JOIN programs "," programs)
+# What `trajex` hands render, plot and MPI batches to, when it is built.
+set(full_program "")
+if(TARGET trajex-full)
+  set(full_program ${CMAKE_INSTALL_LIBEXECDIR}/trajex/trajex-full)
+endif()
 # The Python module, when built: imported from the prefix with PYTHONPATH.
 set(python_args "")
 if(TARGET trajex_python)
@@ -34,7 +39,7 @@ add_test(NAME install.package
     -DBINDIR=${CMAKE_INSTALL_BINDIR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
     -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR} -DMANDIR=${CMAKE_INSTALL_MANDIR}
     -DCOMPLETIONDIR=${TRAJEX_BASH_COMPLETION_DIR} -DCMAKEDIR=${TRAJEX_INSTALL_CMAKEDIR}
-    -DLIBRARIES=${installed_libraries} -DPROGRAMS=${programs}
+    -DLIBRARIES=${installed_libraries} -DPROGRAMS=${programs} -DFULL_PROGRAM=${full_program}
     -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DC_COMPILER=${CMAKE_C_COMPILER} -DCOMPILER_LAUNCHER=${launcher} ${python_args}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

@@ -77,6 +77,13 @@ expect_match("${man}" "\\.TH TRAJEX \"1\"" "trajex.1")
 expect_match("${man}" "trajex \\\\- load, analyse and stylise" "trajex.1 name line")
 expect_match("${man}" "trajex exaggerate" "trajex.1 subcommands")
 expect_match("${man}" "keep(\\\\)?-feet" "trajex.1 subcommand options")
+# Render and plot are handed to trajex-full in LIBEXECDIR (cli/src/full_program.h): the
+# installed trajex finds it there, and their options are its.
+if(FULL_PROGRAM)
+  expect_file(${FULL_PROGRAM})
+  run(${trajex} plot --help)
+  expect_match("${run_output}" "--kind" "trajex plot --help, from the installed trajex-full")
+endif()
 run(${trajex} info ${TAKE})
 string(REGEX MATCH "joints: +([0-9]+)" _ "${run_output}")
 set(joints ${CMAKE_MATCH_1})

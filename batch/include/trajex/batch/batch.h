@@ -129,6 +129,10 @@ class Progress {
   bool terminal_;
 };
 
+// True when this process was started by mpirun/srun with more than one rank (read from the
+// launcher's environment, before MPI is initialised; see mpi_runner.h).
+bool launchedWithSeveralRanks();
+
 // All jobs on this machine, `threads` takes at a time (TBB).
 std::vector<TakeResult> runLocal(const std::vector<Job>& jobs, const OpOptions& options,
                                  const std::string& outDir, bool resume, int threads);

@@ -12,10 +12,6 @@
 
 namespace trajex::batch {
 
-// True when this process was started by mpirun/srun with more than one rank (read from the
-// launcher's environment, before MPI is initialised).
-bool launchedWithSeveralRanks();
-
 struct MpiOutcome {
   bool root = true;
   int ranks = 1;
