@@ -202,3 +202,9 @@ endif()
 
 add_subdirectory(fuzz)
 add_subdirectory(install)
+
+# The shell scripts users run (scripts/bench is run by hand, not by any other test): they parse.
+file(GLOB trajex_scripts ${PROJECT_SOURCE_DIR}/scripts/*)
+add_test(NAME scripts.parse
+  COMMAND bash -c "for script; do bash -n \"$script\" || exit 1; done" scripts ${trajex_scripts})
+set_tests_properties(scripts.parse PROPERTIES LABELS unit)

@@ -125,7 +125,10 @@ Action addInfoCommand(CLI::App& app) {
       return 0;
     }
     if (options->file.empty()) throw core::InputError("info", 0, "give a take FILE (or --formats)");
-    const core::io::Take take = ops::load(*options);
+    // What info prints needs the skeleton, the timing and the channels, none of the rotations.
+    ops::LoadRequest request = *options;
+    request.decoding = core::Decoding::ChannelsOnly;
+    const core::io::Take take = ops::load(request);
     if (*json)
       fmt::print("{}", ops::dump(infoJson(take)));
     else

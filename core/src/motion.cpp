@@ -32,7 +32,8 @@ inline void multiplyByAxisRotation(Eigen::Quaterniond& q, int axis, double halfA
 
 }  // namespace
 
-Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values) {
+Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values,
+                            Decoding decoding) {
   if (!(frameTime >= kMinFrameTime && frameTime <= kMaxFrameTime))
     throw InputError("expected a frame time from 1e-06 s (1 MHz) to 3600 s");
   if (values.cols() != skeleton.channelCount())
@@ -43,11 +44,13 @@ Motion Motion::fromChannels(const Skeleton& skeleton, double frameTime, ChannelM
   m.joints_ = skeleton.jointCount();
   m.frameTime_ = frameTime;
   m.channels_ = std::move(values);
-  m.decode(skeleton);
+  m.decoded_ = false;
+  if (decoding == Decoding::Full) m.decode(skeleton);
   return m;
 }
 
 void Motion::decode(const Skeleton& skeleton) {
+  decoded_ = true;
   const int n = joints_;
   const std::size_t frames = static_cast<std::size_t>(frames_);
   rotations_.resize(n * frames);
@@ -187,6 +190,7 @@ Motion Motion::slice(int first, int count) const {
   m.frames_ = count;
   m.joints_ = joints_;
   m.frameTime_ = frameTime_;
+  m.decoded_ = decoded_;
   m.channels_ = channels_.middleRows(first, count);
   m.translationSlot_ = translationSlot_;
   m.restOffsets_ = restOffsets_;

@@ -22,6 +22,7 @@ core::io::Take load(const LoadRequest& r) {
   core::io::ReadOptions read;
   read.skeletonPath = r.skeleton;
   read.amcFps = r.fps;
+  read.decoding = r.decoding;
   core::io::Take take = core::io::readTake(r.file, read);
   core::checkMemory(workingSetBytes(take), "working on " + take.motionPath);
   return take;

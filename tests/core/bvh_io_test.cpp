@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "test_data.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/kinematics.h"
@@ -151,6 +152,33 @@ TEST(Bvh, WriterLeavesNothingBehindOnFailure) {
       "OFFSET 0 1 0\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n";
   const Take t = parseBvh(text, "ok.bvh");
   EXPECT_THROW(writeBvh("/nonexistent-folder/out.bvh", t.skeleton, t.motion), InputError);
+}
+
+}  // namespace
+}  // namespace trajex::core::io
+
+namespace trajex::core::io {
+namespace {
+
+// `trajex info` reads the channels without decoding them: the same skeleton, timing and
+// channels as a full read, and no rotations until decode() (which then gives the full read's).
+TEST(Bvh, AReadOfTheChannelsAloneHasTheFullReadsChannels) {
+  const std::string walk = trajex::test::projectDataDir() + "/demo/walk.bvh";
+  const Take full = readBvh(walk);
+  Take channels = readBvh(walk, Decoding::ChannelsOnly);
+  ASSERT_TRUE(full.motion.isDecoded());
+  EXPECT_FALSE(channels.motion.isDecoded());
+  EXPECT_EQ(channels.skeleton.jointCount(), full.skeleton.jointCount());
+  EXPECT_EQ(channels.motion.frameCount(), full.motion.frameCount());
+  EXPECT_EQ(channels.motion.frameTime(), full.motion.frameTime());
+  EXPECT_EQ(channels.motion.channels(), full.motion.channels());
+  EXPECT_LT(channels.motion.memoryBytes(), full.motion.memoryBytes() / 2);
+  channels.motion.decode(channels.skeleton);
+  ASSERT_TRUE(channels.motion.isDecoded());
+  for (int j = 0; j < full.skeleton.jointCount(); ++j)
+    for (int f = 0; f < full.motion.frameCount(); f += 37)
+      EXPECT_EQ(channels.motion.localRotation(j, f).coeffs(),
+                full.motion.localRotation(j, f).coeffs());
 }
 
 }  // namespace

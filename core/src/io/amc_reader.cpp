@@ -201,7 +201,7 @@ bool looksLikeAmc(std::string_view head) {
 }
 
 Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& skeleton,
-                double fps) {
+                double fps, Decoding decoding) {
   if (!(fps >= 1 / kMaxFrameTime && fps <= 1 / kMinFrameTime))
     throw InputError(name, 0, "the frame rate must be from 1/3600 to 1e6 frames per second");
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
@@ -222,13 +222,14 @@ Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& 
         if (isRotation(ch[c])) values.col(skeleton.channelOffset(j) + c) *= k;
     }
   }
-  return Motion::fromChannels(skeleton, 1.0 / fps, std::move(values));
+  return Motion::fromChannels(skeleton, 1.0 / fps, std::move(values), decoding);
 }
 
-Take readAsfAmc(const std::string& asfPath, const std::string& amcPath, double fps) {
+Take readAsfAmc(const std::string& asfPath, const std::string& amcPath, double fps,
+                Decoding decoding) {
   Take take;
   take.skeleton = readAsf(asfPath);
-  take.motion = parseAmc(detail::readWholeFile(amcPath), amcPath, take.skeleton, fps);
+  take.motion = parseAmc(detail::readWholeFile(amcPath), amcPath, take.skeleton, fps, decoding);
   take.format = Format::AsfAmc;
   take.motionPath = amcPath;
   take.skeletonPath = asfPath;

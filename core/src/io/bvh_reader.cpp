@@ -316,7 +316,7 @@ bool looksLikeBvh(std::string_view head) {
   return head.substr(i, 9) == "HIERARCHY";
 }
 
-Take parseBvh(std::string_view text, const std::string& name) {
+Take parseBvh(std::string_view text, const std::string& name, Decoding decoding) {
   if (text.empty()) throw InputError(name, 0, "the file is empty; expected a BVH HIERARCHY");
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
@@ -338,7 +338,8 @@ Take parseBvh(std::string_view text, const std::string& name) {
     Skeleton probe(joints, LengthUnit{}, AngleUnit::Degrees);
     LengthUnit unit = guessLengthUnit(probe.restHeight());
     take.skeleton = Skeleton(std::move(joints), unit, AngleUnit::Degrees);
-    take.motion = Motion::fromChannels(take.skeleton, header.frameTime, std::move(values));
+    take.motion =
+        Motion::fromChannels(take.skeleton, header.frameTime, std::move(values), decoding);
   } catch (const InputError& e) {
     throw InputError(name, 0, e.what());
   }
@@ -348,9 +349,9 @@ Take parseBvh(std::string_view text, const std::string& name) {
   return take;
 }
 
-Take readBvh(const std::string& path) {
+Take readBvh(const std::string& path, Decoding decoding) {
   const std::string text = detail::readWholeFile(path);
-  return parseBvh(text, path);
+  return parseBvh(text, path, decoding);
 }
 
 }  // namespace trajex::core::io

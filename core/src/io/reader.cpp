@@ -71,13 +71,13 @@ bool sniffAmc(std::string_view h) {
 Take readBvhTake(const std::string& path, const ReadOptions& options) {
   if (!options.skeletonPath.empty())
     throw InputError(path, 0, "--skeleton is for AMC files; a BVH file has its own skeleton");
-  return readBvh(path);
+  return readBvh(path, options.decoding);
 }
 
 Take readAmcTake(const std::string& path, const ReadOptions& options) {
   const std::string asf =
       options.skeletonPath.empty() ? findSkeletonFor(path) : options.skeletonPath;
-  return readAsfAmc(asf, path, options.amcFps);
+  return readAsfAmc(asf, path, options.amcFps, options.decoding);
 }
 
 std::string findSkeletonFor(const std::string& amcPath) {

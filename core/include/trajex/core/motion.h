@@ -15,6 +15,11 @@
 
 namespace trajex::core {
 
+// What a motion is made with: the decoded rotations and translations too, or the raw channel
+// values alone, for what reads nothing else (`trajex info`: decoding is a fifth of reading a
+// take, and its quaternions take more memory than the channels).
+enum class Decoding { Full, ChannelsOnly };
+
 // One row per frame, one column per channel in skeleton order (Skeleton::channelOffset).
 using ChannelMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -24,7 +29,8 @@ class Motion {
 
   // Decodes raw channel values (angles in the skeleton's angle unit). Throws
   // InputError when the shape does not match the skeleton or frameTime <= 0.
-  static Motion fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values);
+  static Motion fromChannels(const Skeleton& skeleton, double frameTime, ChannelMatrix values,
+                             Decoding decoding = Decoding::Full);
 
   // Builds a motion from local rotations and translations (joint-major, jointCount × frames
   // each; translations are used only where the skeleton animates them) and encodes the raw
@@ -42,6 +48,9 @@ class Motion {
   double timeOf(int frame) const { return frame * frameTime_; }
 
   const ChannelMatrix& channels() const { return channels_; }
+  // False for a motion made with Decoding::ChannelsOnly: then only the timing and the channels
+  // may be read, until decode().
+  bool isDecoded() const { return decoded_; }
 
   const Eigen::Quaterniond& localRotation(int joint, int frame) const {
     return rotations_[static_cast<std::size_t>(joint) * frames_ + frame];
@@ -64,12 +73,16 @@ class Motion {
   // A copy holding frames [first, first + count).
   Motion slice(int first, int count) const;
 
- private:
+  // Decodes the channels (again) into rotations and translations: a motion made with
+  // Decoding::ChannelsOnly becomes a full one; `skeleton` is the one it was made for.
   void decode(const Skeleton& skeleton);
+
+ private:
 
   int frames_ = 0;
   int joints_ = 0;
   double frameTime_ = 1.0 / 120.0;
+  bool decoded_ = true;  // nothing to decode in an empty motion
   ChannelMatrix channels_;
   std::vector<Eigen::Quaterniond> rotations_;
   std::vector<Eigen::Vector3d> translations_;

@@ -15,6 +15,8 @@ struct LoadRequest {
   std::string file;                      // a take in any registered format
   std::string skeleton;                  // the ASF of an AMC take; empty: the one beside it
   double fps = core::io::kCmuFrameRate;  // of AMC takes, which store none
+  // ChannelsOnly for what reads only the skeleton, the timing and the raw channels (info).
+  core::Decoding decoding = core::Decoding::Full;
 };
 
 // Throws core::InputError naming the file (and line) or the option.

@@ -32,7 +32,8 @@ Skeleton readAsf(const std::string& path);
 Skeleton parseAsf(std::string_view text, const std::string& name);
 
 Motion parseAmc(std::string_view text, const std::string& name, const Skeleton& skeleton,
-                double fps = kCmuFrameRate);
-Take readAsfAmc(const std::string& asfPath, const std::string& amcPath, double fps = kCmuFrameRate);
+                double fps = kCmuFrameRate, Decoding decoding = Decoding::Full);
+Take readAsfAmc(const std::string& asfPath, const std::string& amcPath, double fps = kCmuFrameRate,
+                Decoding decoding = Decoding::Full);
 
 }  // namespace trajex::core::io

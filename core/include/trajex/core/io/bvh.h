@@ -18,9 +18,9 @@ namespace trajex::core::io {
 // True when the text starts (after white space) with the HIERARCHY keyword.
 bool looksLikeBvh(std::string_view head);
 
-Take readBvh(const std::string& path);
+Take readBvh(const std::string& path, Decoding decoding = Decoding::Full);
 // Parses BVH text held in memory; `name` is used in error messages.
-Take parseBvh(std::string_view text, const std::string& name);
+Take parseBvh(std::string_view text, const std::string& name, Decoding decoding = Decoding::Full);
 
 struct BvhWriteOptions {
   int precision = 0;  // significant digits; 0 = shortest text that reads back exactly

@@ -22,6 +22,7 @@ inline constexpr double kCmuFrameRate = 120.0;
 struct ReadOptions {
   std::string skeletonPath;       // the ASF for an AMC; found beside the AMC when empty
   double amcFps = kCmuFrameRate;  // AMC files store no frame rate
+  Decoding decoding = Decoding::Full;
 };
 
 struct ReaderRow {
