@@ -78,7 +78,6 @@ class Motion {
   void decode(const Skeleton& skeleton);
 
  private:
-
   int frames_ = 0;
   int joints_ = 0;
   double frameTime_ = 1.0 / 120.0;
