@@ -92,11 +92,9 @@ void validateOptions(const OpOptions& o) {
                            std::string(core::choiceName(o.op)) +
                                " writes no lengths; --units is for positions, exaggerate and "
                                "retarget");
-  if (o.units == core::OutputUnits::Centimetres && o.op != Op::Positions &&
-      o.takeExtension != ".bvh")
-    throw core::InputError("--units", 0,
-                           "a glTF take is in metres, as the glTF standard says; --units cm is "
-                           "for BVH and CSV");
+  if (o.op == Op::Exaggerate || o.op == Op::Retarget)
+    (void)core::io::takeUnits(o.units, "take" + o.takeExtension,
+                              "--take-format " + o.takeExtension.substr(1));
   switch (o.op) {
     case Op::Exaggerate:
       if (!std::isnan(o.amount) && (!std::isfinite(o.amount) || o.amount < 0 || o.amount > 100))
@@ -201,7 +199,7 @@ std::vector<std::pair<std::string, double>> process(const core::io::Take& take, 
   std::vector<std::pair<std::string, double>> figures;
   // Every op that writes lengths says what unit they are in; a glTF take is in metres.
   const core::OutputUnits takeUnits =
-      o.takeExtension == ".bvh" ? o.units : core::OutputUnits::Metres;
+      core::io::takeUnits(o.units, "take" + o.takeExtension, o.takeExtension);
   auto metresPerUnit = [&](const core::Skeleton& written, core::OutputUnits units) {
     figures.emplace_back("metres_per_unit",
                          core::outputLengthUnit(units, written.lengthUnit()).metresPerUnit);

@@ -64,13 +64,7 @@ core::OutputUnits parseUnits(const std::string& units) {
 }
 
 core::OutputUnits takeUnits(core::OutputUnits units, const std::string& path) {
-  if (!core::io::holdsSeveralTakes(path)) return units;
-  if (units == core::OutputUnits::Centimetres)
-    throw core::InputError("--units", 0,
-                           "'" + path +
-                               "' is glTF, which is in metres as the glTF standard says; --units "
-                               "cm is for BVH and CSV outputs");
-  return core::OutputUnits::Metres;
+  return core::io::takeUnits(units, path, "'" + path + "'");
 }
 
 double unitsScale(core::OutputUnits units, const core::Skeleton& skeleton) {

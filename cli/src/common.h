@@ -51,8 +51,7 @@ core::OutputUnits parseUnits(const std::string& units);
 // What --units scales in a take's output, for its help.
 inline constexpr const char* kTakeUnitsWhat =
     "a BVH output's offsets and translations (a glTF file is in metres)";
-// The unit a take written to `path` is in: a glTF file is in metres, as the glTF standard says,
-// so there --units may be only file or m; a BVH is in `units`.
+// The unit a take written to `path` is in (core::io::takeUnits): metres for glTF.
 core::OutputUnits takeUnits(core::OutputUnits units, const std::string& path);
 // The factor that turns `skeleton`'s lengths into `units`. A note on stderr says so when metres
 // or centimetres are asked of a take whose own unit was only guessed.

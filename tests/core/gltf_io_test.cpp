@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gltf_reader.h"
+#include "process.h"
 #include "test_data.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
@@ -26,14 +27,7 @@ using test::GltfFile;
 
 class Gltf : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("trajex-gltf-" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-           std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+  void SetUp() override { dir = test::freshTestFolder("gltf"); }
   void TearDown() override { fs::remove_all(dir); }
 
   // The take written to NAME (.glb or .gltf) and read back.

@@ -13,6 +13,7 @@
 
 #include "gltf_reader.h"
 #include "js_tools.h"
+#include "process.h"
 #include "test_data.h"
 #include "trajex/core/io/take_writer.h"
 #include "trajex/core/joint_names.h"
@@ -56,14 +57,7 @@ core::io::Take loadTake(const std::string& path) {
 
 class GltfRealData : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder = fs::temp_directory_path() /
-             ("trajex-gltf-real-" +
-              std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-              std::to_string(::getpid()));
-    fs::remove_all(folder);
-    fs::create_directories(folder);
-  }
+  void SetUp() override { folder = test::freshTestFolder("gltf-real"); }
   void TearDown() override { fs::remove_all(folder); }
 
   fs::path folder;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
 
 namespace trajex::core::io {
@@ -29,6 +30,16 @@ void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& 
 
 bool holdsSeveralTakes(const std::string& path) {
   return gltfContainerFor(path).has_value();
+}
+
+OutputUnits takeUnits(OutputUnits units, const std::string& path, const std::string& named) {
+  if (!holdsSeveralTakes(path)) return units;
+  if (units == OutputUnits::Centimetres)
+    throw InputError("--units", 0,
+                     named +
+                         " is glTF, which is in metres as the glTF standard says; --units cm is "
+                         "for BVH and CSV outputs");
+  return OutputUnits::Metres;
 }
 
 void writeTakes(const std::string& path, std::span<const GltfCharacter> characters,

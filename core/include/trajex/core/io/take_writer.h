@@ -9,6 +9,7 @@
 
 #include "trajex/core/io/gltf.h"
 #include "trajex/core/motion.h"
+#include "trajex/core/output_units.h"
 #include "trajex/core/skeleton.h"
 
 namespace trajex::core::io {
@@ -22,6 +23,11 @@ void writeTake(const std::string& path, const Skeleton& skeleton, const Motion& 
 
 // True when `path` names a take format that holds several characters in one file (glTF).
 bool holdsSeveralTakes(const std::string& path);
+
+// The unit a take written to `path` is in: a glTF file is in metres, as the glTF standard says,
+// so there `units` may be only file or m (InputError on --units otherwise, `named` saying which
+// output: "'x.glb'" or "--take-format glb"); a BVH is in `units`.
+OutputUnits takeUnits(OutputUnits units, const std::string& path, const std::string& named);
 
 // Several characters in one file (glTF only: holdsSeveralTakes), the animation named `name`.
 void writeTakes(const std::string& path, std::span<const GltfCharacter> characters,
