@@ -1,10 +1,10 @@
 // IK throughput on the bundled 31-joint walk: full-body targets from the cartoon filter, frames
-// solved per second with 1 and 2 threads. Goal: >= 5,000 frames/s on one core (a 10 s take at
-// 120 fps in under 0.25 s). And IK on deep chains, whose cost per frame must stay linear in the
-// joints.
+// solved per second with 1 and 2 threads. Goal: >= 20,000 frames/s on one core. And IK on deep
+// chains, whose cost per frame must stay linear in the joints.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -37,6 +37,12 @@ void BM_IkFullBody(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(0));
   state.counters["mean_iterations"] = report.meanIterations;
   state.counters["bone_error"] = report.boneLengthError;
+  // The fit, to compare solvers by: the worst joint's RMS and largest miss (file units).
+  double rms = 0, largest = 0;
+  for (double v : report.trackingRms) rms = std::max(rms, v);
+  for (double v : report.trackingMax) largest = std::max(largest, v);
+  state.counters["tracking_rms"] = rms;
+  state.counters["tracking_max"] = largest;
 }
 BENCHMARK(BM_IkFullBody)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

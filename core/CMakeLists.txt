@@ -13,6 +13,7 @@ add_library(trajex_core
   src/convolution.cpp
   src/trajectory_filter.cpp
   src/endpoint_fit.cpp
+  src/tree_block_cholesky.cpp
   src/ik.cpp
   src/retarget.cpp
   src/motion_join.cpp

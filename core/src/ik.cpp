@@ -17,6 +17,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/joint_names.h"
 #include "trajex/core/kinematics.h"
+#include "tree_block_cholesky.h"
 
 namespace trajex::core {
 
@@ -54,6 +55,8 @@ Eigen::Vector3d logMap(const Eigen::Quaterniond& q0) {
   return v * (2.0 * std::atan2(s, sign * q0.w()) / s);
 }
 
+constexpr double kPolishedStep = 1e-5;  // radians
+
 // Everything about the skeleton the solver reuses on every frame.
 struct Model {
   const Skeleton* skeleton = nullptr;
@@ -64,10 +67,12 @@ struct Model {
   std::vector<int> roots;         // joints whose translation is solved
   std::vector<int> rootOf;        // per joint: its root
   std::vector<int> rootSlot;      // per joint: first unknown of its root's translation, or -1
-  std::vector<std::vector<int>> movers;  // per joint: active strict ancestors (dense solves)
   int unknowns = 0;
   double scale = 1;   // mean bone length
   bool dense = true;  // normal equations and Cholesky; else matrix-free conjugate gradients
+  // The tree of the unknowns' 3-blocks (a rotation's parent is the nearest rotation above it, the
+  // top one's its root's translation) that the Cholesky factorises along (dense solves).
+  TreeBlockCholesky tree;
 };
 
 Model buildModel(const Skeleton& s, IkLinearSolver solver = IkLinearSolver::Dense) {
@@ -105,14 +110,19 @@ Model buildModel(const Skeleton& s, IkLinearSolver solver = IkLinearSolver::Dens
   }
   m.dense = solver == IkLinearSolver::Dense ||
             (solver == IkLinearSolver::Auto && m.unknowns <= kDenseIkUnknowns);
-  // The ancestor lists cost joints × depth; only the dense assembly reads them.
-  if (m.dense) m.movers.resize(m.joints);
+  // The factor's blocks cost unknowns × depth; only the dense solves keep them.
+  if (m.dense) {
+    std::vector<int> nodeParent(m.unknowns / 3, -1);
+    for (int j : m.activeJoints) {
+      int a = m.parent[j];
+      while (a >= 0 && m.active[a] < 0) a = m.parent[a];
+      nodeParent[m.active[j]] = a >= 0 ? m.active[a] : m.rootSlot[j] >= 0 ? m.rootSlot[j] / 3 : -1;
+    }
+    m.tree = TreeBlockCholesky(nodeParent);
+  }
   double total = 0;
   int bones = 0;
   for (int j = 0; j < m.joints; ++j) {
-    if (m.dense)
-      for (int a = m.parent[j]; a >= 0; a = m.parent[a])
-        if (m.active[a] >= 0) m.movers[j].push_back(a);
     if (m.parent[j] >= 0) {
       total += s.joint(j).offset.norm();
       ++bones;
@@ -128,6 +138,8 @@ struct Pose {
   std::vector<Eigen::Vector3d> translation;
   std::vector<Eigen::Quaterniond> world;
   std::vector<Eigen::Vector3d> position;
+  // Per joint: log(local · reference⁻¹), the pull's residual, as the cost last found it.
+  std::vector<Eigen::Vector3d> poseResidual;
 
   void forward(const Model& m) {
     for (int j = 0; j < m.joints; ++j) {
@@ -186,33 +198,33 @@ class FrameSolver {
       : m_(m),
         options_(options),
         limits_(limits),
-        h_(m.dense ? m.unknowns : 0, m.dense ? m.unknowns : 0),
-        damped_(h_.rows(), h_.cols()),
+        tree_(m.tree),
         g_(m.unknowns),
-        step_(m.unknowns) {
+        step_(m.unknowns),
+        damping_(m.unknowns) {
+    const std::size_t blocks = static_cast<std::size_t>(m.unknowns / 3);
+    block_.resize(blocks);
+    poseBlock_.assign(blocks, Eigen::Matrix3d::Zero());
+    relative_.resize(m.joints);
+    sum_.resize(m.joints);
+    moment_.resize(m.joints);
+    subtreeWeight_.resize(m.joints);
+    subtreeFirstMoment_.resize(m.joints);
+    subtreeSecondMoment_.resize(m.joints);
     if (!m.dense) {
-      const std::size_t blocks = static_cast<std::size_t>(m.unknowns / 3);
-      block_.resize(blocks);
-      poseBlock_.assign(blocks, Eigen::Matrix3d::Zero());
       preconditioner_.resize(blocks);
-      damping_.resize(m.unknowns);
       residual_.resize(m.unknowns);
       direction_.resize(m.unknowns);
       product_.resize(m.unknowns);
       scaled_.resize(m.unknowns);
-      relative_.resize(m.joints);
       spin_.resize(m.joints);
       lever_.resize(m.joints);
-      sum_.resize(m.joints);
-      moment_.resize(m.joints);
-      subtreeWeight_.resize(m.joints);
-      subtreeFirstMoment_.resize(m.joints);
-      subtreeSecondMoment_.resize(m.joints);
     }
     pose_.local.resize(m.joints);
     pose_.translation.resize(m.joints);
     pose_.world.resize(m.joints);
     pose_.position.resize(m.joints);
+    pose_.poseResidual.resize(m.joints);
     trial_ = pose_;
   }
 
@@ -222,10 +234,17 @@ class FrameSolver {
   void linearise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
                  double poseWeight, Eigen::MatrixXd& h, Eigen::VectorXd& g) {
     pose_.forward(m_);
-    assemble(targets, reference, poseWeight);
+    costOf(pose_, targets, reference, poseWeight);
+    assemble(targets, poseWeight);
     g = g_;
     if (m_.dense) {
-      h = h_.selfadjointView<Eigen::Lower>();
+      h = blockDiagonal();
+      for (int k = 0; k < tree_.nodeCount(); ++k)
+        for (int t = 0; t < tree_.depth(k); ++t) {
+          const Eigen::Index row = 3 * k, column = 3 * tree_.ancestor(k, t);
+          h.block<3, 3>(row, column) = tree_.coupling(k, t);
+          h.block<3, 3>(column, row) = tree_.coupling(k, t).transpose();
+        }
       return;
     }
     // Column by column from the matrix-free product.
@@ -261,20 +280,24 @@ class FrameSolver {
             bool coldStart) {
     const double poseWeight = options_.poseWeight * m_.scale * m_.scale;
     // A cold start (the first frame of a chunk) is far from the solution; later frames start
-    // next to it. Converging the first frame fully keeps the next ones from jumping.
+    // next to it. A larger budget for the first frame keeps the next ones from jumping.
     const int budget = coldStart ? 25 * options_.maxIterations : options_.maxIterations;
-    int used = minimise(targets, reference, poseWeight, budget, 0.0, 1e-3);
+    // Targets that bones of fixed length cannot meet leave a residual that Gauss–Newton
+    // approaches only linearly; once a step turns no joint by more than options_.settledStep,
+    // what is left moves joints by millimetres at most, and the polish follows.
+    int used = minimise(targets, reference, poseWeight, budget, 0.0, 1e-3, options_.settledStep);
     // Polish: Gauss-Newton on the positions alone, with a tiny Tikhonov term on the step so that
     // directions the positions do not see stay where the pull put them. Reachable targets are
-    // then met to rounding; unreachable ones move only a little.
-    used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8);
+    // then met to rounding (it converges quadratically there, so a step under kPolishedStep
+    // leaves an error of its square); unreachable ones move only a little.
+    used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8, kPolishedStep);
     return used;
   }
 
  private:
   int minimise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
                double poseWeight, int maxIterations, double stepRegularisation,
-               double initialDamping) {
+               double initialDamping, double settledStep) {
     const double tolerance = options_.tolerance * std::max(1.0, m_.scale);
     pose_.forward(m_);
     double cost = costOf(pose_, targets, reference, poseWeight);
@@ -282,7 +305,7 @@ class FrameSolver {
     int iterations = 0;
     while (iterations < maxIterations) {
       ++iterations;
-      assemble(targets, reference, poseWeight);
+      assemble(targets, poseWeight);
       bool improved = false;
       for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
         const bool solved = m_.dense
@@ -305,10 +328,22 @@ class FrameSolver {
           lambda *= 10;
         }
       }
-      // Converged: no step helps, or the step is tiny.
-      if (!improved || step_.norm() < tolerance) break;
+      // Converged: no step helps, or the step is tiny, or it turned no joint by more than
+      // settledStep radians (and moved no root by more than that share of a bone).
+      if (!improved || step_.norm() < tolerance || largestMove() < settledStep) break;
     }
     return iterations;
+  }
+
+  // The largest rotation of the last step (radians) or move of a root over the mean bone.
+  double largestMove() const {
+    const int rotations = 3 * static_cast<int>(m_.activeJoints.size());
+    double largest = 0;
+    for (int b = 0; b < m_.unknowns / 3; ++b) {
+      const double n = step_.segment<3>(3 * b).norm();
+      largest = std::max(largest, 3 * b < rotations ? n : n / m_.scale);
+    }
+    return largest;
   }
 
   // Damping of unknown i: λ·(H_ii + pose weight) plus the Tikhonov term; unknowns nothing
@@ -317,17 +352,20 @@ class FrameSolver {
     return (hii == 0 ? 1.0 : 0.0) + lambda * (hii + poseWeight + 1e-12) + regularisation;
   }
 
+  void setDamping(double lambda, double poseWeight, double regularisation) {
+    for (std::size_t b = 0; b < block_.size(); ++b)
+      for (int i = 0; i < 3; ++i)
+        damping_[static_cast<Eigen::Index>(3 * b) + i] =
+            damping(block_[b](i, i), lambda, poseWeight, regularisation);
+  }
+
+  // Cholesky along the tree of the unknowns: no fill-in, Σ depth² block products.
   bool solveDense(double lambda, double poseWeight, double regularisation) {
-    damped_ = h_;
-    for (int i = 0; i < m_.unknowns; ++i)
-      damped_(i, i) += damping(h_(i, i), lambda, poseWeight, regularisation);
-    // The unblocked Cholesky is faster than Eigen's blocked one at these sizes (about 75
-    // unknowns for a CMU skeleton), which spends its time in tiny matrix products.
-    if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(damped_) >= 0) return false;
+    setDamping(lambda, poseWeight, regularisation);
+    if (!tree_.factor(block_, damping_)) return false;
     step_ = -g_;
-    damped_.triangularView<Eigen::Lower>().solveInPlace(step_);
-    damped_.triangularView<Eigen::Lower>().adjoint().solveInPlace(step_);
-    return true;
+    tree_.solve(step_);
+    return step_.allFinite();
   }
 
   // Preconditioned conjugate gradients on (JᵀWJ + pose term + damping)·Δ = −g, never forming
@@ -336,13 +374,10 @@ class FrameSolver {
   bool solveIterative(const FrameTargets& t, double lambda, double poseWeight,
                       double regularisation) {
     constexpr int kMaxIterations = 60;
+    setDamping(lambda, poseWeight, regularisation);
     for (std::size_t b = 0; b < block_.size(); ++b) {
       Eigen::Matrix3d p = block_[b];
-      for (int i = 0; i < 3; ++i) {
-        const double d = damping(block_[b](i, i), lambda, poseWeight, regularisation);
-        damping_[static_cast<Eigen::Index>(3 * b) + i] = d;
-        p(i, i) += d;
-      }
+      p.diagonal() += damping_.segment<3>(static_cast<Eigen::Index>(3 * b));
       const Eigen::LLT<Eigen::Matrix3d> llt(p);
       if (llt.info() != Eigen::Success) return false;
       preconditioner_[b] = llt.solve(Eigen::Matrix3d::Identity());
@@ -423,11 +458,14 @@ class FrameSolver {
       if (m_.rootSlot[r] >= 0) y.segment<3>(m_.rootSlot[r]) = sum_[r];
   }
 
-  // The gradient and the 3×3 diagonal blocks of JᵀWJ for the iterative solve, in O(joints):
-  // H_jj = Σ_{k below j} w_k (|d|² I − d dᵀ) with d = p_k − p_j, from the subtree sums of w,
-  // w·p and w·p pᵀ. Positions are taken relative to the first root so the sums do not cancel.
-  void assembleIterative(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
-                         double poseWeight) {
+  // Normal equations H·Δ = −g of the linearised cost, from subtree sums of w, w·p and w·p pᵀ
+  // (positions relative to the first root so the sums do not cancel): the gradient and the 3×3
+  // diagonal blocks H_jj = Σ_{k below j} w_k (|d|² I − d dᵀ), d = p_k − p_j, for both solves, and
+  // for the dense one the blocks between a rotation and each unknown above it,
+  //   H_ja = Σ_{k below j} w_k ((d_a·d_j) I − d_a d_jᵀ), d_a = p_k − p_a (a rotation),
+  //   H_jt = [Σ_{k below j} w_k d_j]×                                 (a root's translation),
+  // each from the sums over j's subtree in a few 3×3 products.
+  void assemble(const FrameTargets& t, double poseWeight) {
     const Eigen::Vector3d origin = pose_.position[m_.roots.front()];
     for (int k = 0; k < m_.joints; ++k) {
       relative_[k] = pose_.position[k] - origin;
@@ -456,93 +494,68 @@ class FrameSolver {
                                 subtreeWeight_[j] * q * q.transpose();
       block_[m_.active[j]] = m.trace() * Eigen::Matrix3d::Identity() - m;
     }
+    if (m_.dense) assembleCouplings();
     const std::size_t rootBase = m_.activeJoints.size();
     for (std::size_t r = 0; r < m_.roots.size(); ++r)
       if (m_.rootSlot[m_.roots[r]] >= 0)
         block_[rootBase + r] = subtreeWeight_[m_.roots[r]] * Eigen::Matrix3d::Identity();
-    addPoseTerm(reference, poseWeight, [&](int ia, const Eigen::Matrix3d& h) {
+    addPoseTerm(poseWeight, [&](int ia, const Eigen::Matrix3d& h) {
       poseBlock_[ia / 3] = h;
       block_[ia / 3] += h;
     });
   }
 
-  // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹); the update
+  // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹) (from the last costOf
+  // of the pose); the update
   // Q_j ← exp(W_pᵀω)·Q_j moves it by A·ω with A = J_l⁻¹(φ_j)·W_pᵀ. Adds Aᵀφ to the gradient
   // and hands each joint's block AᵀA (weighted) to `addBlock`.
   template <class AddBlock>
-  void addPoseTerm(const std::vector<Eigen::Quaterniond>& reference, double poseWeight,
-                   AddBlock addBlock) {
+  void addPoseTerm(double poseWeight, AddBlock addBlock) {
     for (int j : m_.activeJoints) {
       const int ia = 3 * m_.active[j];
       const int p = m_.parent[j];
       const Eigen::Matrix3d wpT =
           p >= 0 ? Eigen::Matrix3d(pose_.world[p].conjugate().toRotationMatrix())
                  : Eigen::Matrix3d::Identity();
-      const Eigen::Vector3d phi = logMap(pose_.local[j] * reference[j].conjugate());
+      const Eigen::Vector3d& phi = pose_.poseResidual[j];
       const Eigen::Matrix3d a = leftJacobianInverse(phi) * wpT;
       addBlock(ia, Eigen::Matrix3d(poseWeight * a.transpose() * a));
       g_.segment<3>(ia) += poseWeight * a.transpose() * phi;
     }
   }
 
-  double costOf(const Pose& p, const FrameTargets& t,
-                const std::vector<Eigen::Quaterniond>& reference, double poseWeight) const {
+  // The cost at p (after p.forward), keeping the pull's residuals for the next assembly.
+  double costOf(Pose& p, const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
+                double poseWeight) const {
     double c = 0;
     for (int k = 0; k < m_.joints; ++k)
       if (t.weight[k] > 0) c += t.weight[k] * (p.position[k] - t.point[k]).squaredNorm();
-    for (int j : m_.activeJoints)
-      c += poseWeight * logMap(p.local[j] * reference[j].conjugate()).squaredNorm();
+    for (int j : m_.activeJoints) {
+      p.poseResidual[j] = logMap(p.local[j] * reference[j].conjugate());
+      c += poseWeight * p.poseResidual[j].squaredNorm();
+    }
     return c;
   }
 
-  // Normal equations H·Δ = −g of the linearised cost, built block by block: a target k only
-  // couples the unknowns of its own ancestors, so this costs a few 3×3 products per target.
-  // Only the lower triangle of H is filled.
-  void assemble(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
-                double poseWeight) {
-    if (m_.dense)
-      assembleDense(t, reference, poseWeight);
-    else
-      assembleIterative(t, reference, poseWeight);
-  }
-
-  void assembleDense(const FrameTargets& t, const std::vector<Eigen::Quaterniond>& reference,
-                     double poseWeight) {
-    h_.setZero();
-    g_.setZero();
-    for (int k = 0; k < m_.joints; ++k) {
-      const double w = t.weight[k];
-      if (w <= 0) continue;
-      const Eigen::Vector3d r = pose_.position[k] - t.point[k];
-      const auto& movers = m_.movers[k];
-      const int ri = m_.rootSlot[k];
-      const bool translated = ri >= 0;
-      if (translated) {
-        h_.block<3, 3>(ri, ri).diagonal().array() += w;
-        g_.segment<3>(ri) += w * r;
-      }
-      for (std::size_t a = 0; a < movers.size(); ++a) {
-        const int ia = 3 * m_.active[movers[a]];
-        const Eigen::Vector3d va = pose_.position[k] - pose_.position[movers[a]];
-        // J_ka = −[va]×:  J_kaᵀ r = va × r.
-        g_.segment<3>(ia) += w * va.cross(r);
-        if (translated) {
-          const Eigen::Matrix3d c = -w * cross(va);  // J_ktᵀ J_ka = J_ka
-          h_.block<3, 3>(ri, ia) += c;
+  void assembleCouplings() {
+    for (int j : m_.activeJoints) {
+      const int node = m_.active[j];
+      const Eigen::Vector3d& q = relative_[j];
+      const Eigen::Vector3d& s1 = subtreeFirstMoment_[j];
+      const Eigen::Matrix3d s2MinusQ = subtreeSecondMoment_[j] - s1 * q.transpose();
+      const Eigen::Vector3d s1MinusQ = s1 - subtreeWeight_[j] * q;
+      for (int i = 0; i < tree_.depth(node); ++i) {
+        const int above = tree_.ancestor(node, i);
+        if (above >= static_cast<int>(m_.activeJoints.size())) {
+          tree_.coupling(node, i) = cross(s1MinusQ);
+          continue;
         }
-        for (std::size_t b = 0; b <= a; ++b) {
-          const int ib = 3 * m_.active[movers[b]];
-          const Eigen::Vector3d vb = pose_.position[k] - pose_.position[movers[b]];
-          // Lower triangle only (ib >= ia: movers[b] descends from movers[a]; the Cholesky reads
-          // no more): J_kbᵀ J_ka = [vb]×ᵀ [va]× = (va·vb) I − va vbᵀ.
-          Eigen::Matrix3d block = -w * va * vb.transpose();
-          block.diagonal().array() += w * va.dot(vb);
-          h_.block<3, 3>(ib, ia) += block;
-        }
+        // Σ w (p − p_a)(p − p_j)ᵀ = (S2 − S1 qᵀ) − a (S1 − S0 q)ᵀ.
+        const Eigen::Vector3d& a = relative_[m_.activeJoints[above]];
+        const Eigen::Matrix3d m = s2MinusQ - a * s1MinusQ.transpose();
+        tree_.coupling(node, i) = m.trace() * Eigen::Matrix3d::Identity() - m;
       }
     }
-    addPoseTerm(reference, poseWeight,
-                [&](int ia, const Eigen::Matrix3d& h) { h_.block<3, 3>(ia, ia) += h; });
   }
 
   void applyStep(Pose& p, const Eigen::VectorXd& step) const {
@@ -565,12 +578,15 @@ class FrameSolver {
   const IkOptions& options_;
   const LimitProjector& limits_;
   Pose pose_, trial_;
-  Eigen::MatrixXd h_, damped_;  // dense solves
-  Eigen::VectorXd g_, step_;
-  // Iterative solves: per 3-unknown block, per joint.
-  std::vector<Eigen::Matrix3d> block_, poseBlock_, preconditioner_;
-  Eigen::VectorXd damping_, residual_, direction_, product_, scaled_;
-  std::vector<Eigen::Vector3d> relative_, spin_, lever_, sum_, moment_;
+  TreeBlockCholesky tree_;  // dense solves: the couplings and the factor
+  Eigen::VectorXd g_, step_, damping_;
+  // Per 3-unknown block: H's diagonal, the pose term's share of it; per joint: subtree sums.
+  std::vector<Eigen::Matrix3d> block_, poseBlock_;
+  std::vector<Eigen::Vector3d> relative_, sum_, moment_;
+  // Iterative solves.
+  std::vector<Eigen::Matrix3d> preconditioner_;
+  Eigen::VectorXd residual_, direction_, product_, scaled_;
+  std::vector<Eigen::Vector3d> spin_, lever_;
   std::vector<double> subtreeWeight_;
   std::vector<Eigen::Vector3d> subtreeFirstMoment_;
   std::vector<Eigen::Matrix3d> subtreeSecondMoment_;
@@ -990,7 +1006,8 @@ Eigen::MatrixXd positionJacobian(const Skeleton& s, const std::vector<Eigen::Qua
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(3 * model.joints, model.unknowns);
   for (int k = 0; k < model.joints; ++k) {
     if (model.rootSlot[k] >= 0) j.block<3, 3>(3 * k, model.rootSlot[k]).setIdentity();
-    for (int a : model.movers[k]) j.block<3, 3>(3 * k, 3 * model.active[a]) = -cross(p[k] - p[a]);
+    for (int a = model.parent[k]; a >= 0; a = model.parent[a])
+      if (model.active[a] >= 0) j.block<3, 3>(3 * k, 3 * model.active[a]) = -cross(p[k] - p[a]);
   }
   return j;
 }

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "test_data.h"
 #include "trajex/core/endpoint_fit.h"
@@ -51,6 +53,54 @@ TEST(IkRealData, IdentityTargetsReturnTheTake) {
     const IkResult r = solveIk(take.skeleton, take.motion, p);
     EXPECT_LT((r.positions.data() - p.data()).cwiseAbs().maxCoeff(), 1e-6);
     EXPECT_LE(r.report.boneLengthError, 1e-9);
+  }
+}
+
+// The solver stops a frame once its steps are small (IkOptions::settledStep) instead of after a
+// fixed count. On full-body cartoon targets it must be as close to a solve run to convergence as
+// four iterations per frame are (each joint's tracking RMS, and the 99th percentile of the
+// joints' distance to the converged ones), within 2 mm, in fewer iterations.
+TEST(IkRealData, SettledSolveIsAsCloseToConvergedAsFixedIterations) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  for (const std::string& path :
+       {test::projectDataDir() + "/demo/walk.bvh", dir + "/asf-amc/86/86_01.amc"}) {
+    SCOPED_TRACE(path);
+    io::Take take = io::readTake(path);
+    take.motion = take.motion.slice(0, std::min(1200, take.motion.frameCount()));
+    const Trajectories p = jointPositions(take.skeleton, take.motion);
+    const Trajectories targets =
+        cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+    auto solve = [&](double settledStep, int iterations) {
+      IkOptions options;
+      options.settledStep = settledStep;
+      options.maxIterations = iterations;
+      return solveIk(take.skeleton, take.motion, targets, options);
+    };
+    const IkResult settled = solve(IkOptions{}.settledStep, 4);
+    const IkResult fixed = solve(0, 4);
+    const IkResult converged = solve(0, 40);
+    // Largest relative difference of a joint's tracking RMS, and the 99th percentile distance.
+    auto distance = [&](const IkResult& r, double& rms, double& p99) {
+      rms = 0;
+      for (std::size_t j = 0; j < r.report.trackingRms.size(); ++j)
+        rms = std::max(rms, std::abs(r.report.trackingRms[j] - converged.report.trackingRms[j]) /
+                                (converged.report.trackingRms[j] + 1e-12));
+      std::vector<double> gap;
+      for (int j = 0; j < p.jointCount(); ++j)
+        for (int f = 0; f < p.frameCount(); ++f)
+          gap.push_back((r.positions.position(j, f) - converged.positions.position(j, f)).norm());
+      const auto at = gap.begin() + static_cast<std::ptrdiff_t>(gap.size() * 99 / 100);
+      std::nth_element(gap.begin(), at, gap.end());
+      p99 = *at;
+    };
+    double settledRms = 0, settledP99 = 0, fixedRms = 0, fixedP99 = 0;
+    distance(settled, settledRms, settledP99);
+    distance(fixed, fixedRms, fixedP99);
+    const double twoMillimetres = 0.002 / take.skeleton.lengthUnit().metresPerUnit;
+    EXPECT_LT(settledRms, 1.5 * fixedRms + 1e-3);
+    EXPECT_LT(settledP99, std::max(1.5 * fixedP99, twoMillimetres));
+    EXPECT_LE(settled.report.boneLengthError, 1e-9);
+    EXPECT_LT(settled.report.meanIterations, 0.8 * fixed.report.meanIterations);
   }
 }
 

@@ -14,12 +14,13 @@
 //
 // The linear system of each step is solved one of two ways. Skeletons of up to
 // kDenseIkUnknowns unknowns (every capture rig trajex has met: a CMU skeleton has 75) assemble
-// the normal equations and factor them (Cholesky), which costs the cube of the unknowns. Larger
-// ones never form the matrix: conjugate gradients with a 3×3 block-diagonal preconditioner,
-// where each product with JᵀWJ is one pass down the tree and one back up (the rotations of a
-// joint's ancestors summed on the way down, the weighted residuals of its descendants on the way
-// up), with a fixed cap on the iterations. Work and memory per frame are then linear in the
-// joints, however deep the chains.
+// the normal equations from subtree sums and factor them (Cholesky) along the tree of the
+// unknowns, which creates no fill-in: Σ depth² 3×3 block products rather than the cube of the
+// unknowns (tree_block_cholesky.h). Larger ones never form the matrix: conjugate gradients with a
+// 3×3 block-diagonal preconditioner, where each product with JᵀWJ is one pass down the tree and one
+// back up (the rotations of a joint's ancestors summed on the way down, the weighted residuals of
+// its descendants on the way up), with a fixed cap on the iterations. Work and memory per frame are
+// then linear in the joints, however deep the chains.
 
 #include <functional>
 #include <stdexcept>
@@ -60,6 +61,11 @@ enum class IkLinearSolver {
 struct IkOptions {
   int maxIterations = 4;
   double tolerance = 1e-9;  // stop when the step is this small (relative to the skeleton size)
+  // Stop a frame's solve with the pull once a step turns no joint by more than this (radians)
+  // and moves no root by more than this share of the mean bone; 0 = run maxIterations. Targets
+  // that rigid bones cannot meet are approached only linearly, and what is left moves joints by
+  // a few millimetres at most (tested against a converged solve on real takes).
+  double settledStep = 1e-2;
   std::vector<double> jointWeights;  // per joint; empty = 1 for every joint
   std::vector<double> frameWeights;  // per frame and joint (frame-major); replaces jointWeights
   double poseWeight = 1e-2;  // pull towards the original rotations, relative to the bone scale
