@@ -55,6 +55,14 @@ if(TRAJEX_FFTW)
   find_package(Threads REQUIRED)
   target_link_libraries(trajex_core PRIVATE ${FFTW3_THREADS_LIBRARY} ${FFTW3_LIBRARY} Threads::Threads)
 endif()
+# In the sanitizer build, UBSan's checks on every Eigen access keep clang from inlining the IK
+# solver's 3×3 block algebra: its factorisation ran 18× slower than in the release build (ASan
+# alone: 1.3×), and a scene test with a contact took 159 s instead of 6. The solver's two files
+# are built with ASan only; every other file, and every test, keeps both.
+if(TRAJEX_SANITIZE)
+  set_source_files_properties(src/ik.cpp src/tree_block_cholesky.cpp PROPERTIES COMPILE_OPTIONS
+                              -fno-sanitize=undefined)
+endif()
 target_compile_features(trajex_core PUBLIC cxx_std_20)
 trajex_set_warnings(trajex_core)
 trajex_install_library(trajex_core)

@@ -505,10 +505,9 @@ class FrameSolver {
     });
   }
 
-  // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹) (from the last costOf
-  // of the pose); the update
-  // Q_j ← exp(W_pᵀω)·Q_j moves it by A·ω with A = J_l⁻¹(φ_j)·W_pᵀ. Adds Aᵀφ to the gradient
-  // and hands each joint's block AᵀA (weighted) to `addBlock`.
+  // The pull towards the reference pose: residual φ_j = log(Q_j·ref⁻¹), as the last costOf of
+  // the pose left it; the update Q_j ← exp(W_pᵀω)·Q_j moves it by A·ω with A = J_l⁻¹(φ_j)·W_pᵀ.
+  // Adds Aᵀφ to the gradient and hands each joint's block AᵀA (weighted) to `addBlock`.
   template <class AddBlock>
   void addPoseTerm(double poseWeight, AddBlock addBlock) {
     for (int j : m_.activeJoints) {
