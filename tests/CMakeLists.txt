@@ -41,6 +41,8 @@ trajex_set_warnings(trajex_gltf_reader)
 trajex_add_test(core_unit_tests LABEL unit
   SOURCES core/choices_test.cpp core/rotation_test.cpp core/skeleton_test.cpp core/kinematics_test.cpp core/filter_test.cpp core/ik_test.cpp
   LIBS trajex::core)
+# ik_test.cpp checks the solver's tree Cholesky (core/src/tree_block_cholesky.h) on its own too.
+target_include_directories(core_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
     core/gltf_io_test.cpp

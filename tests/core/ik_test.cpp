@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 
 #include "trajex/core/error.h"
 #include "trajex/core/kinematics.h"
 #include "trajex/core/limits.h"
+#include "tree_block_cholesky.h"
 
 namespace trajex::core {
 namespace {
@@ -263,6 +265,54 @@ TEST(Ik, DeepestChainIsSolvedRigidly) {
   const double moved = (targets.data() - p.data()).cwiseAbs().maxCoeff();
   EXPECT_GT(moved, 10);
   EXPECT_LT(worst, 0.02 * moved);
+}
+
+// The tree Cholesky against Eigen's dense one, on a forest with a chain, a branching and a
+// lone node, in an order where some parents come after their children. H = MᵀM + I for a
+// random M with the tree's pattern (a block only towards an ancestor) has exactly the pattern
+// the factor assumes.
+TEST(TreeBlockCholesky, SolvesLikeADenseCholesky) {
+  const std::vector<int> parent = {3, -1, 1, 1, 2, 4, 5, 0, -1, 3};
+  const int n = static_cast<int>(parent.size());
+  TreeBlockCholesky tree(parent);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> d(0, 1);
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  for (int k = 0; k < n; ++k) {
+    m.block<3, 3>(3 * k, 3 * k) = Eigen::Matrix3d::NullaryExpr([&] { return d(rng); });
+    for (int a = parent[k]; a >= 0; a = parent[a])
+      m.block<3, 3>(3 * k, 3 * a) = Eigen::Matrix3d::NullaryExpr([&] { return d(rng); });
+  }
+  const Eigen::MatrixXd h = m.transpose() * m + Eigen::MatrixXd::Identity(3 * n, 3 * n);
+  std::vector<Eigen::Matrix3d> diagonal(n);
+  for (int k = 0; k < n; ++k) {
+    ASSERT_EQ(tree.depth(k) > 0, parent[k] >= 0);
+    for (int t = 0; t < tree.depth(k); ++t) {
+      const int a = tree.ancestor(k, t);
+      tree.coupling(k, t) = h.block<3, 3>(3 * k, 3 * a);
+    }
+    diagonal[k] = h.block<3, 3>(3 * k, 3 * k);
+  }
+  // Outside the tree's pattern H is zero.
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      bool related = i == j;
+      for (int a = parent[i]; a >= 0; a = parent[a]) related |= a == j;
+      for (int a = parent[j]; a >= 0; a = parent[a]) related |= a == i;
+      if (!related) {
+        ASSERT_EQ((h.block<3, 3>(3 * i, 3 * j).norm()), 0.0) << i << " " << j;
+      }
+    }
+  const Eigen::VectorXd damping = Eigen::VectorXd::Constant(3 * n, 0.5);
+  ASSERT_TRUE(tree.factor(diagonal, damping));
+  const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(3 * n, [&] { return d(rng); });
+  Eigen::VectorXd x = b;
+  tree.solve(x);
+  const Eigen::MatrixXd damped = h + Eigen::MatrixXd(damping.asDiagonal());
+  EXPECT_LT((x - damped.llt().solve(b)).norm(), 1e-10 * x.norm());
+  // Not positive definite: refused, as Eigen's LLT would.
+  diagonal[6](1, 1) = -1e3;
+  EXPECT_FALSE(tree.factor(diagonal, damping));
 }
 
 TEST(Ik, RejectsMismatchedTargets) {
