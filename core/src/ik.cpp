@@ -499,6 +499,11 @@ class FrameSolver {
     for (std::size_t r = 0; r < m_.roots.size(); ++r)
       if (m_.rootSlot[m_.roots[r]] >= 0)
         block_[rootBase + r] = subtreeWeight_[m_.roots[r]] * Eigen::Matrix3d::Identity();
+    // The polish has no pull: nothing to add (and no residuals were computed for it).
+    if (poseWeight == 0) {
+      for (auto& b : poseBlock_) b.setZero();
+      return;
+    }
     addPoseTerm(poseWeight, [&](int ia, const Eigen::Matrix3d& h) {
       poseBlock_[ia / 3] = h;
       block_[ia / 3] += h;
@@ -529,6 +534,7 @@ class FrameSolver {
     double c = 0;
     for (int k = 0; k < m_.joints; ++k)
       if (t.weight[k] > 0) c += t.weight[k] * (p.position[k] - t.point[k]).squaredNorm();
+    if (poseWeight == 0) return c;
     for (int j : m_.activeJoints) {
       p.poseResidual[j] = logMap(p.local[j] * reference[j].conjugate());
       c += poseWeight * p.poseResidual[j].squaredNorm();
