@@ -171,6 +171,8 @@ void SceneViewport::rebuild() {
     cameraFramed_ = true;
   } else {
     next->renderer()->GetActiveCamera()->DeepCopy(scene_->renderer()->GetActiveCamera());
+    // The floor comes with the framing; a view that keeps the camera places its own.
+    next->placeGround(0, next->frameCount() - 1);
     next->renderer()->ResetCameraClippingRange();
   }
   scene_ = std::move(next);

@@ -249,6 +249,23 @@ TEST_F(Gui, BadFilesAreReportedWithFileAndLine) {
   EXPECT_TRUE(window->lastError().contains("bad.bvh:4")) << window->lastError().toStdString();
 }
 
+// The floor stays under the characters through everything that rebuilds the 3D view while
+// keeping its camera: selecting a joint (its trajectory is drawn), an exaggeration, its undo.
+TEST_F(Gui, TheFloorStaysThroughRebuilds) {
+  open("asf-amc/02/02_01.amc");
+  ASSERT_TRUE(window->sceneView()->hasGround());
+  window->selectJoint("lwrist");
+  settle();
+  EXPECT_TRUE(window->sceneView()->hasGround()) << "after selecting a joint";
+  window->setExaggeration("cartoon", 0.05, 0, true);
+  settle();
+  EXPECT_TRUE(window->sceneView()->hasGround()) << "after an exaggeration";
+  window->undoStack().undo();
+  settle();
+  EXPECT_TRUE(window->sceneView()->hasGround()) << "after its undo";
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
   open("asf-amc/02/02_05.amc");
   const double before = window->chart(MainWindow::ResponsePlot)->yMax();

@@ -413,9 +413,20 @@ Eigen::Vector2d SceneView::toPixel(const Eigen::Vector3d& world) const {
   return {d[0], d[1]};
 }
 
-void SceneView::frameCamera(int first, int last, double aspect) {
-  std::vector<Eigen::Vector3d> pts = impl_->extraPoints;
+// Everything drawn over frames [first, last] (skeletons sampled, trajectories, ghosts, markers),
+// its bounding box, the characters' summed travel on the floor and the tallest standing height.
+struct SceneView::Framed {
+  std::vector<Eigen::Vector3d> points;
+  Eigen::Vector3d lo, hi;
   Eigen::Vector2d travel = Eigen::Vector2d::Zero();
+  double height = 1;
+};
+
+std::optional<SceneView::Framed> SceneView::framed(int first, int last) const {
+  Framed out;
+  std::vector<Eigen::Vector3d>& pts = out.points;
+  pts = impl_->extraPoints;
+  Eigen::Vector2d& travel = out.travel;
   double height = 0;
   for (const auto& c : impl_->characters) {
     const auto& p = *c.positions;
@@ -430,13 +441,23 @@ void SceneView::frameCamera(int first, int last, double aspect) {
     travel += Eigen::Vector2d(d.x(), d.z()).cwiseAbs();
     height = std::max(height, standingHeight(p));
   }
-  if (pts.empty()) return;
-  if (height <= 0) height = 1;
-  Eigen::Vector3d lo = pts.front(), hi = pts.front();
+  if (pts.empty()) return std::nullopt;
+  out.height = height > 0 ? height : 1;
+  out.lo = out.hi = pts.front();
   for (const auto& p : pts) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+    out.lo = out.lo.cwiseMin(p);
+    out.hi = out.hi.cwiseMax(p);
   }
+  return out;
+}
+
+void SceneView::frameCamera(int first, int last, double aspect) {
+  const std::optional<Framed> framing = framed(first, last);
+  if (!framing) return;
+  const std::vector<Eigen::Vector3d>& pts = framing->points;
+  const Eigen::Vector3d &lo = framing->lo, &hi = framing->hi;
+  const Eigen::Vector2d& travel = framing->travel;
+  const double height = framing->height;
   // Characters side by side along x, or a walk along x: look along z; a walk along z: along x.
   const Eigen::Vector3d extent = hi - lo;
   const bool alongX = extent.x() + travel.x() >= extent.z() + travel.y();
@@ -483,9 +504,22 @@ void SceneView::frameCamera(int first, int last, double aspect) {
   }
   const double slack = 2.0 * std::max(height, 1e-9);
   camera->SetClippingRange(std::max(0.01 * distance, nearest - slack), farthest + 2 * slack);
+  placeGround(*framing);
+}
 
-  // Ground grid: lines every 1, 2 or 5 × 10^k of about a quarter of the character's height, over
-  // the covered area and a margin, at the lowest point drawn.
+void SceneView::placeGround(int first, int last) {
+  if (const std::optional<Framed> framing = framed(first, last)) placeGround(*framing);
+}
+
+bool SceneView::hasGround() const {
+  return impl_->ground && impl_->renderer->HasViewProp(impl_->ground);
+}
+
+// Ground grid: lines every 1, 2 or 5 × 10^k of about a quarter of the character's height, over
+// the covered area and a margin, at the lowest point drawn.
+void SceneView::placeGround(const Framed& framing) {
+  const Eigen::Vector3d &lo = framing.lo, &hi = framing.hi;
+  const double height = framing.height;
   if (impl_->ground) impl_->renderer->RemoveActor(impl_->ground);
   const double step = niceStep(0.5 * height);
   const double margin = 1.0 * height;

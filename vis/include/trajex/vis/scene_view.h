@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -77,6 +78,10 @@ class SceneView {
   // drawn (skeletons over frames [first, last], trajectories, ghosts, markers) fills a window of
   // the given aspect ratio; also sizes and places the ground grid under it.
   void frameCamera(int first, int last, double aspect);
+  // The ground grid alone, under everything drawn over frames [first, last] (frameCamera places
+  // it too): for a view that keeps another view's camera.
+  void placeGround(int first, int last);
+  bool hasGround() const;
 
   // Where a joint is drawn, in world coordinates, at the current frame.
   Eigen::Vector3d jointPosition(int character, int joint) const;
@@ -87,6 +92,10 @@ class SceneView {
   Eigen::Vector3d fromPixel(const Eigen::Vector2d& pixel, const Eigen::Vector3d& atDepthOf) const;
 
  private:
+  struct Framed;
+  std::optional<Framed> framed(int first, int last) const;
+  void placeGround(const Framed& framing);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
