@@ -11,6 +11,7 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -22,6 +23,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 #include <filesystem>
+#include <functional>
 
 #include "characters_panel.h"
 #include "exaggeration_panel.h"
@@ -364,6 +366,10 @@ void MainWindow::buildMenus() {
   original->setChecked(true);
   connect(original, &QAction::toggled, &document_, &Document::setShowOriginal);
   view->addAction("&Reset camera", QKeySequence("R"), viewport_, &SceneViewport::resetCamera);
+  // Every dock and the timeline, to show again after closing it.
+  view->addSeparator();
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());
+  for (QToolBar* bar : findChildren<QToolBar*>()) view->addAction(bar->toggleViewAction());
 
   QMenu* playback = menuBar()->addMenu("&Playback");
   playback->addAction("&Play / pause", QKeySequence(Qt::Key_Space), this,
@@ -375,6 +381,12 @@ void MainWindow::buildMenus() {
                       [this] { seek(frameCount() - 1); });
 
   QMenu* help = menuBar()->addMenu("&Help");
+  help->addAction("&Keyboard shortcuts", this, [this] {
+    QMessageBox box(QMessageBox::NoIcon, "Keyboard shortcuts", shortcutsText(), QMessageBox::Close,
+                    this);
+    box.setTextFormat(Qt::RichText);
+    box.exec();
+  });
   help->addAction("&About trajex", this, [this] {
     QMessageBox::about(this, "trajex",
                        "trajex — motion-capture analysis and stylisation.\n"
@@ -382,6 +394,26 @@ void MainWindow::buildMenus() {
                        "animation filter (Wang et al. 2006); segmentation compared with Barbič et "
                        "al. 2004.");
   });
+}
+
+QString MainWindow::shortcutsText() const {
+  // From the menus themselves, so the list never disagrees with what the keys do.
+  QString rows;
+  std::function<void(const QMenu*)> collect = [&](const QMenu* menu) {
+    for (const QAction* a : menu->actions()) {
+      if (a->menu()) collect(a->menu());
+      if (a->shortcut().isEmpty()) continue;
+      rows += QString("<tr><td>%1</td><td>&nbsp;&nbsp;%2</td></tr>")
+                  .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(),
+                       a->text().remove('&').toHtmlEscaped());
+    }
+  };
+  for (const QAction* a : menuBar()->actions())
+    if (a->menu()) collect(a->menu());
+  return "<table>" + rows +
+         "<tr><td>Ctrl-drag</td><td>&nbsp;&nbsp;Move an end-point handle in the 3D view</td></tr>"
+         "<tr><td>Left drag / wheel</td><td>&nbsp;&nbsp;Turn / zoom the 3D view</td></tr>"
+         "</table>";
 }
 
 bool MainWindow::confirmDiscard() {

@@ -115,6 +115,8 @@ class MainWindow : public QMainWindow {
   QString lastError() const { return lastError_; }
   void setQuiet(bool quiet) { quiet_ = quiet; }
   double measuredFps() const;
+  // Help ▸ Keyboard shortcuts: every menu action's key, and the mouse in the 3D view (HTML).
+  QString shortcutsText() const;
 
   enum Plot { TrajectoryPlot, ResponsePlot, BoneLengthPlot, SegmentPlot, PlotCount };
 

@@ -5,6 +5,7 @@
 #include <QDateTime>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QProxyStyle>
 #include <QSlider>
 #include <QStyle>
 #include <QToolButton>
@@ -15,8 +16,21 @@
 namespace trajex::gui {
 
 namespace {
+
+// The platform's style, except that the left button sets a slider's value where it is pressed.
+class JumpToClickStyle : public QProxyStyle {
+ public:
+  int styleHint(StyleHint hint, const QStyleOption* option = nullptr,
+                const QWidget* widget = nullptr,
+                QStyleHintReturn* returnData = nullptr) const override {
+    if (hint == QStyle::SH_Slider_AbsoluteSetButtons) return Qt::LeftButton;
+    return QProxyStyle::styleHint(hint, option, widget, returnData);
+  }
+};
+
 constexpr double kSpeeds[] = {0.25, 0.5, 1, 2, 4};
-}
+
+}  // namespace
 
 Timeline::Timeline(Document& document, Playback& playback, QWidget* parent)
     : QWidget(parent), document_(document), playback_(playback) {
@@ -40,6 +54,11 @@ Timeline::Timeline(Document& document, Playback& playback, QWidget* parent)
           [this] { playback_.step(1); });
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setRange(0, 0);
+  // A click on the groove jumps to the frame under the mouse (as in Blender's timeline) instead
+  // of stepping a page towards it.
+  auto* jumpStyle = new JumpToClickStyle;
+  jumpStyle->setParent(slider_);
+  slider_->setStyle(jumpStyle);
   row->addWidget(slider_, 1);
   connect(slider_, &QSlider::valueChanged, this, [this](int f) {
     if (f != document_.frame()) document_.setFrame(f);

@@ -13,7 +13,10 @@
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QMenu>
+#include <QMenuBar>
 #include <QSettings>
+#include <QSlider>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
@@ -264,6 +267,43 @@ TEST_F(Gui, TheFloorStaysThroughRebuilds) {
   settle();
   EXPECT_TRUE(window->sceneView()->hasGround()) << "after its undo";
   EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
+// A click on the timeline's groove jumps to the frame under the mouse, as in Blender.
+TEST_F(Gui, ClickingTheTimelineJumpsThere) {
+  open("asf-amc/02/02_01.amc");
+  auto* slider = window->findChild<QSlider*>();
+  ASSERT_NE(slider, nullptr);
+  ASSERT_EQ(window->frame(), 0);
+  const QPoint at(slider->width() * 3 / 4, slider->height() / 2);
+  QTest::mouseClick(slider, Qt::LeftButton, {}, at);
+  settle();
+  // 343 frames: about frame 256 (the handle's width makes it a few frames off the exact share).
+  EXPECT_NEAR(window->frame(), 0.75 * (window->frameCount() - 1), 0.05 * window->frameCount());
+}
+
+// The View menu lists every dock and the timeline, so a closed one can be shown again; Help
+// lists the keyboard shortcuts from the menus themselves.
+TEST_F(Gui, ViewMenuRestoresClosedDocksAndHelpListsShortcuts) {
+  open("asf-amc/02/02_01.amc");
+  QMenu* view = nullptr;
+  for (QAction* a : window->menuBar()->actions())
+    if (a->text() == "&View") view = a->menu();
+  ASSERT_NE(view, nullptr);
+  const auto docks = window->findChildren<QDockWidget*>();
+  ASSERT_GE(docks.size(), 8);
+  for (QDockWidget* dock : docks) {
+    SCOPED_TRACE(dock->windowTitle().toStdString());
+    EXPECT_TRUE(view->actions().contains(dock->toggleViewAction()));
+    dock->close();
+    EXPECT_FALSE(dock->isVisible());
+    dock->toggleViewAction()->trigger();
+    EXPECT_TRUE(dock->isVisible());
+  }
+  const QString shortcuts = window->shortcutsText();
+  for (const char* entry : {"Play / pause", "Reset camera", "Undo", "Step forward"})
+    EXPECT_TRUE(shortcuts.contains(entry)) << entry;
+  EXPECT_TRUE(shortcuts.contains("Space"));
 }
 
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
