@@ -5,6 +5,7 @@
 #include <QEventLoop>
 #include <QMetaObject>
 #include <QPointer>
+#include <QUnhandledException>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "scene_edits.h"
@@ -67,12 +68,30 @@ std::shared_ptr<const Build> prepareForViews(std::shared_ptr<const Build> built,
   return out;
 }
 
+// Waits for a job. Waiting rethrows what the job threw, which its finished handler has reported
+// (a failed build as buildFailed); here, and in the destructor most of all, it must only wait.
+template <class Future>
+void waitFor(Future& future) {
+  try {
+    future.waitForFinished();
+  } catch (...) {
+  }
+}
+
 }  // namespace
 
 Session::Session(QObject* parent) : QObject(parent) {
   connect(&watcher_, &QFutureWatcher<std::shared_ptr<const Build>>::finished, this, [this] {
     try {
-      auto result = watcher_.result();
+      std::shared_ptr<const Build> result;
+      try {
+        result = watcher_.result();
+      } catch (const QUnhandledException& wrapped) {
+        // QtConcurrent hands on what the build threw wrapped, and the wrapper's own what() says
+        // only "std::exception": rethrow the original, with its file and line.
+        if (wrapped.exception()) std::rethrow_exception(wrapped.exception());
+        throw;
+      }
       if (pending_) {  // a newer scene came in while this one was building
         pending_ = false;
         start();
@@ -100,8 +119,8 @@ Session::Session(QObject* parent) : QObject(parent) {
 
 Session::~Session() {
   if (cancel_) *cancel_ = true;
-  watcher_.waitForFinished();
-  for (auto& f : running_) f.waitForFinished();
+  waitFor(watcher_);
+  for (auto& f : running_) waitFor(f);
 }
 
 void Session::startDocument() {
@@ -151,8 +170,8 @@ void Session::cancel() {
 
 void Session::waitForBuild() {
   while (busy()) {
-    watcher_.waitForFinished();
-    for (auto& f : running_) f.waitForFinished();
+    waitFor(watcher_);
+    for (auto& f : running_) waitFor(f);
     QCoreApplication::processEvents(QEventLoop::AllEvents, 50);
   }
   QCoreApplication::processEvents();

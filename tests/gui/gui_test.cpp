@@ -12,6 +12,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QImage>
 #include <QMenu>
 #include <QMenuBar>
@@ -304,6 +305,25 @@ TEST_F(Gui, ViewMenuRestoresClosedDocksAndHelpListsShortcuts) {
   for (const char* entry : {"Play / pause", "Reset camera", "Undo", "Step forward"})
     EXPECT_TRUE(shortcuts.contains(entry)) << entry;
   EXPECT_TRUE(shortcuts.contains("Space"));
+}
+
+// A build that fails on its worker says what failed, with the file, not the wrapper's
+// "std::exception", and the window survives it to the end: here the take's ASF moved away after
+// the take was opened.
+TEST_F(Gui, AFailedBuildSaysWhatFailed) {
+  const QString amc = tmp.filePath("02_01.amc"), asf = tmp.filePath("02.asf");
+  ASSERT_TRUE(QFile::copy(QString::fromStdString(dataDir() + "/asf-amc/02/02_01.amc"), amc));
+  ASSERT_TRUE(QFile::copy(QString::fromStdString(dataDir() + "/asf-amc/02/02.asf"), asf));
+  ASSERT_TRUE(window->openFile(amc)) << window->lastError().toStdString();
+  settle();
+  ASSERT_TRUE(QDir(tmp.path()).mkdir("away"));
+  ASSERT_TRUE(QFile::rename(asf, tmp.filePath("away/02.asf")));
+  window->setExaggeration("cartoon", 0.1, 0, true);
+  settle();
+  const std::string error = window->lastError().toStdString();
+  EXPECT_NE(error.find("02_01.amc"), std::string::npos) << error;
+  EXPECT_NE(error.find("no .asf file"), std::string::npos) << error;
+  EXPECT_EQ(error.find("std::exception"), std::string::npos) << error;
 }
 
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
