@@ -283,12 +283,7 @@ void MainWindow::buildMenus() {
         QFileDialog::getOpenFileName(this, "Open a scene", QString(), "Scenes (*.json)");
     if (!path.isEmpty()) openScene(path);
   });
-  file->addAction("&Save scene", QKeySequence::Save, this, [this] {
-    QString path = document_.session().scenePath();
-    if (path.isEmpty())
-      path = QFileDialog::getSaveFileName(this, "Save the scene", QString(), "Scenes (*.json)");
-    if (!path.isEmpty()) saveScene(path);
-  });
+  file->addAction("&Save scene", QKeySequence::Save, this, [this] { saveSceneOrAsk(); });
   file->addAction("Save scene &as…", QKeySequence::SaveAs, this, [this] {
     const QString path =
         QFileDialog::getSaveFileName(this, "Save the scene", QString(), "Scenes (*.json)");
@@ -416,11 +411,20 @@ QString MainWindow::shortcutsText() const {
          "</table>";
 }
 
+bool MainWindow::saveSceneOrAsk() {
+  QString path = document_.session().scenePath();
+  if (path.isEmpty())
+    path = QFileDialog::getSaveFileName(this, "Save the scene", QString(), "Scenes (*.json)");
+  return !path.isEmpty() && saveScene(path);
+}
+
 bool MainWindow::confirmDiscard() {
   if (document_.undoStack().isClean() || quiet_) return true;
+  // Save (to the scene's file, or one asked for), don't save, or stay.
   const auto answer = QMessageBox::question(
-      this, "Unsaved changes", "The scene has changes that are not saved. Discard them?",
-      QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+      this, "Unsaved changes", "The scene has changes that are not saved. Save them first?",
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Save) return saveSceneOrAsk();
   return answer == QMessageBox::Discard;
 }
 

@@ -132,6 +132,8 @@ class MainWindow : public QMainWindow {
   void buildStatusBar();
   void updateStatus();
   bool confirmDiscard();
+  // Saves the scene to its file, or to one the user picks; false if not saved.
+  bool saveSceneOrAsk();
   void fail(const QString& title, const QString& message);
   // A save dialog for a take (BVH or glTF) or, with severalTakes, a scene (glTF only); the
   // chosen filter's extension is added to a name typed without one. With `units`, the BVH

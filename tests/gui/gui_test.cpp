@@ -8,6 +8,7 @@
 #include <vtkOutputWindow.h>
 #include <vtkRenderer.h>
 
+#include <QAbstractButton>
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -16,10 +17,12 @@
 #include <QImage>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QSettings>
 #include <QSlider>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <QUndoStack>
 #include <QWindow>
 #include <cstdlib>
@@ -324,6 +327,36 @@ TEST_F(Gui, AFailedBuildSaysWhatFailed) {
   EXPECT_NE(error.find("02_01.amc"), std::string::npos) << error;
   EXPECT_NE(error.find("no .asf file"), std::string::npos) << error;
   EXPECT_EQ(error.find("std::exception"), std::string::npos) << error;
+}
+
+// Closing with unsaved changes asks Save / Don't save / Cancel, and Save writes the scene.
+TEST_F(Gui, ClosingWithChangesOffersToSaveThem) {
+  open("asf-amc/02/02_01.amc");
+  const QString path = tmp.filePath("scene.json");
+  ASSERT_TRUE(window->saveScene(path)) << window->lastError().toStdString();
+  window->setExaggeration("cartoon", 0.1, 0, true);
+  settle();
+  ASSERT_FALSE(window->undoStack().isClean());
+  window->setQuiet(false);
+  QList<QMessageBox::StandardButton> offered;
+  QTimer::singleShot(200, [&] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box) return;
+    for (QAbstractButton* b : box->buttons()) offered << box->standardButton(b);
+    if (QAbstractButton* save = box->button(QMessageBox::Save))
+      save->click();
+    else
+      box->reject();
+  });
+  EXPECT_TRUE(window->close());
+  window->setQuiet(true);
+  EXPECT_TRUE(offered.contains(QMessageBox::Save));
+  EXPECT_TRUE(offered.contains(QMessageBox::Discard));
+  EXPECT_TRUE(offered.contains(QMessageBox::Cancel));
+  EXPECT_TRUE(window->undoStack().isClean());
+  QFile saved(path);
+  ASSERT_TRUE(saved.open(QIODevice::ReadOnly));
+  EXPECT_TRUE(saved.readAll().contains("exaggerate"));
 }
 
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
