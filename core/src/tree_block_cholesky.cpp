@@ -102,7 +102,7 @@ void TreeBlockCholesky::solve(Eigen::VectorXd& b) const {
     const Eigen::Vector3d y = inverseFactor_[k] * b.segment<3>(3 * k);
     b.segment<3>(3 * k) = y;
     const int d = depth_[k], width = 3 * d;
-    const double* row = factorCoupling_.data() + 9 * first_[k];
+    const double* row = strip(factorCoupling_, k);
     for (int t = 0; t < d; ++t) {
       double* out = b.data() + 3 * ancestor_[first_[k] + t];
       for (int r = 0; r < 3; ++r)
@@ -114,7 +114,7 @@ void TreeBlockCholesky::solve(Eigen::VectorXd& b) const {
     const int k = *it;
     Eigen::Vector3d r = b.segment<3>(3 * k);
     const int d = depth_[k], width = 3 * d;
-    const double* row = factorCoupling_.data() + 9 * first_[k];
+    const double* row = strip(factorCoupling_, k);
     for (int t = 0; t < d; ++t) {
       const double* x = b.data() + 3 * ancestor_[first_[k] + t];
       for (int a = 0; a < 3; ++a)

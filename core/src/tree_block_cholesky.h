@@ -36,8 +36,7 @@ class TreeBlockCholesky {
     return Block(strip(coupling_, node) + 3 * t, Eigen::OuterStride<>(3 * depth_[node]));
   }
   ConstBlock coupling(int node, int t) const {
-    return ConstBlock(coupling_.data() + 9 * first_[node] + 3 * t,
-                      Eigen::OuterStride<>(3 * depth_[node]));
+    return ConstBlock(strip(coupling_, node) + 3 * t, Eigen::OuterStride<>(3 * depth_[node]));
   }
 
   // Factorises H: the given diagonal blocks plus `damping` (one value per unknown, node-major)
@@ -47,7 +46,11 @@ class TreeBlockCholesky {
   void solve(Eigen::VectorXd& b) const;
 
  private:
+  // A node's strip of 3 × 3·depth values in `blocks` (coupling_ or factorCoupling_).
   double* strip(std::vector<double>& blocks, int node) { return blocks.data() + 9 * first_[node]; }
+  const double* strip(const std::vector<double>& blocks, int node) const {
+    return blocks.data() + 9 * first_[node];
+  }
 
   std::vector<int> first_;     // per node: its first entry in ancestor_ (and strip, ×9)
   std::vector<int> depth_;     // per node: how many ancestors it has
