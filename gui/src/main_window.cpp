@@ -19,6 +19,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
@@ -360,7 +361,22 @@ void MainWindow::buildMenus() {
   original->setCheckable(true);
   original->setChecked(true);
   connect(original, &QAction::toggled, &document_, &Document::setShowOriginal);
-  view->addAction("&Reset camera", QKeySequence("R"), viewport_, &SceneViewport::resetCamera);
+  // The camera keys of Blender's 3D view (R too, which earlier versions used for View all).
+  QAction* all = view->addAction("View &all", viewport_, &SceneViewport::viewAll);
+  all->setShortcuts({QKeySequence(Qt::Key_Home), QKeySequence("R")});
+  QAction* selected = view->addAction("&Frame selected", this, [this] {
+    viewport_->frameSelected(std::max(0, characters_->currentCharacter()));
+  });
+  selected->setShortcuts({QKeySequence("F"), QKeySequence(Qt::KeypadModifier | Qt::Key_Period)});
+  QAction* followAction = view->addAction("F&ollow the character");
+  followAction->setCheckable(true);
+  connect(followAction, &QAction::toggled, this, [this](bool on) {
+    viewport_->setFollow(on ? std::max(0, characters_->currentCharacter()) : -1);
+  });
+  connect(&document_, &Document::started, followAction, [followAction] {
+    const QSignalBlocker quiet(followAction);  // a new document starts unfollowed
+    followAction->setChecked(false);
+  });
   // Every dock and the timeline, to show again after closing it.
   view->addSeparator();
   for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());
@@ -371,8 +387,10 @@ void MainWindow::buildMenus() {
                       [this] { play(!playing()); });
   playback->addAction("Step &forward", QKeySequence(Qt::Key_Right), this, [this] { step(1); });
   playback->addAction("Step &back", QKeySequence(Qt::Key_Left), this, [this] { step(-1); });
-  playback->addAction("To the &start", QKeySequence(Qt::Key_Home), this, [this] { seek(0); });
-  playback->addAction("To the &end", QKeySequence(Qt::Key_End), this,
+  // Shift+Left/Right as in Blender, where Home frames the view.
+  playback->addAction("To the &start", QKeySequence(Qt::ShiftModifier | Qt::Key_Left), this,
+                      [this] { seek(0); });
+  playback->addAction("To the &end", QKeySequence(Qt::ShiftModifier | Qt::Key_Right), this,
                       [this] { seek(frameCount() - 1); });
 
   QMenu* help = menuBar()->addMenu("&Help");
@@ -397,10 +415,11 @@ QString MainWindow::shortcutsText() const {
   std::function<void(const QMenu*)> collect = [&](const QMenu* menu) {
     for (const QAction* a : menu->actions()) {
       if (a->menu()) collect(a->menu());
-      if (a->shortcut().isEmpty()) continue;
+      if (a->shortcuts().isEmpty()) continue;
+      QStringList keys;
+      for (const QKeySequence& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
       rows += QString("<tr><td>%1</td><td>&nbsp;&nbsp;%2</td></tr>")
-                  .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(),
-                       a->text().remove('&').toHtmlEscaped());
+                  .arg(keys.join(", ").toHtmlEscaped(), a->text().remove('&').toHtmlEscaped());
     }
   };
   for (const QAction* a : menuBar()->actions())
@@ -567,7 +586,19 @@ QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes,
 }
 
 bool MainWindow::exportViewPng(const QString& path) {
-  return writeImage(viewport_->view().grabFramebuffer(), path);
+  try {
+    // The view's size in device pixels, its camera, the current frame.
+    const double dpr = viewport_->view().devicePixelRatioF();
+    ExportedView exported(*viewport_,
+                          std::max(16, static_cast<int>(viewport_->view().width() * dpr)),
+                          std::max(16, static_cast<int>(viewport_->view().height() * dpr)));
+    vis::writePng(path.toStdString(), exported.render(document_.frame()));
+    statusBar()->showMessage("Wrote " + path, 4000);
+    return true;
+  } catch (const std::exception& e) {
+    fail("Cannot export", QString::fromStdString(e.what()));
+    return false;
+  }
 }
 
 QImage MainWindow::screenshot() {
@@ -590,23 +621,14 @@ bool MainWindow::exportVideo(int first, int last, const QString& path) {
   const Build* b = document_.build();
   if (!b) return false;
   try {
-    // A scene of its own for the offscreen window: a renderer lives in one window at a time.
-    vis::OffscreenWindow window(1280, 720);
-    vis::SceneView view;
-    for (const BuiltCharacter& c : b->characters) {
-      vis::CharacterInput ci;
-      ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
-      ci.positions = c.positions;
-      view.addCharacter(std::move(ci));
-    }
-    window.show(view.renderer());
-    view.frameCamera(first, last, window.aspect());
+    // The view's camera at 1280 × 720 (a renderer lives in one window at a time, so the export
+    // has a scene of its own).
+    ExportedView exported(*viewport_, 1280, 720);
     const edits::VideoSchedule schedule = edits::videoSchedule(first, last, document_.frameTime());
     vis::VideoWriter writer(path.toStdString(), schedule.fps);
     progress_->show();
     for (std::size_t k = 0; k < schedule.frames.size(); ++k) {
-      view.setFrame(schedule.frames[k]);
-      writer.add(window.capture());
+      writer.add(exported.render(schedule.frames[k]));
       progress_->setValue(static_cast<int>(100.0 * static_cast<double>(k) /
                                            static_cast<double>(schedule.frames.size())));
       QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);

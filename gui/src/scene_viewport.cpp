@@ -9,6 +9,7 @@
 #include <QTimer>
 
 #include "document.h"
+#include "trajex/core/error.h"
 #include "trajex/vis/scene_view.h"
 #include "ui_steps.h"
 
@@ -57,9 +58,13 @@ SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* pa
   connect(&document_.session(), &Session::built, this, &SceneViewport::scheduleRebuild);
   connect(&document_, &Document::selectedJointChanged, this, &SceneViewport::scheduleRebuild);
   connect(&document_, &Document::viewOptionsChanged, this, &SceneViewport::scheduleRebuild);
-  connect(&document_, &Document::started, this, [this] { cameraFramed_ = false; });
+  connect(&document_, &Document::started, this, [this] {
+    cameraFramed_ = false;
+    followed_ = -1;
+  });
   connect(&document_, &Document::frameChanged, this, [this](int frame) {
     if (scene_) scene_->setFrame(frame);
+    follow();
     view_->requestPaint();
   });
 }
@@ -110,9 +115,48 @@ void SceneViewport::warmUpReference() {
   document_.steps().awaitPaint(*view_);
 }
 
-void SceneViewport::resetCamera() {
+void SceneViewport::viewAll() {
   cameraFramed_ = false;
   rebuild();
+}
+
+void SceneViewport::frameSelected(int character) {
+  if (!scene_ || character < 0 || character >= scene_->characterCount()) return;
+  auto [center, radius] = scene_->postureSphere(character);
+  // Centred on the selected joint, wide enough for the whole posture around it.
+  const Build* b = document_.build();
+  if (b && character < static_cast<int>(b->characters.size()) &&
+      !document_.selectedJoint().isEmpty())
+    if (const auto j =
+            b->characters[character].take.skeleton.find(document_.selectedJoint().toStdString())) {
+      const Eigen::Vector3d joint = scene_->jointPosition(character, *j);
+      radius += (joint - center).norm();
+      center = joint;
+    }
+  scene_->frameSphere(
+      center, radius,
+      static_cast<double>(std::max(1, view_->width())) / std::max(1, view_->height()));
+  followedAt_ = followedRoot();
+  view_->requestPaint();
+}
+
+void SceneViewport::setFollow(int character) {
+  followed_ = character;
+  if (followed_ >= 0) frameSelected(followed_);
+}
+
+Eigen::Vector3d SceneViewport::followedRoot() const {
+  if (!scene_ || followed_ < 0 || followed_ >= scene_->characterCount())
+    return Eigen::Vector3d::Zero();
+  return scene_->jointPosition(followed_, 0);
+}
+
+void SceneViewport::follow() {
+  if (!scene_ || followed_ < 0 || followed_ >= scene_->characterCount()) return;
+  // Along the floor only: the camera does not bob with the hips.
+  const Eigen::Vector3d root = followedRoot();
+  scene_->moveCamera(Eigen::Vector3d(root.x() - followedAt_.x(), 0, root.z() - followedAt_.z()));
+  followedAt_ = root;
 }
 
 void SceneViewport::rebuild() {
@@ -176,7 +220,44 @@ void SceneViewport::rebuild() {
     next->renderer()->ResetCameraClippingRange();
   }
   scene_ = std::move(next);
+  followedAt_ = followedRoot();
   view_->requestPaint();
+}
+
+ExportedView::ExportedView(const SceneViewport& viewport, int width, int height)
+    : build_(viewport.document().session().sharedBuild()),
+      window_(width, height),
+      followed_(viewport.followed()) {
+  if (!build_ || build_->characters.empty())
+    throw core::InputError("nothing to export: no take is open");
+  for (const BuiltCharacter& c : build_->characters) {
+    vis::CharacterInput ci;
+    ci.name = c.name;
+    ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
+    scene_.addCharacter(std::move(ci),
+                        std::shared_ptr<const core::Trajectories>(build_, &c.positions));
+  }
+  window_.show(scene_.renderer());
+  scene_.placeGround(0, scene_.frameCount() - 1);
+  if (const vis::SceneView* shown = viewport.sceneView())
+    scene_.renderer()->GetActiveCamera()->DeepCopy(shown->renderer()->GetActiveCamera());
+  else
+    scene_.frameCamera(0, scene_.frameCount() - 1, window_.aspect());
+  scene_.setFrame(viewport.document().frame());
+  if (followed_ >= scene_.characterCount()) followed_ = -1;
+  if (followed_ >= 0) followedAt_ = scene_.jointPosition(followed_, 0);
+  scene_.renderer()->ResetCameraClippingRange();
+}
+
+vis::Image ExportedView::render(int frame) {
+  scene_.setFrame(frame);
+  if (followed_ >= 0) {
+    const Eigen::Vector3d root = scene_.jointPosition(followed_, 0);
+    scene_.moveCamera(Eigen::Vector3d(root.x() - followedAt_.x(), 0, root.z() - followedAt_.z()));
+    followedAt_ = root;
+  }
+  scene_.renderer()->ResetCameraClippingRange();
+  return window_.capture();
 }
 
 void SceneViewport::dragHandle(int handle, double x, double y) {

@@ -11,15 +11,34 @@
 #include <vector>
 
 #include "scene_edits.h"
+#include "trajex/vis/image.h"
+#include "trajex/vis/offscreen.h"
+#include "trajex/vis/scene_view.h"
 #include "vtk_view_widget.h"
-
-namespace trajex::vis {
-class SceneView;
-}
 
 namespace trajex::gui {
 
 class Document;
+class SceneViewport;
+struct Build;
+
+// What an exported image or video shows: the characters and the floor from the 3D view's
+// camera as it is when the export starts, without end-point handles, the selected joint's path
+// or the see-through original, rendered offscreen at a size of its own (the vertical view angle
+// is kept, so a wider image shows more at the sides). A view that follows a character keeps
+// following it in a video.
+class ExportedView {
+ public:
+  ExportedView(const SceneViewport& viewport, int width, int height);
+  vis::Image render(int frame);
+
+ private:
+  std::shared_ptr<const Build> build_;  // whose positions the scene draws
+  vis::OffscreenWindow window_;
+  vis::SceneView scene_;
+  int followed_;
+  Eigen::Vector3d followedAt_ = Eigen::Vector3d::Zero();
+};
 
 class SceneViewport : public QObject {
   Q_OBJECT
@@ -29,10 +48,18 @@ class SceneViewport : public QObject {
 
   VtkViewWidget& view() { return *view_; }
   vis::SceneView* sceneView() { return scene_.get(); }
+  const vis::SceneView* sceneView() const { return scene_.get(); }
   const std::vector<edits::Handle>& handles() const { return handles_; }
   // Moves handle `handle` to under pixel (x, y) (VTK display pixels) and drops it there.
   void dragHandle(int handle, double x, double y);
-  void resetCamera();
+  // The camera as a 3D package's: everything over the whole take (Home), the chosen
+  // character's posture now around the selected joint (F), and carried along with that
+  // character's root as it travels (-1: not following).
+  void viewAll();
+  void frameSelected(int character);
+  void setFollow(int character);
+  int followed() const { return followed_; }
+  const Document& document() const { return document_; }
   double measuredFps() const { return measuredFps_; }
 
  signals:
@@ -46,6 +73,8 @@ class SceneViewport : public QObject {
   void rebuild();
   void warmUpReference();
   void pick(double x, double y);
+  void follow();
+  Eigen::Vector3d followedRoot() const;
 
   Document& document_;
   VtkViewWidget* view_;
@@ -53,6 +82,8 @@ class SceneViewport : public QObject {
   std::vector<edits::Handle> handles_;
   int draggedHandle_ = -1;
   bool cameraFramed_ = false;
+  int followed_ = -1;
+  Eigen::Vector3d followedAt_ = Eigen::Vector3d::Zero();  // its root when the camera last moved
   bool referenceWarmedUp_ = false;
   double measuredFps_ = 0;
   int paintsAtLastSample_ = 0;

@@ -286,6 +286,68 @@ TEST_F(Gui, ClickingTheTimelineJumpsThere) {
   EXPECT_NEAR(window->frame(), 0.75 * (window->frameCount() - 1), 0.05 * window->frameCount());
 }
 
+QAction* menuAction(MainWindow& window, const QString& text) {
+  for (QAction* a : window.findChildren<QAction*>())
+    if (a->text() == text) return a;
+  return nullptr;
+}
+
+// The camera keys of Blender's 3D view: Home shows the whole take again after a zoom, F centres
+// the selected joint at the current frame, and the follow toggle keeps a walking character where
+// it stands in the view (without it, the walk leaves the frame).
+TEST_F(Gui, HomeFramesTheTakeFFramesTheSelectionAndTheViewFollows) {
+  open("asf-amc/02/02_01.amc");
+  vtkCamera* camera = window->sceneView()->renderer()->GetActiveCamera();
+  const Eigen::Vector3d framedEye(camera->GetPosition());
+  camera->Dolly(4);
+  window->view3d().requestPaint();
+  ASSERT_GT((Eigen::Vector3d(camera->GetPosition()) - framedEye).norm(), 1);
+  keyView3d(Qt::Key_Home);
+  settle();
+  camera = window->sceneView()->renderer()->GetActiveCamera();
+  EXPECT_LT((Eigen::Vector3d(camera->GetPosition()) - framedEye).norm(), 1e-6 * framedEye.norm());
+
+  const int head = *window->session().build()->characters[0].take.skeleton.find("head");
+  auto pixelOf = [&](int joint) {
+    return window->sceneView()->toPixel(window->sceneView()->jointPosition(0, joint));
+  };
+  const double dpr = window->view3d().devicePixelRatioF();
+  const Eigen::Vector2d middle(0.5 * window->view3d().width() * dpr,
+                               0.5 * window->view3d().height() * dpr);
+  window->selectJoint("head");
+  window->seek(300);
+  settle();
+  EXPECT_GT((pixelOf(head) - middle).norm(), 20) << "the head is already in the middle";
+  keyView3d(Qt::Key_F);
+  settle();
+  EXPECT_LT((pixelOf(head) - middle).norm(), 2.0);
+
+  // Without following, the walk from frame 0 to 300 crosses much of the view.
+  window->seek(0);
+  keyView3d(Qt::Key_Home);
+  settle();
+  const Eigen::Vector2d rootAt0 = pixelOf(0);
+  window->seek(300);
+  settle();
+  EXPECT_GT((pixelOf(0) - rootAt0).norm(), 0.1 * window->view3d().width() * dpr);
+  // Following, the root stays where it was on the floor (it bobs a little with each step).
+  window->seek(0);
+  settle();
+  QAction* followAction = menuAction(*window, "F&ollow the character");
+  ASSERT_NE(followAction, nullptr);
+  followAction->setChecked(true);
+  settle();
+  const Eigen::Vector2d followedAt0 = pixelOf(0);
+  for (int f = 30; f <= 300; f += 30) {
+    window->seek(f);
+    settle();
+    EXPECT_LT(std::abs(pixelOf(0).x() - followedAt0.x()), 0.02 * window->view3d().width() * dpr)
+        << "frame " << f;
+  }
+  followAction->setChecked(false);
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
 // The View menu lists every dock and the timeline, so a closed one can be shown again; Help
 // lists the keyboard shortcuts from the menus themselves.
 TEST_F(Gui, ViewMenuRestoresClosedDocksAndHelpListsShortcuts) {
@@ -305,7 +367,8 @@ TEST_F(Gui, ViewMenuRestoresClosedDocksAndHelpListsShortcuts) {
     EXPECT_TRUE(dock->isVisible());
   }
   const QString shortcuts = window->shortcutsText();
-  for (const char* entry : {"Play / pause", "Reset camera", "Undo", "Step forward"})
+  for (const char* entry :
+       {"Play / pause", "View all", "Frame selected", "Undo", "Step forward", "Home, R", "F, "})
     EXPECT_TRUE(shortcuts.contains(entry)) << entry;
   EXPECT_TRUE(shortcuts.contains("Space"));
 }
@@ -357,6 +420,54 @@ TEST_F(Gui, ClosingWithChangesOffersToSaveThem) {
   QFile saved(path);
   ASSERT_TRUE(saved.open(QIODevice::ReadOnly));
   EXPECT_TRUE(saved.readAll().contains("exaggerate"));
+}
+
+// An exported image is what the view shows from its camera (turned here by a drag), with the
+// floor, but without the end-point handle and the selected joint's path.
+TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
+  open("asf-amc/02/02_05.amc");
+  window->setStretch({"rwrist"}, 300, 420, 3);
+  window->selectJoint("rwrist");
+  window->seek(420);
+  settle();
+  ASSERT_EQ(window->handleCount(), 1);
+  dragView3d(QPoint(300, 200), QPoint(380, 230));
+  settle();
+  const QImage shown = window->view3d().grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  const QString path = tmp.filePath("view.png");
+  ASSERT_TRUE(window->exportViewPng(path)) << window->lastError().toStdString();
+  const QImage exported = QImage(path).convertToFormat(QImage::Format_RGB32);
+  ASSERT_EQ(exported.size(), shown.size());
+  auto count = [](const QImage& image, QPoint around, int half, auto&& test) {
+    int n = 0;
+    for (int y = around.y() - half; y <= around.y() + half; ++y)
+      for (int x = around.x() - half; x <= around.x() + half; ++x)
+        if (image.rect().contains(x, y)) n += test(image.pixelColor(x, y));
+    return n;
+  };
+  auto inImage = [&](const Eigen::Vector3d& world) {
+    const Eigen::Vector2d p = window->sceneView()->toPixel(world);
+    return QPoint(static_cast<int>(p.x()), shown.height() - 1 - static_cast<int>(p.y()));
+  };
+  auto red = [](QColor c) { return c.red() > 170 && c.green() < 90 && c.blue() < 90; };
+  const QPoint handle = inImage(window->sceneView()->handlePosition(0));
+  EXPECT_GT(count(shown, handle, 6, red), 10) << "the view draws the handle";
+  EXPECT_EQ(count(exported, handle, 6, red), 0) << "the export leaves it out";
+  // The head, where the turned camera shows it, in the character's colour.
+  const int head = *window->session().build()->characters[0].take.skeleton.find("head");
+  const QPoint headAt = inImage(window->sceneView()->jointPosition(0, head));
+  auto orange = [](QColor c) { return c.red() > c.blue() + 60; };
+  EXPECT_GT(count(exported, headAt, 2, orange), 12);
+  // The floor's grid lines.
+  int floor = 0;
+  for (int y = 0; y < exported.height(); y += 2)
+    for (int x = 0; x < exported.width(); x += 2) {
+      const QColor c = exported.pixelColor(x, y);
+      floor += std::abs(c.red() - 140) < 14 && std::abs(c.green() - 148) < 14 &&
+               std::abs(c.blue() - 158) < 14;
+    }
+  EXPECT_GT(floor, 200);
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {

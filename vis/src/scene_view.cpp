@@ -507,6 +507,42 @@ void SceneView::frameCamera(int first, int last, double aspect) {
   placeGround(*framing);
 }
 
+void SceneView::frameSphere(const Eigen::Vector3d& center, double radius, double aspect) {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  const Eigen::Vector3d eye(camera->GetPosition()), focal(camera->GetFocalPoint());
+  const Eigen::Vector3d back = (eye - focal).normalized();
+  // The tighter of the vertical and horizontal half angles, and a 15 % margin.
+  const double halfV = 0.5 * camera->GetViewAngle() * M_PI / 180.0;
+  const double halfH = std::atan(std::tan(halfV) * std::max(aspect, 1e-3));
+  const double distance = std::max(radius, 1e-9) / 0.85 / std::sin(std::min(halfV, halfH));
+  const Eigen::Vector3d at = center + distance * back;
+  camera->SetFocalPoint(center.data());
+  camera->SetPosition(at.data());
+  impl_->renderer->ResetCameraClippingRange();
+}
+
+void SceneView::moveCamera(const Eigen::Vector3d& offset) {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  const Eigen::Vector3d eye = Eigen::Vector3d(camera->GetPosition()) + offset;
+  const Eigen::Vector3d focal = Eigen::Vector3d(camera->GetFocalPoint()) + offset;
+  camera->SetPosition(eye.data());
+  camera->SetFocalPoint(focal.data());
+  impl_->renderer->ResetCameraClippingRange();
+}
+
+std::pair<Eigen::Vector3d, double> SceneView::postureSphere(int character) const {
+  const Character& c = impl_->characters.at(static_cast<std::size_t>(character));
+  const core::Trajectories& p = *c.positions;
+  if (p.frameCount() == 0 || p.jointCount() == 0) return {Eigen::Vector3d::Zero(), 1.0};
+  const int f = std::min(impl_->frame, p.frameCount() - 1);
+  Eigen::Vector3d lo = p.position(0, f), hi = lo;
+  for (int j = 1; j < p.jointCount(); ++j) {
+    lo = lo.cwiseMin(p.position(j, f));
+    hi = hi.cwiseMax(p.position(j, f));
+  }
+  return {0.5 * (lo + hi), std::max(0.5 * (hi - lo).norm(), 1e-6)};
+}
+
 void SceneView::placeGround(int first, int last) {
   if (const std::optional<Framed> framing = framed(first, last)) placeGround(*framing);
 }

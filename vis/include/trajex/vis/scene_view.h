@@ -82,6 +82,15 @@ class SceneView {
   // it too): for a view that keeps another view's camera.
   void placeGround(int first, int last);
   bool hasGround() const;
+  // The camera turned on nothing and moved along its view direction so a sphere of `radius`
+  // around `center` fills the view (as a 3D package's "frame selected" does); the view keeps
+  // its direction.
+  void frameSphere(const Eigen::Vector3d& center, double radius, double aspect);
+  // The camera carried along by `offset` (a view that follows a character).
+  void moveCamera(const Eigen::Vector3d& offset);
+  // Where character `character`'s joints stand at the current frame: their centre and the
+  // radius of the sphere around it that holds them all.
+  std::pair<Eigen::Vector3d, double> postureSphere(int character) const;
 
   // Where a joint is drawn, in world coordinates, at the current frame.
   Eigen::Vector3d jointPosition(int character, int joint) const;
