@@ -21,6 +21,7 @@ add_library(trajex_gui STATIC
   src/exaggeration_panel.cpp
   src/characters_panel.cpp
   src/segments_panel.cpp
+  src/skeleton_prompt.cpp
   src/main_window.cpp
 )
 set_target_properties(trajex_gui PROPERTIES AUTOMOC ON)

@@ -11,6 +11,7 @@
 
 #include "choice_box.h"
 #include "document.h"
+#include "skeleton_prompt.h"
 #include "trajex/core/io/formats.h"
 #include "trajex/core/retarget.h"
 
@@ -64,7 +65,9 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
     const QString path = QFileDialog::getOpenFileName(
         this, "Add a take", QString(),
         QString("Takes (%1)").arg(QString::fromStdString(core::io::takeFilePatterns())));
-    if (!path.isEmpty()) document_.addTake(path);
+    if (path.isEmpty()) return;
+    if (const std::optional<std::string> skeleton = skeletonFor(path, this))
+      document_.addTake(path, *skeleton);
   });
   connect(remove, &QPushButton::clicked, this,
           [this] { document_.removeCharacter(list_->currentRow()); });

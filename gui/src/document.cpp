@@ -148,16 +148,19 @@ void Document::addChild(double age, const QString& method) {
             QString("Add a %1-year-old (%2)").arg(age).arg(method));
 }
 
-bool Document::addTake(const QString& path) {
+bool Document::addTake(const QString& path, const std::string& skeleton) {
   try {
-    core::io::readTake(path.toStdString());
+    core::io::ReadOptions options;
+    options.skeletonPath = skeleton;
+    core::io::readTake(path.toStdString(), options);
   } catch (const std::exception& e) {
     emit failed("Cannot add " + QFileInfo(path).fileName(), QString::fromStdString(e.what()));
     return false;
   }
-  pushScene(edits::withTake(session_.scene(), QFileInfo(path).absoluteFilePath().toStdString(),
-                            QFileInfo(path).completeBaseName().toStdString(), metresPerUnit()),
-            "Add " + QFileInfo(path).fileName());
+  pushScene(
+      edits::withTake(session_.scene(), QFileInfo(path).absoluteFilePath().toStdString(), skeleton,
+                      QFileInfo(path).completeBaseName().toStdString(), metresPerUnit()),
+      "Add " + QFileInfo(path).fileName());
   return true;
 }
 

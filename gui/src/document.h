@@ -66,7 +66,8 @@ class Document : public QObject {
   void moveEndPoints(const std::vector<edits::Handle>& handles,
                      const edits::EndPointOptions& options);
   void addChild(double age, const QString& method);
-  bool addTake(const QString& path);
+  // `skeleton`: the ASF of an AMC take, empty to find it beside the take.
+  bool addTake(const QString& path, const std::string& skeleton = {});
   void placeCharacter(int index, double dx, double dz, double headingDeg, double timeOffsetS);
   void removeCharacter(int index);
   // Segments the first take on a worker thread; the result is one undo step when it arrives.

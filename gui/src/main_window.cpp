@@ -33,6 +33,7 @@
 #include "plots.h"
 #include "scene_viewport.h"
 #include "segments_panel.h"
+#include "skeleton_prompt.h"
 #include "timeline.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/formats.h"
@@ -448,14 +449,19 @@ bool MainWindow::confirmDiscard() {
 }
 
 bool MainWindow::openFile(const QString& path) {
+  const std::optional<std::string> skeleton = skeletonFor(path, this);
+  if (!skeleton) return false;
   scene::Scene s;
   scene::CharacterSpec c;
   c.file = QFileInfo(path).absoluteFilePath().toStdString();
   c.name = QFileInfo(path).completeBaseName().toStdString();
+  c.skeleton = *skeleton;
   s.characters.push_back(c);
   // Reading the take here, not only on the worker, gives the dialog its file and line at once.
   try {
-    core::io::readTake(c.file);
+    core::io::ReadOptions options;
+    options.skeletonPath = c.skeleton;
+    core::io::readTake(c.file, options);
   } catch (const std::exception& e) {
     fail("Cannot open " + QFileInfo(path).fileName(), QString::fromStdString(e.what()));
     return false;

@@ -109,10 +109,12 @@ std::optional<scene::Scene> withChild(const scene::Scene& scene, double age,
 }
 
 std::optional<scene::Scene> withTake(const scene::Scene& scene, const std::string& file,
-                                     const std::string& name, double metresPerUnit) {
+                                     const std::string& skeleton, const std::string& name,
+                                     double metresPerUnit) {
   scene::Scene after = scene;
   scene::CharacterSpec c;
   c.file = file;
+  c.skeleton = skeleton;
   c.name = uniqueName(after, name);
   c.offset = {0, 0, -1.0 * static_cast<double>(after.characters.size()) / metresPerUnit};
   after.characters.push_back(c);

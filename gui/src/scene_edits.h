@@ -46,9 +46,11 @@ std::string uniqueName(const scene::Scene& scene, const std::string& base);
 // take's units, `metresPerUnit` of them to a metre.
 std::optional<scene::Scene> withChild(const scene::Scene& scene, double age,
                                       const std::string& method, double metresPerUnit);
-// Another take (an absolute path), a metre behind the last character.
+// Another take (an absolute path; `skeleton` the ASF of an AMC, empty to find it beside the
+// take), a metre behind the last character.
 std::optional<scene::Scene> withTake(const scene::Scene& scene, const std::string& file,
-                                     const std::string& name, double metresPerUnit);
+                                     const std::string& skeleton, const std::string& name,
+                                     double metresPerUnit);
 std::optional<scene::Scene> withPlacement(const scene::Scene& scene, int index, double dx,
                                           double dz, double headingDeg, double timeOffsetS);
 // Any character but the first, with its contacts.

@@ -14,7 +14,9 @@
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileDialog>
 #include <QImage>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -390,6 +392,55 @@ TEST_F(Gui, AFailedBuildSaysWhatFailed) {
   EXPECT_NE(error.find("02_01.amc"), std::string::npos) << error;
   EXPECT_NE(error.find("no .asf file"), std::string::npos) << error;
   EXPECT_EQ(error.find("std::exception"), std::string::npos) << error;
+}
+
+// An AMC with no ASF beside it asks for its skeleton file (and opens with the one chosen); a
+// cancelled dialog opens nothing and reports no error.
+TEST_F(Gui, AnAmcWithoutItsAsfAsksForTheSkeleton) {
+  ASSERT_TRUE(QDir(tmp.path()).mkdir("motion"));
+  ASSERT_TRUE(QDir(tmp.path()).mkdir("skeletons"));
+  const QString amc = tmp.filePath("motion/02_01.amc"), asf = tmp.filePath("skeletons/02.asf");
+  ASSERT_TRUE(QFile::copy(QString::fromStdString(dataDir() + "/asf-amc/02/02_01.amc"), amc));
+  ASSERT_TRUE(QFile::copy(QString::fromStdString(dataDir() + "/asf-amc/02/02.asf"), asf));
+  // Answers the dialog once it is shown (polled: it opens inside openFile's modal loop) and
+  // keeps its title.
+  QString title;
+  auto answer = [&](const QString& file) {
+    title.clear();
+    auto* poll = new QTimer(window.get());
+    poll->setInterval(50);
+    QObject::connect(poll, &QTimer::timeout, poll, [&title, file, poll] {
+      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (!dialog || !dialog->isVisible()) return;
+      poll->deleteLater();
+      poll->stop();
+      title = dialog->windowTitle();
+      if (file.isEmpty()) {
+        dialog->reject();
+        return;
+      }
+      // Typed into the file name box, and Open.
+      auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");
+      if (!name) return dialog->reject();
+      name->setText(file);
+      static_cast<QDialog*>(dialog)->accept();  // QFileDialog::accept, as the Open button
+    });
+    poll->start();
+  };
+  answer({});
+  EXPECT_FALSE(window->openFile(amc));
+  EXPECT_TRUE(title.contains("02_01.amc")) << title.toStdString();
+  EXPECT_TRUE(title.contains("no .asf file")) << title.toStdString();
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  EXPECT_EQ(window->session().build(), nullptr);
+
+  answer(asf);
+  ASSERT_TRUE(window->openFile(amc)) << window->lastError().toStdString();
+  settle();
+  EXPECT_FALSE(title.isEmpty()) << "no dialog was shown";
+  ASSERT_NE(window->session().build(), nullptr);
+  EXPECT_EQ(window->frameCount(), 343);
+  EXPECT_EQ(window->session().scene().characters[0].skeleton, asf.toStdString());
 }
 
 // Closing with unsaved changes asks Save / Don't save / Cancel, and Save writes the scene.
