@@ -18,6 +18,7 @@ add_library(trajex_gui STATIC
   src/plots.cpp
   src/joint_tree.cpp
   src/timeline.cpp
+  src/timeline_strip.cpp
   src/exaggeration_panel.cpp
   src/characters_panel.cpp
   src/segments_panel.cpp

@@ -87,8 +87,6 @@ Action addPlotCommand(CLI::App& app) {
           break;
       }
       window.show(view.renderer());
-      window.render();
-      view.placeLabels();
       return writeImageOutput(a->output, a->compare, window.capture(),
                               {take.motionPath, take.skeletonPath},
                               fmt::format("{}x{}, {}", width, height, a->kind));

@@ -30,6 +30,12 @@ Document::Document(QObject* parent)
       selectedJoint_ = QString::fromStdString(edits::defaultJoint(s));
     frame_ = std::clamp(frame_, 0, std::max(0, frameCount() - 1));
   });
+  // A score is about the cuts it scored: a rename keeps it, any other change drops it.
+  connect(&session_, &Session::segmentsChanged, this, [this] {
+    if (labelScore_.isEmpty() || edits::cutsOf(session_.segments()) == scoredCuts_) return;
+    labelScore_.clear();
+    emit labelsChanged();
+  });
 }
 
 bool Document::busy() const {
@@ -48,6 +54,10 @@ void Document::start(const scene::Scene& scene, const QString& scenePath) {
   session_.setSegments({});
   session_.setCue({});
   frame_ = 0;
+  labelCuts_.clear();
+  labelScore_.clear();
+  scoredCuts_.clear();
+  emit labelsChanged();
   session_.setScene(scene);
   emit started();
 }
@@ -261,9 +271,9 @@ bool Document::exportClips(const QString& folder) {
                                  .toStdString();
     for (std::size_t i = 0; i < session_.segments().size(); ++i) {
       const auto& s = session_.segments()[i];
-      core::io::writeBvh((fs::path(folder.toStdString()) / edits::clipFileName(stem, i)).string(),
-                         b->primary.skeleton,
-                         b->primary.motion.slice(s.first, s.last - s.first + 1));
+      core::io::writeBvh(
+          (fs::path(folder.toStdString()) / edits::clipFileName(stem, i, s.label)).string(),
+          b->primary.skeleton, b->primary.motion.slice(s.first, s.last - s.first + 1));
     }
     emit message(QString("Wrote %1 clips to %2").arg(session_.segments().size()).arg(folder));
     return true;
@@ -346,18 +356,24 @@ QString Document::compareWithLabels(const QString& labels, const QString& trial,
   try {
     const Build* b = session_.build();
     const int sceneFrames = frameCount();
+    std::vector<int> truth;
     const auto e = edits::evaluateAgainstLabels(
         session_.segments(), labels.toStdString(), trial.toStdString(), toleranceS,
-        b ? b->primary.motion.frameCount() : sceneFrames, sceneFrames, frameTime());
-    return QString("Against %1 (±%2 s): precision %3, recall %4, F1 %5 (tp %6, fp %7, fn %8)")
-        .arg(trial)
-        .arg(toleranceS)
-        .arg(e.precision, 0, 'f', 2)
-        .arg(e.recall, 0, 'f', 2)
-        .arg(e.f1, 0, 'f', 2)
-        .arg(e.tp)
-        .arg(e.fp)
-        .arg(e.fn);
+        b ? b->primary.motion.frameCount() : sceneFrames, sceneFrames, frameTime(), &truth);
+    labelCuts_ = std::move(truth);
+    scoredCuts_ = edits::cutsOf(session_.segments());
+    labelScore_ =
+        QString("Against %1 (±%2 s): precision %3, recall %4, F1 %5 (tp %6, fp %7, fn %8)")
+            .arg(trial)
+            .arg(toleranceS)
+            .arg(e.precision, 0, 'f', 2)
+            .arg(e.recall, 0, 'f', 2)
+            .arg(e.f1, 0, 'f', 2)
+            .arg(e.tp)
+            .arg(e.fp)
+            .arg(e.fn);
+    emit labelsChanged();
+    return labelScore_;
   } catch (const std::exception& e) {
     emit failed("Cannot compare", QString::fromStdString(e.what()));
     return {};

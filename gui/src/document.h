@@ -88,8 +88,13 @@ class Document : public QObject {
   // Every character in one glTF file (.glb or .gltf), each its own skinned figure.
   bool exportScene(const QString& path);
   bool saveScene(const QString& path);
-  // The score as one line, or empty after failed().
+  // The score as one line, or empty after failed(). The label file's cuts stay drawn (plots,
+  // timeline) until another take is opened or another label file compared; the score line
+  // stays while the segments keep the cuts it scored (a rename keeps it, a new run, merge or
+  // split clears it).
   QString compareWithLabels(const QString& labels, const QString& trial, double toleranceS);
+  const std::vector<int>& labelCuts() const { return labelCuts_; }  // frames before each cut
+  QString labelScore() const { return labelScore_; }
 
  signals:
   void started();  // a new document
@@ -99,6 +104,7 @@ class Document : public QObject {
   void viewOptionsChanged();
   void failed(const QString& title, const QString& message);
   void message(const QString& text);  // for the status bar
+  void labelsChanged();               // labelCuts() or labelScore()
 
  private:
   void pushScene(const std::optional<scene::Scene>& after, const QString& text);
@@ -115,6 +121,9 @@ class Document : public QObject {
   double responseSigmaS_ = 0.1;
   bool showTrajectories_ = true;
   bool showOriginal_ = true;
+  std::vector<int> labelCuts_;
+  QString labelScore_;
+  std::vector<int> scoredCuts_;  // the segments' cuts labelScore_ is about
 };
 
 }  // namespace trajex::gui

@@ -390,9 +390,17 @@ void MainWindow::buildMenus() {
   playback->addAction("Step &back", QKeySequence(Qt::Key_Left), this, [this] { step(-1); });
   // Shift+Left/Right as in Blender, where Home frames the view.
   playback->addAction("To the &start", QKeySequence(Qt::ShiftModifier | Qt::Key_Left), this,
-                      [this] { seek(0); });
+                      [this] { seek(playback_->rangeFirst()); });
   playback->addAction("To the &end", QKeySequence(Qt::ShiftModifier | Qt::Key_Right), this,
-                      [this] { seek(frameCount() - 1); });
+                      [this] { seek(playback_->rangeLast()); });
+  // The playback range, as a video editor's in and out points.
+  playback->addSeparator();
+  playback->addAction("Range s&tarts here", QKeySequence("I"), this,
+                      [this] { playback_->setRangeStart(frame()); });
+  playback->addAction("Range e&nds here", QKeySequence("O"), this,
+                      [this] { playback_->setRangeEnd(frame()); });
+  playback->addAction("&Whole take", QKeySequence(Qt::AltModifier | Qt::Key_I), playback_,
+                      &Playback::clearRange);
 
   QMenu* help = menuBar()->addMenu("&Help");
   help->addAction("&Keyboard shortcuts", this, [this] {

@@ -14,12 +14,40 @@ Playback::Playback(Document& document, QObject* parent) : QObject(parent), docum
   connect(&document_, &Document::frameChanged, this, [this](int frame) {
     if (!ticking_) playTime_ = frame * document_.frameTime();
   });
+  connect(&document_, &Document::started, this, &Playback::clearRange);
+}
+
+int Playback::rangeFirst() const {
+  return hasRange() ? rangeFirst_ : 0;
+}
+
+int Playback::rangeLast() const {
+  const int end = std::max(0, document_.frameCount() - 1);
+  return hasRange() ? std::min(rangeLast_, end) : end;
+}
+
+void Playback::setRange(int first, int last) {
+  const int end = std::max(0, document_.frameCount() - 1);
+  first = std::clamp(first, 0, end);
+  last = std::clamp(last, first, end);
+  if (first == 0 && last == end) return clearRange();
+  if (first == rangeFirst_ && last == rangeLast_) return;
+  rangeFirst_ = first;
+  rangeLast_ = last;
+  emit rangeChanged();
+}
+
+void Playback::clearRange() {
+  if (!hasRange()) return;
+  rangeFirst_ = rangeLast_ = -1;
+  emit rangeChanged();
 }
 
 void Playback::play(bool on) {
   if (on == timer_.isActive()) return;
   if (on) {
-    if (document_.frame() >= document_.frameCount() - 1) document_.setFrame(0);
+    if (document_.frame() < rangeFirst() || document_.frame() >= rangeLast())
+      document_.setFrame(rangeFirst());
     playTime_ = document_.frame() * document_.frameTime();
     lastTick_ = QDateTime::currentMSecsSinceEpoch();
     timer_.start();
@@ -52,16 +80,15 @@ void Playback::tick() {
   const qint64 now = QDateTime::currentMSecsSinceEpoch();
   playTime_ += speed_ * static_cast<double>(now - lastTick_) / 1000.0;
   lastTick_ = now;
-  const int n = document_.frameCount();
-  if (n == 0) return;
+  if (document_.frameCount() == 0) return;
   int f = static_cast<int>(playTime_ / document_.frameTime());
-  if (f >= n) {
+  if (f > rangeLast()) {
     if (loop_) {
-      playTime_ = 0;
-      f = 0;
+      f = rangeFirst();
+      playTime_ = f * document_.frameTime();
     } else {
       play(false);
-      f = n - 1;
+      f = rangeLast();
     }
   }
   if (f != document_.frame()) {

@@ -1,10 +1,12 @@
 #pragma once
 
 // The play clock: while playing, the document's frame follows real time at a speed (0.25× to
-// 4×), looping or stopping at the end. No widgets; the timeline shows and drives it.
+// 4×) over the playback range (the whole take unless one is set, as Blender's preview range),
+// looping or stopping at its end. No widgets; the timeline shows and drives it.
 
 #include <QObject>
 #include <QTimer>
+#include <algorithm>
 
 namespace trajex::gui {
 
@@ -22,11 +24,20 @@ class Playback : public QObject {
   void setSpeed(double speed);
   bool loop() const { return loop_; }
   void setLoop(bool on);
+  // Frames [first, last] played; a new document plays all of its take again.
+  void setRange(int first, int last);
+  void setRangeStart(int first) { setRange(first, std::max(first, rangeLast())); }
+  void setRangeEnd(int last) { setRange(std::min(rangeFirst(), last), last); }
+  void clearRange();
+  bool hasRange() const { return rangeFirst_ >= 0; }
+  int rangeFirst() const;
+  int rangeLast() const;
 
  signals:
   void playingChanged(bool playing);
   void speedChanged(double speed);
   void loopChanged(bool on);
+  void rangeChanged();
 
  private:
   void tick();
@@ -37,7 +48,8 @@ class Playback : public QObject {
   qint64 lastTick_ = 0;
   double speed_ = 1;
   bool loop_ = true;
-  bool ticking_ = false;  // the frame change is the clock's own
+  bool ticking_ = false;                  // the frame change is the clock's own
+  int rangeFirst_ = -1, rangeLast_ = -1;  // -1: the whole take
 };
 
 }  // namespace trajex::gui

@@ -50,6 +50,7 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
           [this] { invalidate(1u << Response); });
   connect(&document_.session(), &Session::segmentsChanged, this,
           [this] { invalidate(1u << Segments); });
+  connect(&document_, &Document::labelsChanged, this, [this] { invalidate(1u << Segments); });
   connect(&document_, &Document::frameChanged, this, [this] {
     // Moving a playhead shows the chart's last frame again with the line over it (no render of
     // the chart), but even that is a pass over the plot's pixels with a software rasterizer:
@@ -135,26 +136,16 @@ void Plots::rebuild(int plot) {
     decimatedFor_[plot] = static_cast<int>(std::lround(views_[plot]->width() * scale));
     chart->setLineDecimation(decimatedFor_[plot]);
     if (plot == Segments) {
-      std::vector<std::string> names;
-      for (const auto& s : document_.session().segments()) names.push_back(s.label);
       const auto& cue = document_.session().cue();
       if (!cue.values.empty()) {
         context.title = "Segmentation cue and segments";
         plotSegments(*chart, context, cue, edits::asSegments(document_.session().segments()),
-                     names);
+                     document_.labelCuts());
       } else {
         chart->setTitle("Segmentation cue (run a segmentation)");
         chart->finish();
       }
       install(plot, std::move(chart));
-      // Band labels need the chart's layout: place them after the next paint.
-      QTimer::singleShot(0, this, [this] {
-        if (charts_[Segments]) {
-          views_[Segments]->repaint();
-          charts_[Segments]->placeLabels();
-          views_[Segments]->update();
-        }
-      });
       return;
     }
     for (int j = 0; j < b->primary.skeleton.jointCount(); ++j)

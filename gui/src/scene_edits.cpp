@@ -1,6 +1,7 @@
 #include "scene_edits.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -197,7 +198,8 @@ Segmentation segmentPrimary(const Build& build, const std::string& method, doubl
   ops::SegmentResult r = ops::segment(build.primary, build.primaryPositions, request);
   Segmentation out;
   for (const auto& s : r.segments)
-    out.segments.push_back({s.first, s.last, "segment " + std::to_string(out.segments.size())});
+    // Numbered from 1, as the Segments panel's rows.
+    out.segments.push_back({s.first, s.last, "segment " + std::to_string(out.segments.size() + 1)});
   out.cue = std::move(r.cue);
   return out;
 }
@@ -242,30 +244,54 @@ std::optional<Segments> renamed(const Segments& segments, int index, const std::
   return after;
 }
 
+std::vector<int> cutsOf(const Segments& segments) {
+  std::vector<int> cuts;
+  for (std::size_t i = 0; i + 1 < segments.size(); ++i) cuts.push_back(segments[i].last);
+  return cuts;
+}
+
 std::vector<segmentation::Segment> asSegments(const Segments& segments) {
   std::vector<segmentation::Segment> out;
-  for (const auto& e : segments) out.push_back({e.first, e.last, 1});
+  for (const auto& e : segments) out.push_back({e.first, e.last, 1, e.label});
   return out;
 }
 
-std::string clipFileName(const std::string& stem, std::size_t index) {
-  char name[48];
-  std::snprintf(name, sizeof name, "_segment%02zu.bvh", index);
-  return stem + name;
+std::string clipFileName(const std::string& stem, std::size_t index, const std::string& label) {
+  // The label as a portable file-name part: letters, digits, '-' and '.' kept (any UTF-8
+  // letter too), every other run of characters one '_', at most 60 bytes.
+  std::string slug;
+  for (const char c : label) {
+    const auto u = static_cast<unsigned char>(c);
+    const bool kept = std::isalnum(u) || c == '-' || c == '.' || u >= 0x80;
+    if (kept)
+      slug += c;
+    else if (!slug.empty() && slug.back() != '_')
+      slug += '_';
+  }
+  while (!slug.empty() && (slug.back() == '_' || slug.back() == '.')) slug.pop_back();
+  if (slug.size() > 60) {
+    slug.resize(60);
+    while (!slug.empty() && (static_cast<unsigned char>(slug.back()) & 0xC0) == 0x80)
+      slug.pop_back();
+    if (!slug.empty() && static_cast<unsigned char>(slug.back()) >= 0xC0) slug.pop_back();
+  }
+  char number[24];
+  std::snprintf(number, sizeof number, "_%02zu", index + 1);
+  return stem + number + (slug.empty() ? "" : "_" + slug) + ".bvh";
 }
 
 segmentation::Evaluation evaluateAgainstLabels(const Segments& segments, const std::string& labels,
                                                const std::string& trial, double toleranceS,
-                                               int takeFrames, int sceneFrames, double frameTime) {
+                                               int takeFrames, int sceneFrames, double frameTime,
+                                               std::vector<int>* truthCuts) {
   int frames = 0;
   const std::vector<int> truth = segmentation::readTruthCuts(labels, trial, &frames);
   if (frames != sceneFrames && frames != takeFrames)
     throw core::InputError(labels, 0,
                            "trial " + trial + " has " + std::to_string(frames) +
                                " frames but the take has " + std::to_string(takeFrames));
-  std::vector<int> cuts;
-  for (std::size_t i = 0; i + 1 < segments.size(); ++i) cuts.push_back(segments[i].last);
-  return segmentation::evaluateCuts(truth, cuts,
+  if (truthCuts) *truthCuts = truth;
+  return segmentation::evaluateCuts(truth, cutsOf(segments),
                                     static_cast<int>(std::lround(toleranceS / frameTime)));
 }
 

@@ -105,14 +105,19 @@ std::optional<Segments> splitAt(const Segments& segments, int frame);
 std::optional<Segments> withoutSegment(const Segments& segments, int index);
 std::optional<Segments> renamed(const Segments& segments, int index, const std::string& label);
 std::vector<segmentation::Segment> asSegments(const Segments& segments);
-// "STEM_segmentNN.bvh", the file the clip of segment `index` is written to.
-std::string clipFileName(const std::string& stem, std::size_t index);
+// The last frame of every segment but the last: where the segments cut the take.
+std::vector<int> cutsOf(const Segments& segments);
+// "STEM_NN_LABEL.bvh", the file the clip of segment `index` (NN from 01, as the panel's rows)
+// labelled `label` is written to; the label's characters that are no use in a file name on
+// any system become '_'.
+std::string clipFileName(const std::string& stem, std::size_t index, const std::string& label);
 
 // The segments' cuts scored against trial `trial` of a label file (cmu86_segments.csv) within
-// `toleranceS`. Throws core::InputError when the trial's length is neither the take's nor the
-// scene's.
+// `toleranceS`, the trial's cuts to `truthCuts` when given. Throws core::InputError when the
+// trial's length is neither the take's nor the scene's.
 segmentation::Evaluation evaluateAgainstLabels(const Segments& segments, const std::string& labels,
                                                const std::string& trial, double toleranceS,
-                                               int takeFrames, int sceneFrames, double frameTime);
+                                               int takeFrames, int sceneFrames, double frameTime,
+                                               std::vector<int>* truthCuts = nullptr);
 
 }  // namespace trajex::gui::edits

@@ -111,12 +111,12 @@ SegmentsPanel::SegmentsPanel(Document& document, QWidget* parent)
     if (ok) compare(labels, trial, 1.0);
   });
   connect(&document_.session(), &Session::segmentsChanged, this, &SegmentsPanel::refresh);
+  connect(&document_, &Document::labelsChanged, this,
+          [this] { evaluation_->setText(document_.labelScore()); });
 }
 
 QString SegmentsPanel::compare(const QString& labels, const QString& trial, double toleranceS) {
-  const QString text = document_.compareWithLabels(labels, trial, toleranceS);
-  if (!text.isEmpty()) evaluation_->setText(text);
-  return text;
+  return document_.compareWithLabels(labels, trial, toleranceS);
 }
 
 void SegmentsPanel::refresh() {

@@ -3,7 +3,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
-#include <QHBoxLayout>
+#include <QGridLayout>
 #include <QLabel>
 #include <QProxyStyle>
 #include <QSlider>
@@ -12,6 +12,7 @@
 
 #include "document.h"
 #include "playback.h"
+#include "timeline_strip.h"
 
 namespace trajex::gui {
 
@@ -34,17 +35,21 @@ constexpr double kSpeeds[] = {0.25, 0.5, 1, 2, 4};
 
 Timeline::Timeline(Document& document, Playback& playback, QWidget* parent)
     : QWidget(parent), document_(document), playback_(playback) {
-  auto* row = new QHBoxLayout(this);
-  row->setContentsMargins(4, 2, 4, 2);
+  // One row of controls; under the slider, the strip of segments and the playback range.
+  auto* grid = new QGridLayout(this);
+  grid->setContentsMargins(4, 2, 4, 2);
+  grid->setVerticalSpacing(1);
+  int column = 0;
+  auto add = [&](QWidget* w) { grid->addWidget(w, 0, column++); };
   auto button = [&](QStyle::StandardPixmap icon, const QString& tip) {
     auto* b = new QToolButton(this);
     b->setIcon(style()->standardIcon(icon));
     b->setToolTip(tip);
-    row->addWidget(b);
+    add(b);
     return b;
   };
-  connect(button(QStyle::SP_MediaSkipBackward, "To the start (Home)"), &QToolButton::clicked, this,
-          [this] { document_.setFrame(0); });
+  connect(button(QStyle::SP_MediaSkipBackward, "To the start (Shift+Left)"), &QToolButton::clicked,
+          this, [this] { document_.setFrame(playback_.rangeFirst()); });
   connect(button(QStyle::SP_MediaSeekBackward, "Step back (Left)"), &QToolButton::clicked, this,
           [this] { playback_.step(-1); });
   play_ = button(QStyle::SP_MediaPlay, "Play / pause (Space)");
@@ -59,23 +64,26 @@ Timeline::Timeline(Document& document, Playback& playback, QWidget* parent)
   auto* jumpStyle = new JumpToClickStyle;
   jumpStyle->setParent(slider_);
   slider_->setStyle(jumpStyle);
-  row->addWidget(slider_, 1);
+  grid->addWidget(slider_, 0, column);
+  grid->setColumnStretch(column, 1);
+  strip_ = new TimelineStrip(document_, playback_, *slider_, this);
+  grid->addWidget(strip_, 1, column++);
   connect(slider_, &QSlider::valueChanged, this, [this](int f) {
     if (f != document_.frame()) document_.setFrame(f);
   });
   frameLabel_ = new QLabel("frame 0", this);
   frameLabel_->setMinimumWidth(150);
-  row->addWidget(frameLabel_);
+  add(frameLabel_);
   speed_ = new QComboBox(this);
   for (const char* s : {"0.25×", "0.5×", "1×", "2×", "4×"}) speed_->addItem(s);
   speed_->setCurrentIndex(2);
   connect(speed_, &QComboBox::currentIndexChanged, this,
           [this](int i) { playback_.setSpeed(kSpeeds[i]); });
-  row->addWidget(speed_);
+  add(speed_);
   loop_ = new QCheckBox("Loop", this);
   loop_->setChecked(playback_.loop());
   connect(loop_, &QCheckBox::toggled, &playback_, &Playback::setLoop);
-  row->addWidget(loop_);
+  add(loop_);
 
   connect(&playback_, &Playback::playingChanged, this, [this](bool on) {
     play_->blockSignals(true);

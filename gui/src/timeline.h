@@ -1,7 +1,8 @@
 #pragma once
 
 // The timeline under everything, like a video editor's transport: to the start, step back,
-// play/pause, step forward, a slider over the take, the frame and time, speed and loop. It
+// play/pause, step forward, a slider over the take with the strip of segments, label cuts and
+// the playback range under it (timeline_strip.h), the frame and time, speed and loop. It
 // drives the play clock and the document's frame and follows them (ten times a second while
 // playing).
 
@@ -17,6 +18,7 @@ namespace trajex::gui {
 
 class Document;
 class Playback;
+class TimelineStrip;
 
 class Timeline : public QWidget {
   Q_OBJECT
@@ -30,6 +32,7 @@ class Timeline : public QWidget {
   Playback& playback_;
   QToolButton* play_;
   QSlider* slider_;
+  TimelineStrip* strip_;
   QLabel* frameLabel_;
   QComboBox* speed_;
   QCheckBox* loop_;

@@ -211,10 +211,10 @@ std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, 
   std::vector<Segment> out;
   int first = 0;
   for (int c : cuts) {
-    out.push_back({first, c, c < static_cast<int>(cue.values.size()) ? cue.values[c] : 0});
+    out.push_back({first, c, c < static_cast<int>(cue.values.size()) ? cue.values[c] : 0, {}});
     first = c + 1;
   }
-  if (frames > 0) out.push_back({first, frames - 1, 0.0});
+  if (frames > 0) out.push_back({first, frames - 1, 0.0, {}});
   return out;
 }
 

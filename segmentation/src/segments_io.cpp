@@ -15,14 +15,24 @@
 
 namespace trajex::segmentation {
 
+namespace {
+// A CSV field as RFC 4180 writes it: quoted, with quotes doubled, when it holds a separator.
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + '"';
+}
+}  // namespace
+
 std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime) {
   std::ostringstream out;
   out.precision(10);
-  out << "segment,start_frame,end_frame,start_s,end_s,score\n";
+  out << "segment,start_frame,end_frame,start_s,end_s,score,label\n";
   for (std::size_t i = 0; i < segments.size(); ++i)
     out << i << ',' << segments[i].first << ',' << segments[i].last << ','
         << segments[i].first * frameTime << ',' << segments[i].last * frameTime << ','
-        << segments[i].score << '\n';
+        << segments[i].score << ',' << csvField(segments[i].label) << '\n';
   return out.str();
 }
 
@@ -35,7 +45,8 @@ std::string formatSegmentsJson(const std::vector<Segment>& segments, double fram
                     {"end_frame", segments[i].last},
                     {"start_s", segments[i].first * frameTime},
                     {"end_s", segments[i].last * frameTime},
-                    {"score", segments[i].score}});
+                    {"score", segments[i].score},
+                    {"label", segments[i].label}});
   nlohmann::json out = {{"file", file}};
   if (extra.is_object()) out.update(extra);
   out["frames_are_zero_based"] = true;

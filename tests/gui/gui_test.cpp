@@ -16,12 +16,14 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QImage>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSettings>
 #include <QSlider>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
@@ -30,11 +32,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "gltf_reader.h"
 #include "main_window.h"
 #include "surface_format.h"
 #include "test_data.h"
+#include "timeline_strip.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/vis/chart_view.h"
 #include "trajex/vis/image_compare.h"
@@ -663,7 +667,7 @@ TEST_F(Gui, SegmentsAreMadeEditedExportedAndScored) {
   std::ifstream in(csv.toStdString());
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "segment,start_frame,end_frame,start_s,end_s,score");
+  EXPECT_EQ(header, "segment,start_frame,end_frame,start_s,end_s,score,label");
   const QString score = window->compareWithLabels(
       QString::fromStdString(dataDir() + "/segmentation/cmu86_segments.csv"), "86_01", 1.0);
   EXPECT_TRUE(score.contains("F1 1.00")) << score.toStdString();
@@ -677,7 +681,168 @@ TEST_F(Gui, SegmentsAreMadeEditedExportedAndScored) {
   window->renameSegment(0, "walk");
   EXPECT_EQ(window->session().segments()[0].label, "walk");
   ASSERT_TRUE(window->exportClips(tmp.filePath("clips")));
-  EXPECT_TRUE(fs::exists(tmp.filePath("clips/86_01_segment00.bvh").toStdString()));
+  EXPECT_TRUE(fs::exists(tmp.filePath("clips/86_01_01_walk.bvh").toStdString()));
+}
+
+// Segments read as a user expects: rows and labels numbered alike, renamed segments exported
+// under their new names, the score line only while it is about the segments shown, a label
+// file's cuts drawn, each band's label over its own band in the plot, and the segments, label
+// cuts and a playback range on the timeline, which jumps where it is clicked.
+TEST_F(Gui, SegmentsReadClearlyInThePanelPlotsExportsAndTimeline) {
+  open("asf-amc/86/86_01.amc");
+  window->runSegmentation("log", 3, 0.4);
+  settle();
+  const auto& segments = window->session().segments();
+  ASSERT_EQ(segments.size(), 7u);
+  auto* table = window->findChild<QTableWidget*>();
+  ASSERT_NE(table, nullptr);
+  for (int row = 0; row < 7; ++row) {
+    const QString number = table->verticalHeaderItem(row)
+                               ? table->verticalHeaderItem(row)->text()
+                               : QString::number(row + 1);  // Qt's default numbering
+    EXPECT_EQ(table->item(row, 3)->text(), "segment " + number);
+  }
+  // Renamed through the table, as a user types it.
+  table->item(1, 3)->setText("jump, \"high\"");
+  EXPECT_EQ(segments[1].label, "jump, \"high\"");
+  ASSERT_TRUE(window->exportSegmentsCsv(tmp.filePath("s.csv")));
+  ASSERT_TRUE(window->exportSegmentsJson(tmp.filePath("s.json")));
+  ASSERT_TRUE(window->exportClips(tmp.filePath("clips")));
+  QFile csv(tmp.filePath("s.csv")), json(tmp.filePath("s.json"));
+  ASSERT_TRUE(csv.open(QIODevice::ReadOnly) && json.open(QIODevice::ReadOnly));
+  const QString csvText = csv.readAll();
+  EXPECT_TRUE(csvText.contains(",\"jump, \"\"high\"\"\"\n")) << csvText.toStdString();
+  EXPECT_TRUE(csvText.contains(",segment 1\n")) << csvText.toStdString();
+  const auto parsed = nlohmann::json::parse(json.readAll().toStdString());
+  EXPECT_EQ(parsed["segments"][1]["label"], "jump, \"high\"");
+  EXPECT_TRUE(fs::exists(tmp.filePath("clips/86_01_02_jump_high.bvh").toStdString()));
+  EXPECT_TRUE(fs::exists(tmp.filePath("clips/86_01_07_segment_7.bvh").toStdString()));
+
+  // The score stays through a rename and goes with a merge, a new run, another take.
+  QLabel* score = nullptr;
+  auto shownScore = [&] {
+    score = nullptr;
+    for (QLabel* l : window->findChildren<QLabel*>())
+      if (l->text().startsWith("Against")) score = l;
+    return score ? score->text() : QString();
+  };
+  const QString labels = QString::fromStdString(dataDir() + "/segmentation/cmu86_segments.csv");
+  ASSERT_FALSE(window->compareWithLabels(labels, "86_01", 1.0).isEmpty());
+  EXPECT_TRUE(shownScore().contains("F1")) << shownScore().toStdString();
+  const std::vector<int> truth = window->document().labelCuts();
+  ASSERT_EQ(truth.size(), 6u);
+  window->renameSegment(0, "walk");
+  EXPECT_TRUE(shownScore().contains("F1")) << "a rename keeps the score";
+  window->mergeSegmentWithNext(0);
+  EXPECT_TRUE(shownScore().isEmpty()) << "a merge changes what was scored";
+  window->undoStack().undo();
+  ASSERT_FALSE(window->compareWithLabels(labels, "86_01", 1.0).isEmpty());
+  auto cuts = [&] {
+    std::vector<int> out;
+    for (std::size_t i = 0; i + 1 < window->session().segments().size(); ++i)
+      out.push_back(window->session().segments()[i].last);
+    return out;
+  };
+  const std::vector<int> scored = cuts();
+  window->runSegmentation("bones", 1, 0.4);
+  settle();
+  ASSERT_NE(cuts(), scored) << "the test needs another method that cuts elsewhere";
+  EXPECT_TRUE(shownScore().isEmpty()) << "another method's segments keep the old score";
+  window->undoStack().undo();
+  settle();
+  ASSERT_FALSE(window->compareWithLabels(labels, "86_01", 1.0).isEmpty());
+  settle();
+
+  // The segment plot: each wide band's label is at the top of its own band.
+  for (QDockWidget* dock : window->findChildren<QDockWidget*>())
+    if (dock->windowTitle() == "Segmentation cue") dock->raise();
+  settle();
+  const QImage plot = window->plotView(MainWindow::SegmentPlot).grabFramebuffer();
+  const trajex::vis::ChartView& chart = *window->chart(MainWindow::SegmentPlot);
+  const double dt = window->document().frameTime();
+  const double dpr = window->plotView(MainWindow::SegmentPlot).devicePixelRatioF();
+  int labelled = 0;
+  for (const auto& s : window->session().segments()) {
+    const auto [x0, top] = chart.toScreen(s.first * dt, chart.yMax());
+    const double x1 = chart.toScreen((s.last + 1) * dt, chart.yMax()).first;
+    if (x1 - x0 < 80 * dpr) continue;
+    int dark = 0;
+    for (int y = static_cast<int>(top) - static_cast<int>(18 * dpr); y < top - 3; ++y)
+      for (int x = static_cast<int>(0.5 * (x0 + x1) - 20 * dpr);
+           x < static_cast<int>(0.5 * (x0 + x1) + 20 * dpr); ++x) {
+        const QColor c = plot.pixelColor(x, plot.height() - 1 - y);
+        dark += c.red() < 90 && c.green() < 90 && c.blue() < 90;
+      }
+    EXPECT_GT(dark, 10) << s.label;
+    ++labelled;
+  }
+  EXPECT_GE(labelled, 4);
+  // The label file's cuts, green, in the plot.
+  {
+    const double x = chart.toScreen((truth[2] + 0.5) * dt, 0).first;
+    const double y =
+        0.5 * (chart.toScreen(0, chart.yMin()).second + chart.toScreen(0, chart.yMax()).second);
+    int green = 0;
+    for (int dx = -2; dx <= 2; ++dx) {
+      const QColor c =
+          plot.pixelColor(static_cast<int>(x) + dx, plot.height() - 1 - static_cast<int>(y));
+      green += c.green() > c.red() + 40 && c.green() > c.blue() + 20;
+    }
+    EXPECT_GT(green, 0);
+  }
+
+  // The timeline strip: bands in the plot's shades, the label cuts, jumps where clicked.
+  auto* strip = window->findChild<trajex::gui::TimelineStrip*>();
+  ASSERT_NE(strip, nullptr);
+  const QImage shot = strip->grab().toImage();
+  const auto& s2 = window->session().segments()[2];
+  const QColor middle = shot.pixelColor(
+      static_cast<int>(strip->xOf((s2.first + s2.last) / 2) * shot.devicePixelRatio()), 2);
+  EXPECT_GT(middle.blue(), middle.red() + 30) << "the third band is blue";
+  int greenTicks = 0;
+  for (const int cut : truth) {
+    const int x =
+        static_cast<int>(0.5 * (strip->xOf(cut) + strip->xOf(cut + 1)) * shot.devicePixelRatio());
+    for (int dx = -1; dx <= 1; ++dx) {
+      const QColor c = shot.pixelColor(x + dx, shot.height() / 2);
+      if (c.green() > c.red() + 40) {
+        ++greenTicks;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(greenTicks, static_cast<int>(truth.size()));
+  QTest::mouseClick(strip, Qt::LeftButton, {}, QPoint(static_cast<int>(strip->xOf(3000)), 5));
+  EXPECT_NEAR(window->frame(), 3000, 0.01 * window->frameCount());
+
+  // A playback range set with I and O: playing loops inside it.
+  window->seek(1000);
+  QTest::keyClick(window.get(), Qt::Key_I);
+  window->seek(1100);
+  QTest::keyClick(window.get(), Qt::Key_O);
+  window->seek(1050);
+  window->play(true);
+  int lowest = window->frame(), highest = lowest, wraps = 0, last = lowest;
+  QElapsedTimer clock;
+  clock.start();
+  while (clock.elapsed() < 1800) {
+    QTest::qWait(10);
+    lowest = std::min(lowest, window->frame());
+    highest = std::max(highest, window->frame());
+    wraps += window->frame() < last;
+    last = window->frame();
+  }
+  window->play(false);
+  EXPECT_GE(lowest, 1000);
+  EXPECT_LE(highest, 1100);
+  EXPECT_GE(wraps, 1);
+  QTest::keyClick(window.get(), Qt::Key_I, Qt::AltModifier);
+
+  // Another take: no label cuts, no score.
+  open("asf-amc/02/02_01.amc");
+  EXPECT_TRUE(window->document().labelCuts().empty());
+  EXPECT_TRUE(shownScore().isEmpty());
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
 TEST_F(Gui, MainWindowMatchesItsScreenshot) {

@@ -199,8 +199,6 @@ class Plot : public Render {
   Image draw(ChartView& view) {
     OffscreenWindow window(kWidth, kHeight);
     window.show(view.renderer());
-    window.render();
-    view.placeLabels();
     return window.capture();
   }
   PlotContext context() const {
@@ -256,8 +254,10 @@ TEST_F(Plot, SegmentsAtDoubleScale) {
   const segmentation::Cue cue =
       segmentation::computeCue(walk.skeleton, positions, walk.motion.fps());
   const std::vector<int> cuts{299, 599};
-  const auto segments = segmentation::segmentsFromCuts(cuts, positions.frameCount(), cue);
-  plotSegments(view, context(), cue, segments, {"walk", "walk on", "walk more"});
+  auto segments = segmentation::segmentsFromCuts(cuts, positions.frameCount(), cue);
+  const char* labels[] = {"walk", "walk on", "walk more"};
+  for (std::size_t i = 0; i < segments.size(); ++i) segments[i].label = labels[i];
+  plotSegments(view, context(), cue, segments);
   auto image = draw(view);
   // The first band is light blue, the second light orange, under the cue line.
   expectColourAt(

@@ -4,17 +4,19 @@
 #include <vtkBrush.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
+#include <vtkContext2D.h>
 #include <vtkContextActor.h>
+#include <vtkContextItem.h>
 #include <vtkContextScene.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotArea.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
-#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
 #include <algorithm>
@@ -83,6 +85,70 @@ struct Band {
   std::string label;
 };
 
+// Where the plot area lies on screen and which data range it shows (after a render).
+struct PlotFrame {
+  double sx0, sx1, sy0, sy1;  // screen
+  double x0, x1, y0, y1;      // data
+};
+PlotFrame plotFrame(vtkChartXY* chart) {
+  vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
+  vtkAxis* left = chart->GetAxis(vtkAxis::LEFT);
+  return {bottom->GetPoint1()[0], bottom->GetPoint2()[0], left->GetPoint1()[1],
+          left->GetPoint2()[1],   bottom->GetMinimum(),   bottom->GetMaximum(),
+          left->GetMinimum(),     left->GetMaximum()};
+}
+
+// The bands' labels, painted in the chart's scene after the chart, in the same render: each
+// sits at the top of its band's visible part whatever the chart's size or the axes' range,
+// cut short with "…" when wider than that part, or left out when not even that fits.
+class BandLabels : public vtkContextItem {
+ public:
+  static BandLabels* New();
+  vtkTypeMacro(BandLabels, vtkContextItem)
+
+      vtkChartXY* chart = nullptr;
+  const std::vector<Band>* bands = nullptr;
+  double scale = 1;
+  vtkNew<vtkTextProperty> text;
+
+  bool Paint(vtkContext2D* painter) override {
+    if (!chart || !bands) return true;
+    const PlotFrame f = plotFrame(chart);
+    if (!(f.sx1 > f.sx0) || !(f.x1 > f.x0)) return true;
+    painter->ApplyTextProp(text);
+    auto screenX = [&](double x) { return f.sx0 + (x - f.x0) / (f.x1 - f.x0) * (f.sx1 - f.sx0); };
+    const double gap = 4 * scale;
+    for (const Band& b : *bands) {
+      const double a = screenX(std::max(b.x0, f.x0)), c = screenX(std::min(b.x1, f.x1));
+      const double room = c - a - gap;
+      if (room <= 0) continue;
+      std::string label = b.label;
+      if (width(painter, label) > room) {
+        // Characters off the end (whole UTF-8 sequences) until it fits with the ellipsis.
+        while (!label.empty() && width(painter, label + "…") > room) {
+          label.pop_back();
+          while (!label.empty() && (static_cast<unsigned char>(label.back()) & 0xC0) == 0x80)
+            label.pop_back();
+          if (!label.empty() && static_cast<unsigned char>(label.back()) >= 0xC0) label.pop_back();
+        }
+        if (label.empty()) continue;
+        label += "…";
+      }
+      painter->DrawString(static_cast<float>(0.5 * (a + c)), static_cast<float>(f.sy1 - gap),
+                          label);
+    }
+    return true;
+  }
+
+ private:
+  static double width(vtkContext2D* painter, const std::string& s) {
+    float bounds[4] = {0, 0, 0, 0};
+    painter->ComputeStringBounds(s, bounds);
+    return bounds[2];
+  }
+};
+vtkStandardNewMacro(BandLabels)
+
 }  // namespace
 
 struct ChartView::Impl {
@@ -94,7 +160,7 @@ struct ChartView::Impl {
   std::vector<vtkSmartPointer<vtkTable>> tables;  // plots keep pointers into these
   std::vector<Band> bands;
   std::vector<std::pair<double, std::pair<Rgb, bool>>> verticals;
-  std::vector<vtkSmartPointer<vtkTextActor>> labels;
+  vtkNew<BandLabels> labels;
   vtkSmartPointer<vtkTable> cursor;
   vtkPlot* cursorPlot = nullptr;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
@@ -122,6 +188,13 @@ ChartView::ChartView(double scale) : impl_(std::make_unique<Impl>()) {
   impl_->scale = scale;
   impl_->renderer->SetBackground(1, 1, 1);
   impl_->actor->GetScene()->AddItem(impl_->chart);
+  impl_->actor->GetScene()->AddItem(impl_->labels);  // after the chart: painted over it
+  impl_->labels->chart = impl_->chart;
+  impl_->labels->bands = &impl_->bands;
+  impl_->labels->scale = scale;
+  impl_->font(impl_->labels->text, 12, true);
+  impl_->labels->text->SetJustificationToCentered();
+  impl_->labels->text->SetVerticalJustificationToTop();
   impl_->renderer->AddActor(impl_->actor);
   vtkChartXY* c = impl_->chart;
   impl_->font(c->GetTitleProperties(), 16, true);
@@ -242,14 +315,6 @@ void ChartView::finish() {
     area->GetPen()->SetLineType(vtkPen::NO_PEN);
     area->SetLegendVisibility(false);
     for (vtkIdType i = 0; i < c->GetNumberOfPlots(); ++i) c->LowerPlot(area);  // one step each
-    auto text = vtkSmartPointer<vtkTextActor>::New();
-    text->SetInput(b.label.c_str());
-    impl_->font(text->GetTextProperty(), 12, true);
-    text->GetTextProperty()->SetJustificationToCentered();
-    text->GetTextProperty()->SetVerticalJustificationToTop();
-    text->SetVisibility(false);  // until placeLabels knows where
-    impl_->renderer->AddActor2D(text);
-    impl_->labels.push_back(text);
   }
   for (const auto& [x, style] : impl_->verticals) {
     const double xs[2] = {x, x}, ys[2] = {impl_->y0, impl_->y1};
@@ -277,21 +342,6 @@ void ChartView::setCursor(double x) {
   impl_->cursor->Modified();
 }
 
-namespace {
-// Where the plot area lies on screen and which data range it shows (after a render).
-struct PlotFrame {
-  double sx0, sx1, sy0, sy1;  // screen
-  double x0, x1, y0, y1;      // data
-};
-PlotFrame plotFrame(vtkChartXY* chart) {
-  vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
-  vtkAxis* left = chart->GetAxis(vtkAxis::LEFT);
-  return {bottom->GetPoint1()[0], bottom->GetPoint2()[0], left->GetPoint1()[1],
-          left->GetPoint2()[1],   bottom->GetMinimum(),   bottom->GetMaximum(),
-          left->GetMinimum(),     left->GetMaximum()};
-}
-}  // namespace
-
 std::pair<double, double> ChartView::toScreen(double x, double y) const {
   const PlotFrame f = plotFrame(impl_->chart);
   const double u = (x - f.x0) / (f.x1 - f.x0), v = (y - f.y0) / (f.y1 - f.y0);
@@ -304,15 +354,6 @@ std::pair<double, double> ChartView::fromScreen(double px, double py) const {
     return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   const double u = (px - f.sx0) / (f.sx1 - f.sx0), v = (py - f.sy0) / (f.sy1 - f.sy0);
   return {f.x0 + u * (f.x1 - f.x0), f.y0 + v * (f.y1 - f.y0)};
-}
-
-void ChartView::placeLabels() {
-  for (std::size_t i = 0; i < impl_->bands.size(); ++i) {
-    const Band& b = impl_->bands[i];
-    const auto [sx, sy] = toScreen(0.5 * (b.x0 + b.x1), impl_->y1);
-    impl_->labels[i]->SetPosition(sx, sy - 4 * impl_->scale);
-    impl_->labels[i]->SetVisibility(true);
-  }
 }
 
 double ChartView::xMin() const {

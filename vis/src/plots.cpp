@@ -127,17 +127,18 @@ void plotBoneLengths(ChartView& view, const PlotContext& c, const core::BoneLeng
 
 void plotSegments(ChartView& view, const PlotContext& c, const segmentation::Cue& cue,
                   const std::vector<segmentation::Segment>& segments,
-                  const std::vector<std::string>& names) {
+                  std::span<const int> truthCuts) {
   const std::vector<double> t = times(static_cast<int>(cue.values.size()), c.frameTime);
   view.addLine("cue (" + cue.name + ")", t, cue.values, {0.1, 0.1, 0.1}, 2.0);
   static constexpr Rgb shades[] = {{0.55, 0.75, 0.95}, {0.95, 0.80, 0.45}};
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const auto& s = segments[i];
-    const std::string label = i < names.size() ? names[i] : std::to_string(i);
+    const std::string label = s.label.empty() ? std::to_string(i) : s.label;
     view.addBand(s.first * c.frameTime, (s.last + 1) * c.frameTime, shades[i % 2], label);
     if (i + 1 < segments.size())
       view.addVerticalLine((s.last + 0.5) * c.frameTime, {0.80, 0.15, 0.15}, true);
   }
+  for (const int cut : truthCuts) view.addVerticalLine((cut + 0.5) * c.frameTime, kLabelCut, false);
   view.setLegendVisible(false);  // one line, named by the title; the legend would hide a label
   view.setTitle(c.title.empty() ? "Segmentation cue and segments" : c.title);
   view.setAxisTitles("time (s)", "cue");

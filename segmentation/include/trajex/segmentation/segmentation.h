@@ -105,6 +105,7 @@ Cue meanCue(const std::vector<Cue>& cues);
 struct Segment {
   int first = 0, last = 0;  // 0-based, inclusive
   double score = 0;         // the cue's value at the cut that ends it (0 for the last segment)
+  std::string label;        // a name a user gave it (empty: none)
 };
 std::vector<Segment> segmentsFromCuts(const std::vector<int>& cuts, int frames, const Cue& cue);
 

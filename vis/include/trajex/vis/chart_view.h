@@ -39,15 +39,14 @@ class ChartView {
   void setLineDecimation(int pixels);
   void addLine(const std::string& label, std::span<const double> x, std::span<const double> y,
                const Rgb& color, double width = 2.0, bool dashed = false);
-  // Drawn over the whole height of the data once finish() knows it; not in the legend.
+  // Drawn over the whole height of the data once finish() knows it, its label at the top (cut
+  // short to the band's width on screen); not in the legend.
   void addBand(double x0, double x1, const Rgb& color, const std::string& label);
   void addVerticalLine(double x, const Rgb& color, bool dashed = true);
   // Fixes the axis ranges to the data with a margin and adds the bands and vertical lines.
   void finish();
   // A vertical line at x that can be moved (the GUI's playhead); NaN hides it.
   void setCursor(double x);
-  // Places the band labels; they need the chart's layout, so call it after one render.
-  void placeLabels();
 
   // The data range finish() fixed, and where a data point lands on screen after a render.
   double xMin() const;

@@ -18,6 +18,9 @@ inline constexpr Rgb kOriginalTrajectory{0.25, 0.25, 0.25};
 // The reference skeleton, drawn see-through (half its pixels) so it reads as a light grey.
 inline constexpr Rgb kReferenceSkeleton{0.5, 0.5, 0.5};
 inline constexpr Rgb kTargetMarker{0.90, 0.15, 0.15};
+// A cut of a label file (the ground truth a segmentation is scored against), next to the red
+// dashed cuts found.
+inline constexpr Rgb kLabelCut{0.00, 0.55, 0.30};
 inline constexpr Rgb kBackgroundTop{0.80, 0.84, 0.90};
 inline constexpr Rgb kBackgroundBottom{0.97, 0.97, 0.97};
 

@@ -7,6 +7,7 @@
 // `trajex plot` draw the same thing.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -44,10 +45,11 @@ void plotResponses(ChartView& view, const PlotContext& context, const core::Traj
 void plotBoneLengths(ChartView& view, const PlotContext& context,
                      const core::BoneLengthSignals& beforeIk,
                      const std::optional<core::BoneLengthSignals>& afterIk, std::vector<int> bones);
-// The cue, a dashed line at every cut, and the segments as alternating shaded bands labelled
-// with their number or the given names.
+// The cue, a dashed red line at every cut, and the segments as alternating shaded bands
+// labelled with their labels (their numbers from 0 where they have none); `truthCuts` (frames
+// after which a label file cuts) as solid green lines.
 void plotSegments(ChartView& view, const PlotContext& context, const segmentation::Cue& cue,
                   const std::vector<segmentation::Segment>& segments,
-                  const std::vector<std::string>& names = {});
+                  std::span<const int> truthCuts = {});
 
 }  // namespace trajex::vis
