@@ -48,8 +48,9 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
     b->setSuffix(suffix);
     return b;
   };
-  offsetX_ = spin(-1e4, 1e4, " units");
-  offsetZ_ = spin(-1e4, 1e4, " units");
+  // In the length unit the user chose (View ▸ Units); the scene keeps the take's.
+  offsetX_ = spin(-1e6, 1e6, "");
+  offsetZ_ = spin(-1e6, 1e6, "");
   heading_ = spin(-360, 360, "°");
   timeOffset_ = spin(-600, 600, " s");
   place->addRow("Offset x", offsetX_);
@@ -74,10 +75,14 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
   connect(addChild, &QPushButton::clicked, this,
           [this] { document_.addChild(age_->value(), method_->currentText()); });
   connect(placeButton, &QPushButton::clicked, this, [this] {
-    document_.placeCharacter(list_->currentRow(), offsetX_->value(), offsetZ_->value(),
-                             heading_->value(), timeOffset_->value());
+    const double shown = document_.units().lengthScale(document_.metresPerUnit());
+    document_.placeCharacter(list_->currentRow(), offsetX_->value() / shown,
+                             offsetZ_->value() / shown, heading_->value(), timeOffset_->value());
   });
   connect(&document_.session(), &Session::built, this, &CharactersPanel::refresh);
+  connect(&document_, &Document::unitsChanged, this,
+          [this] { showPlacement(list_->currentRow()); });
+  showPlacement(-1);
 }
 
 int CharactersPanel::currentCharacter() const {
@@ -85,10 +90,14 @@ int CharactersPanel::currentCharacter() const {
 }
 
 void CharactersPanel::showPlacement(int row) {
+  const QString suffix = QString(" ") + document_.units().lengthName();
+  offsetX_->setSuffix(suffix);
+  offsetZ_->setSuffix(suffix);
   const auto& cs = document_.scene().characters;
   if (row < 0 || row >= static_cast<int>(cs.size())) return;
-  offsetX_->setValue(cs[row].offset[0]);
-  offsetZ_->setValue(cs[row].offset[2]);
+  const double shown = document_.units().lengthScale(document_.metresPerUnit());
+  offsetX_->setValue(cs[row].offset[0] * shown);
+  offsetZ_->setValue(cs[row].offset[2] * shown);
   heading_->setValue(cs[row].headingDeg);
   timeOffset_->setValue(cs[row].timeOffsetS);
 }

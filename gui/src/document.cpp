@@ -1,6 +1,7 @@
 #include "document.h"
 
 #include <QFileInfo>
+#include <QSettings>
 #include <QUndoStack>
 #include <filesystem>
 
@@ -20,6 +21,11 @@ namespace fs = std::filesystem;
 
 Document::Document(QObject* parent)
     : QObject(parent), undo_(new QUndoStack(this)), steps_(new UiSteps(this)) {
+  const QSettings settings;
+  units_.length = settings.value("units/length").toString() == "m" ? LengthDisplay::Metres
+                                                                   : LengthDisplay::Centimetres;
+  units_.sigma = settings.value("units/sigma").toString() == "frames" ? SigmaDisplay::Frames
+                                                                      : SigmaDisplay::Seconds;
   // Before any view follows the build (connected first): the joint they show and a frame
   // inside the take.
   connect(&session_, &Session::built, this, [this] {
@@ -112,6 +118,15 @@ void Document::pushScene(const std::optional<scene::Scene>& after, const QString
 
 void Document::pushSegments(const std::optional<edits::Segments>& after, const QString& text) {
   if (after) undo_->push(new SegmentsCommand(&session_, session_.segments(), *after, text));
+}
+
+void Document::setUnits(const DisplayUnits& units) {
+  if (units == units_) return;
+  units_ = units;
+  QSettings settings;
+  settings.setValue("units/length", units_.lengthName());
+  settings.setValue("units/sigma", units_.sigmaName());
+  emit unitsChanged();
 }
 
 double Document::metresPerUnit() const {

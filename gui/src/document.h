@@ -10,6 +10,7 @@
 #include <QString>
 #include <QStringList>
 
+#include "display_units.h"
 #include "scene_edits.h"
 #include "session.h"
 #include "trajex/core/output_units.h"
@@ -54,6 +55,11 @@ class Document : public QObject {
   void setShowTrajectories(bool on);
   bool showOriginal() const { return showOriginal_; }
   void setShowOriginal(bool on);
+  // Lengths in m or cm, σ in s or frames (remembered in the settings).
+  const DisplayUnits& units() const { return units_; }
+  void setUnits(const DisplayUnits& units);
+  // Metres per length unit of the first take (1 before one is built).
+  double metresPerUnit() const;
 
   // Edits; each is one undo step, or nothing when it changes nothing.
   void setExaggeration(const QString& mode, double sigmaS, double amount, bool keepFeet);
@@ -105,11 +111,11 @@ class Document : public QObject {
   void failed(const QString& title, const QString& message);
   void message(const QString& text);  // for the status bar
   void labelsChanged();               // labelCuts() or labelScore()
+  void unitsChanged();
 
  private:
   void pushScene(const std::optional<scene::Scene>& after, const QString& text);
   void pushSegments(const std::optional<edits::Segments>& after, const QString& text);
-  double metresPerUnit() const;
   // ops::checkOutputs for an export: a take writer's extension, and none of the scene's files.
   void checkExport(const QString& path) const;
 
@@ -121,6 +127,7 @@ class Document : public QObject {
   double responseSigmaS_ = 0.1;
   bool showTrajectories_ = true;
   bool showOriginal_ = true;
+  DisplayUnits units_;
   std::vector<int> labelCuts_;
   QString labelScore_;
   std::vector<int> scoredCuts_;  // the segments' cuts labelScore_ is about

@@ -9,33 +9,45 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <cmath>
 
 #include "choice_box.h"
 #include "document.h"
 #include "trajex/core/filter_modes.h"
+#include "trajex/core/log_kernel.h"
 
 namespace trajex::gui {
 
 ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
     : QWidget(parent), document_(document) {
   auto* form = new QFormLayout(this);
+  // What the scene does now, first: the filter or the end points (one replaces the other).
+  inEffect_ = new QLabel(this);
+  inEffect_->setWordWrap(true);
+  inEffect_->setObjectName("inEffect");
+  inEffect_->setFrameShape(QFrame::StyledPanel);
+  inEffect_->setMargin(3);
+  form->addRow(inEffect_);
   mode_ = new QComboBox(this);
   addChoices<core::FilterMode>(mode_);
   form->addRow("Filter", mode_);
   sigma_ = new QDoubleSpinBox(this);
-  sigma_->setRange(0.01, 2.0);
-  sigma_->setSingleStep(0.01);
-  sigma_->setDecimals(3);
-  sigma_->setSuffix(" s");
-  sigma_->setValue(document_.responseSigmaS());
+  sigma_->setObjectName("sigma");
+  sigma_->setToolTip("The filter's width: motion faster than about σ is exaggerated");
   form->addRow("σ", sigma_);
-  amount_ = new QDoubleSpinBox(this);
-  amount_->setRange(0, 1);
-  amount_->setDecimals(4);
-  amount_->setSingleStep(0.002);
-  amount_->setSpecialValueText("σ² (default)");
-  amount_->setSuffix(" s²");
-  form->addRow("Amount A", amount_);
+  // The cartoon amplitude A (s²) as a multiple of σ², so the default reads 1 and one step up
+  // exaggerates more, whatever σ is.
+  strength_ = new QDoubleSpinBox(this);
+  strength_->setObjectName("exaggeration");
+  strength_->setRange(0.05, 20);
+  strength_->setDecimals(2);
+  strength_->setSingleStep(0.1);
+  strength_->setValue(1);
+  strength_->setPrefix("× ");
+  strength_->setToolTip(
+      "Cartoon filter: x − A·(x ∗ G″σ) with A = this × σ² (s²). 1 (the default) makes a bump "
+      "of width σ 74 % taller; 2 about 150 %. The seed filter moves end points and ignores it.");
+  form->addRow("Exaggeration", strength_);
   keepFeet_ = new QCheckBox("Keep planted feet", this);
   keepFeet_->setChecked(true);
   form->addRow(keepFeet_);
@@ -68,12 +80,7 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
   sigma2_ = new QDoubleSpinBox(this);
   for (QDoubleSpinBox* b : {sigma1_, sigma2_}) {
     // The lowest value reads "auto": two widths chosen per joint to bracket its target.
-    b->setRange(0, 20);
-    b->setDecimals(2);
-    b->setSingleStep(0.1);
-    b->setSuffix(" frames");
     b->setSpecialValueText("auto");
-    b->setValue(0);
     widths->addWidget(b);
   }
   sigma1_->setToolTip(
@@ -83,13 +90,11 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
   form->addRow("σ range", widths);
   auto* stretch = new QPushButton("Stretch end points", this);
   form->addRow(stretch);
-  auto* note = new QLabel(
-      "The result is solved with IK so bones keep their lengths; the plots show the change "
-      "before and after. After a stretch, Ctrl-drag a red handle in the 3D view to put that "
-      "end point anywhere.",
-      this);
-  note->setWordWrap(true);
-  form->addRow(note);
+  stretch->setToolTip(
+      "Replaces the filter. The result is solved with IK so bones keep their lengths; the plots "
+      "show the change before and after. After a stretch, Ctrl-drag a red handle in the 3D "
+      "view to put that end point anywhere.");
+  showUnits();
 
   connect(stretch, &QPushButton::clicked, this, [this] {
     QStringList joints = stretchJoints_->text().split(',', Qt::SkipEmptyParts);
@@ -100,21 +105,146 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
                          stretchFactor_->value(), endPointOptions());
   });
   connect(apply, &QPushButton::clicked, this, [this] {
-    document_.setExaggeration(mode_->currentData().toString(), sigma_->value(), amount_->value(),
-                              keepFeet_->isChecked());
+    const double sigma = sigmaSeconds();
+    document_.setExaggeration(mode_->currentData().toString(), sigma,
+                              strength_->value() * sigma * sigma, keepFeet_->isChecked());
   });
   connect(remove, &QPushButton::clicked, &document_, &Document::removeExaggeration);
-  connect(sigma_, &QDoubleSpinBox::valueChanged, &document_, &Document::setResponseSigmaS);
-  connect(&document_, &Document::responseSigmaChanged, this, [this](double sigma) {
-    sigma_->blockSignals(true);
-    sigma_->setValue(sigma);
-    sigma_->blockSignals(false);
+  connect(sigma_, &QDoubleSpinBox::valueChanged, this, [this] {
+    if (!showing_) document_.setResponseSigmaS(sigmaSeconds());
   });
+  connect(&document_, &Document::responseSigmaChanged, this, [this](double sigma) {
+    if (std::abs(sigmaSeconds() - sigma) < 1e-9) return;
+    showing_ = true;
+    sigma_->setValue(shownUnits_.sigmaShown(sigma, shownFrameTime_));
+    showing_ = false;
+  });
+  connect(&document_, &Document::unitsChanged, this, &ExaggerationPanel::showUnits);
   connect(&document_.session(), &Session::built, this, &ExaggerationPanel::onBuilt);
 }
 
+// The σ boxes hold values in the units (and for the frame time) they were last shown with.
+double ExaggerationPanel::sigmaSeconds() const {
+  return shownUnits_.sigmaSeconds(sigma_->value(), shownFrameTime_);
+}
+
 edits::EndPointOptions ExaggerationPanel::endPointOptions() const {
-  return {sigma1_->value(), sigma2_->value(), keepFeet_->isChecked()};
+  // The scene takes the σ range in frames.
+  auto frames = [&](const QDoubleSpinBox* b) {
+    return b->value() <= b->minimum()
+               ? 0.0
+               : shownUnits_.sigmaSeconds(b->value(), shownFrameTime_) / shownFrameTime_;
+  };
+  return {frames(sigma1_), frames(sigma2_), keepFeet_->isChecked()};
+}
+
+void ExaggerationPanel::showUnits() {
+  // σ boxes in seconds or frames with the unit always shown; values kept across the change.
+  const DisplayUnits& u = document_.units();
+  const double dt = document_.frameTime();
+  const double seconds = document_.responseSigmaS();
+  const edits::EndPointOptions range = endPointOptions();
+  showing_ = true;
+  const bool inSeconds = u.sigma == SigmaDisplay::Seconds;
+  sigma_->setDecimals(inSeconds ? 3 : 1);
+  sigma_->setSingleStep(inSeconds ? 0.01 : 1);
+  sigma_->setRange(inSeconds ? 0.01 : 1, inSeconds ? 2.0 : 2.0 / dt);
+  sigma_->setSuffix(inSeconds ? " s" : " frames");
+  sigma_->setValue(u.sigmaShown(seconds, dt));
+  for (QDoubleSpinBox* b : {sigma1_, sigma2_}) {
+    b->setDecimals(inSeconds ? 3 : 2);
+    b->setSingleStep(inSeconds ? 0.001 : 0.1);
+    b->setRange(0, inSeconds ? 20 * dt : 20);
+    b->setSuffix(inSeconds ? " s" : " frames");
+  }
+  auto shownWidth = [&](double frames) { return frames > 0 ? u.sigmaShown(frames * dt, dt) : 0.0; };
+  sigma1_->setValue(shownWidth(range.sigma1Frames));
+  sigma2_->setValue(shownWidth(range.sigma2Frames));
+  shownUnits_ = u;
+  shownFrameTime_ = dt;
+  showing_ = false;
+  showInEffect();
+}
+
+void ExaggerationPanel::showInEffect() {
+  const auto& characters = document_.scene().characters;
+  const double dt = document_.frameTime();
+  const DisplayUnits& u = document_.units();
+  auto width = [&](const std::string& text) {
+    const core::Sigma s = core::Sigma::parse(text);
+    return QString("%1 %2")
+        .arg(u.sigmaShown(s.seconds(1.0 / dt), dt), 0, 'g', 4)
+        .arg(u.sigmaName());
+  };
+  QString text = "In effect: the take as recorded.";
+  if (!characters.empty() && characters[0].exaggerate) {
+    const scene::ExaggerateSpec& e = *characters[0].exaggerate;
+    const QString feet = e.keepFeet ? ", planted feet kept" : "";
+    QStringList joints;
+    for (const auto& j : e.joints) joints << QString::fromStdString(j);
+    for (const auto& t : e.targets) joints << QString::fromStdString(t.first);
+    const QString frames = QString("frames %1–%2")
+                               .arg(e.first)
+                               .arg(e.last < 0 ? std::max(0, document_.frameCount() - 1) : e.last);
+    if (e.stretch > 0)
+      text = QString(
+                 "In effect: end points of %1 stretched × %2 over %3, instead of the "
+                 "filter%4.")
+                 .arg(joints.join(", "))
+                 .arg(e.stretch)
+                 .arg(frames, feet);
+    else if (!e.targets.empty())
+      text = QString(
+                 "In effect: end points of %1 moved to dragged targets over %2, instead of "
+                 "the filter%3.")
+                 .arg(joints.join(", "), frames, feet);
+    else {
+      const double sigma = core::Sigma::parse(e.sigma).seconds(1.0 / dt);
+      const double amount = e.amount > 0 ? e.amount : sigma * sigma;
+      text = QString("In effect: %1 filter, σ %2, exaggeration × %3 (A = %4 s²)%5.")
+                 .arg(QString::fromStdString(std::string(core::choiceName(e.mode))), width(e.sigma))
+                 .arg(amount / (sigma * sigma), 0, 'f', 2)
+                 .arg(amount, 0, 'g', 3)
+                 .arg(feet);
+    }
+  }
+  inEffect_->setText(text);
+}
+
+void ExaggerationPanel::showScene() {
+  // The panel shows what the scene holds when it changes from elsewhere (a loaded scene, an
+  // undo), not on every rebuild: unapplied values typed here stay until then.
+  const auto& characters = document_.scene().characters;
+  const std::optional<scene::ExaggerateSpec> now =
+      characters.empty() ? std::nullopt : characters[0].exaggerate;
+  if (now == shownScene_) return;
+  shownScene_ = now;
+  if (!now) return;
+  const double dt = shownFrameTime_;
+  const DisplayUnits& u = shownUnits_;
+  showing_ = true;
+  keepFeet_->setChecked(now->keepFeet);
+  if (now->movesEndPoints()) {
+    QStringList joints;
+    for (const auto& j : now->joints) joints << QString::fromStdString(j);
+    stretchJoints_->setText(joints.join(","));
+    stretchFirst_->setValue(now->first);
+    stretchLast_->setValue(now->last < 0 ? stretchLast_->maximum() : now->last);
+    if (now->stretch > 0) stretchFactor_->setValue(now->stretch);
+    auto shownWidth = [&](const std::string& text) {
+      return text.empty() ? 0.0 : u.sigmaShown(core::Sigma::parse(text).seconds(1.0 / dt), dt);
+    };
+    sigma1_->setValue(shownWidth(now->sigma1));
+    sigma2_->setValue(shownWidth(now->sigma2));
+  } else {
+    const int mode =
+        mode_->findData(QString::fromStdString(std::string(core::choiceName(now->mode))));
+    if (mode >= 0) mode_->setCurrentIndex(mode);
+    const double sigma = core::Sigma::parse(now->sigma).seconds(1.0 / dt);
+    sigma_->setValue(u.sigmaShown(sigma, dt));
+    strength_->setValue(now->amount > 0 ? now->amount / (sigma * sigma) : 1.0);
+  }
+  showing_ = false;
 }
 
 void ExaggerationPanel::onBuilt() {
@@ -124,6 +254,9 @@ void ExaggerationPanel::onBuilt() {
     stretchLast_->setRange(0, last);
     stretchLast_->setValue(last);
   }
+  if (std::abs(document_.frameTime() - shownFrameTime_) > 1e-12) showUnits();
+  showScene();
+  showInEffect();
 }
 
 }  // namespace trajex::gui

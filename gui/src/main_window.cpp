@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDateTime>
@@ -378,6 +379,31 @@ void MainWindow::buildMenus() {
     const QSignalBlocker quiet(followAction);  // a new document starts unfollowed
     followAction->setChecked(false);
   });
+  // Lengths and σ as the user reads them.
+  QMenu* units = view->addMenu("&Units");
+  auto unitChoice = [&](QActionGroup* group, const QString& text, bool checked, auto set) {
+    QAction* a = units->addAction(text);
+    a->setCheckable(true);
+    a->setChecked(checked);
+    group->addAction(a);
+    connect(a, &QAction::triggered, this, [this, set] {
+      DisplayUnits u = document_.units();
+      set(u);
+      document_.setUnits(u);
+    });
+  };
+  const DisplayUnits& shown = document_.units();
+  auto* lengths = new QActionGroup(this);
+  unitChoice(lengths, "Lengths in &metres", shown.length == LengthDisplay::Metres,
+             [](DisplayUnits& u) { u.length = LengthDisplay::Metres; });
+  unitChoice(lengths, "Lengths in &centimetres", shown.length == LengthDisplay::Centimetres,
+             [](DisplayUnits& u) { u.length = LengthDisplay::Centimetres; });
+  units->addSeparator();
+  auto* widths = new QActionGroup(this);
+  unitChoice(widths, "σ in &seconds", shown.sigma == SigmaDisplay::Seconds,
+             [](DisplayUnits& u) { u.sigma = SigmaDisplay::Seconds; });
+  unitChoice(widths, "σ in &frames", shown.sigma == SigmaDisplay::Frames,
+             [](DisplayUnits& u) { u.sigma = SigmaDisplay::Frames; });
   // Every dock and the timeline, to show again after closing it.
   view->addSeparator();
   for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());

@@ -51,6 +51,8 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
   connect(&document_.session(), &Session::segmentsChanged, this,
           [this] { invalidate(1u << Segments); });
   connect(&document_, &Document::labelsChanged, this, [this] { invalidate(1u << Segments); });
+  connect(&document_, &Document::unitsChanged, this,
+          [this] { invalidate(1u << Trajectory | 1u << Response); });
   connect(&document_, &Document::frameChanged, this, [this] {
     // Moving a playhead shows the chart's last frame again with the line over it (no render of
     // the chart), but even that is a pass over the plot's pixels with a software rasterizer:
@@ -150,7 +152,9 @@ void Plots::rebuild(int plot) {
     }
     for (int j = 0; j < b->primary.skeleton.jointCount(); ++j)
       context.jointNames.push_back(b->primary.skeleton.name(j));
-    context.unit = vis::lengthUnitLabel(b->primary.skeleton.lengthUnit().metresPerUnit);
+    const DisplayUnits& units = document_.units();
+    context.unit = units.lengthName();
+    context.lengthScale = units.lengthScale(b->primary.skeleton.lengthUnit().metresPerUnit);
     if (const auto& e = document_.scene().characters[0].exaggerate; e && e->movesEndPoints())
       context.modifiedLabel = "end points moved";
     const auto joint = b->primary.skeleton.find(document_.selectedJoint().toStdString());
@@ -159,7 +163,10 @@ void Plots::rebuild(int plot) {
       plotTrajectories(*chart, context, b->primaryPositions, b->filterTargets, joints);
     } else if (plot == Response) {
       if (!response_) return;
-      context.title = QString("LoG response, sigma %1 s").arg(responseSigma_).toStdString();
+      context.title = QString("LoG response, σ %1 %2")
+                          .arg(units.sigmaShown(responseSigma_, context.frameTime), 0, 'g', 4)
+                          .arg(units.sigmaName())
+                          .toStdString();
       plotResponses(*chart, context, *response_, joints);
     } else {
       context.title = b->bonesBeforeIk ? "Bone-length change: filtered (solid), after IK (dashed)"

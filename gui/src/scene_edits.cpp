@@ -170,7 +170,7 @@ std::vector<Handle> endPointHandles(const scene::CharacterSpec& first, const Bui
   const Eigen::Isometry3d where = scene::placement(first);
   for (const std::string& name : joints)
     if (const auto j = build.primary.skeleton.find(name))
-      handles.push_back({name, where * build.filterTargets->position(*j, last)});
+      handles.push_back({name, where * build.filterTargets->position(*j, last), e.first, last});
   return handles;
 }
 

@@ -71,6 +71,7 @@ core::Trajectories placed(const scene::CharacterSpec& character,
 struct Handle {
   std::string joint;
   Eigen::Vector3d point;
+  int first = 0, last = 0;  // the frames the edit moves (the handle is shown over them)
 };
 // Where the first character's moved joints end (before IK), placed like the character; none
 // unless its exaggeration moves end points.

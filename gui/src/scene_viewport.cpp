@@ -24,6 +24,7 @@ SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* pa
     draggedHandle_ = -1;
     double best = 15 * view_->devicePixelRatioF();
     for (int h = 0; scene_ && h < static_cast<int>(handles_.size()); ++h) {
+      if (!scene_->handleVisible(h)) continue;
       const double d = (scene_->toPixel(handles_[h].point) - Eigen::Vector2d(x, y)).norm();
       if (d < best) {
         best = d;
@@ -64,6 +65,7 @@ SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* pa
   });
   connect(&document_, &Document::frameChanged, this, [this](int frame) {
     if (scene_) scene_->setFrame(frame);
+    showHandles();
     follow();
     view_->requestPaint();
   });
@@ -138,6 +140,14 @@ void SceneViewport::frameSelected(int character) {
       static_cast<double>(std::max(1, view_->width())) / std::max(1, view_->height()));
   followedAt_ = followedRoot();
   view_->requestPaint();
+}
+
+void SceneViewport::showHandles() {
+  // A handle is where its joint ends: shown over the frames the edit moves, not on the rest of
+  // the take, where it would mark a place the character never goes.
+  const int frame = document_.frame();
+  for (int h = 0; scene_ && h < static_cast<int>(handles_.size()); ++h)
+    scene_->setHandleVisible(h, frame >= handles_[h].first && frame <= handles_[h].last);
 }
 
 void SceneViewport::setFollow(int character) {
@@ -220,6 +230,7 @@ void SceneViewport::rebuild() {
     next->renderer()->ResetCameraClippingRange();
   }
   scene_ = std::move(next);
+  showHandles();
   followedAt_ = followedRoot();
   view_->requestPaint();
 }

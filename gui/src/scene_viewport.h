@@ -74,6 +74,7 @@ class SceneViewport : public QObject {
   void warmUpReference();
   void pick(double x, double y);
   void follow();
+  void showHandles();
   Eigen::Vector3d followedRoot() const;
 
   Document& document_;

@@ -3,7 +3,9 @@
 // baseline, and a scripted session of many actions with no Qt or VTK warning.
 
 #include <gtest/gtest.h>
+#include <vtkAxis.h>
 #include <vtkCamera.h>
+#include <vtkChartXY.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 #include <vtkRenderer.h>
@@ -12,6 +14,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileDialog>
@@ -21,6 +24,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QSlider>
 #include <QTableWidget>
@@ -525,6 +529,85 @@ TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
+// Lengths in metres or centimetres and σ in seconds or frames, as chosen in View ▸ Units, with
+// the unit always shown; the amount reads as a multiple of σ² that one step makes larger; the
+// panel says whether the filter or a stretch is in effect, and shows a loaded scene's values.
+TEST_F(Gui, UnitsAreShownAsChosenAndThePanelShowsWhatIsInEffect) {
+  open("asf-amc/02/02_05.amc");
+  struct Restore {  // the settings outlive the test
+    ~Restore() { QSettings().remove("units"); }
+  } restore;
+  auto choose = [&](const QString& text) {
+    QAction* a = menuAction(*window, text);
+    ASSERT_NE(a, nullptr) << text.toStdString();
+    a->trigger();
+    settle();
+  };
+  auto axisTitle = [&] {
+    return std::string(
+        window->chart(MainWindow::TrajectoryPlot)->chart()->GetAxis(vtkAxis::LEFT)->GetTitle());
+  };
+  choose("Lengths in &metres");
+  const double inMetres = window->chart(MainWindow::TrajectoryPlot)->yMax();
+  EXPECT_NE(axisTitle().find("(m)"), std::string::npos) << axisTitle();
+  choose("Lengths in &centimetres");
+  EXPECT_NE(axisTitle().find("(cm)"), std::string::npos) << axisTitle();
+  EXPECT_NEAR(window->chart(MainWindow::TrajectoryPlot)->yMax(), 100 * inMetres,
+              1e-6 * std::abs(100 * inMetres));
+  // CMU's unit is 5.644 cm: 1 m of metres-per-unit 0.05644 is 17.72 units.
+  EXPECT_GT(std::abs(inMetres), 0.05) << "the plot is in metres, not in take units";
+  const auto offset = window->findChildren<QDoubleSpinBox*>();
+  bool cmOffset = false;
+  for (QDoubleSpinBox* b : offset) cmOffset |= b->suffix() == " cm";
+  EXPECT_TRUE(cmOffset) << "the Characters panel's offsets say cm";
+
+  auto* sigma = window->findChild<QDoubleSpinBox*>("sigma");
+  auto* strength = window->findChild<QDoubleSpinBox*>("exaggeration");
+  auto* inEffect = window->findChild<QLabel*>("inEffect");
+  ASSERT_TRUE(sigma && strength && inEffect);
+  EXPECT_EQ(sigma->suffix(), " s");
+  EXPECT_NEAR(sigma->value(), 0.1, 1e-9);
+  choose("σ in &frames");
+  EXPECT_EQ(sigma->suffix(), " frames");
+  EXPECT_NEAR(sigma->value(), 12, 1e-9) << "0.1 s at 120 frames per second";
+  EXPECT_TRUE(inEffect->text().contains("as recorded")) << inEffect->text().toStdString();
+  // One step up from the default exaggerates more.
+  EXPECT_DOUBLE_EQ(strength->value(), 1);
+  strength->stepUp();
+  EXPECT_GT(strength->value(), 1);
+  QPushButton* apply = nullptr;
+  for (QPushButton* b : window->findChildren<QPushButton*>())
+    if (b->text() == "Apply") apply = b;
+  ASSERT_NE(apply, nullptr);
+  apply->click();
+  settle();
+  const auto& e = window->session().scene().characters[0].exaggerate;
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(e->amount, strength->value() * 0.01, 1e-9) << "A = exaggeration × σ²";
+  EXPECT_TRUE(inEffect->text().contains("cartoon filter, σ 12 frames, exaggeration × 1.10"))
+      << inEffect->text().toStdString();
+  window->setStretch({"rwrist"}, 300, 420, 3);
+  settle();
+  EXPECT_TRUE(inEffect->text().contains("stretched × 3")) << inEffect->text().toStdString();
+  EXPECT_TRUE(inEffect->text().contains("instead of the filter")) << inEffect->text().toStdString();
+
+  // A loaded scene puts its values in the panel.
+  window->setExaggeration("cartoon", 0.05, 0.005, true);
+  settle();
+  const QString path = tmp.filePath("scene.json");
+  ASSERT_TRUE(window->saveScene(path));
+  window->removeExaggeration();
+  settle();
+  sigma->setValue(30);
+  strength->setValue(5);
+  ASSERT_TRUE(window->openScene(path)) << window->lastError().toStdString();
+  settle();
+  EXPECT_NEAR(sigma->value(), 6, 1e-9) << "0.05 s in frames";
+  EXPECT_NEAR(strength->value(), 2, 1e-9) << "A = 0.005 s² = 2 σ²";
+  EXPECT_TRUE(inEffect->text().contains("σ 6 frames")) << inEffect->text().toStdString();
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
   open("asf-amc/02/02_05.amc");
   const double before = window->chart(MainWindow::ResponsePlot)->yMax();
@@ -547,6 +630,11 @@ TEST_F(Gui, StretchesEndPointsAndDragsAHandle) {
   settle();
   ASSERT_EQ(window->handleCount(), 1);
   EXPECT_EQ(window->handleJoint(0), "rwrist");
+  // Shown over the stretched frames only.
+  window->seek(100);
+  EXPECT_FALSE(window->sceneView()->handleVisible(0)) << "frame 100, before the stretch";
+  window->seek(360);
+  EXPECT_TRUE(window->sceneView()->handleVisible(0)) << "frame 360, inside it";
   const auto* b = window->session().build();
   const int rw = *b->characters[0].take.skeleton.find("rwrist");
   // The handle is the stretched end point; after IK the wrist ends near it, bones intact.

@@ -61,11 +61,12 @@ void plotTrajectories(ChartView& view, const PlotContext& c, const core::Traject
     for (int a = 0; a < 3; ++a, ++series) {
       const Rgb color = seriesColor(series);
       const std::string name = jointName(c, j) + " " + axes[a];
-      view.addLine(filtered ? name + " original" : name, t, column(original.data(), 3 * j + a),
-                   color, filtered ? 1.5 : 2.0, filtered.has_value());
+      view.addLine(filtered ? name + " original" : name, t,
+                   column(original.data(), 3 * j + a, c.lengthScale), color, filtered ? 1.5 : 2.0,
+                   filtered.has_value());
       if (filtered)
-        view.addLine(name + " " + c.modifiedLabel, t, column(filtered->data(), 3 * j + a), color,
-                     2.5);
+        view.addLine(name + " " + c.modifiedLabel, t,
+                     column(filtered->data(), 3 * j + a, c.lengthScale), color, 2.5);
     }
   view.setTitle(c.title.empty() ? "Joint trajectories" : c.title);
   view.setAxisTitles("time (s)", "position (" + c.unit + ")");
@@ -75,7 +76,7 @@ void plotTrajectories(ChartView& view, const PlotContext& c, const core::Traject
 void plotResponses(ChartView& view, const PlotContext& c, const core::Trajectories& response,
                    const std::vector<int>& joints) {
   checkJoints(joints, response.jointCount());
-  const Eigen::MatrixXd magnitude = core::responseMagnitude(response);
+  const Eigen::MatrixXd magnitude = c.lengthScale * core::responseMagnitude(response);
   const std::vector<double> t = times(response.frameCount(), c.frameTime);
   int series = 0;
   for (int j : joints)

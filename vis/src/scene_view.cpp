@@ -357,6 +357,14 @@ Eigen::Vector3d SceneView::handlePosition(int handle) const {
   return impl_->handles.at(static_cast<std::size_t>(handle)).second;
 }
 
+void SceneView::setHandleVisible(int handle, bool shown) {
+  impl_->handles.at(static_cast<std::size_t>(handle)).first->SetVisibility(shown);
+}
+
+bool SceneView::handleVisible(int handle) const {
+  return impl_->handles.at(static_cast<std::size_t>(handle)).first->GetVisibility() != 0;
+}
+
 int SceneView::handleCount() const {
   return static_cast<int>(impl_->handles.size());
 }

@@ -25,7 +25,8 @@ std::string lengthUnitLabel(double metresPerUnit);
 struct PlotContext {
   std::vector<std::string> jointNames;
   double frameTime = 1.0 / 120;
-  std::string unit = "units";  // the take's length unit, for axis titles
+  std::string unit = "units";  // the unit lengths are shown in, for axis titles
+  double lengthScale = 1;      // one length unit of the data in `unit`
   std::string title;
   std::string modifiedLabel = "filtered";  // what the legend calls the changed trajectories
 };

@@ -67,6 +67,8 @@ class SceneView {
   int addHandle(const Eigen::Vector3d& point, const Rgb& color);
   void moveHandle(int handle, const Eigen::Vector3d& point);
   Eigen::Vector3d handlePosition(int handle) const;
+  void setHandleVisible(int handle, bool shown);
+  bool handleVisible(int handle) const;
   int handleCount() const;
   void setJointLabels(bool shown);
 

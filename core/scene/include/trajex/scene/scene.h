@@ -48,6 +48,7 @@ struct ExaggerateSpec {
   std::vector<std::pair<std::string, std::array<double, 3>>> targets;
   std::string sigma1, sigma2;  // widths the end points interpolate between; empty: chosen
   bool movesEndPoints() const { return stretch > 0 || !targets.empty(); }
+  bool operator==(const ExaggerateSpec&) const = default;
 };
 
 struct CharacterSpec {
