@@ -462,6 +462,11 @@ QString MainWindow::shortcutsText() const {
   return "<table>" + rows +
          "<tr><td>Ctrl-drag</td><td>&nbsp;&nbsp;Move an end-point handle in the 3D view</td></tr>"
          "<tr><td>Left drag / wheel</td><td>&nbsp;&nbsp;Turn / zoom the 3D view</td></tr>"
+         "<tr><td>Click or drag a plot or the timeline</td><td>&nbsp;&nbsp;Jump there</td></tr>"
+         "<tr><td>Wheel / Ctrl+wheel on a plot</td><td>&nbsp;&nbsp;Zoom time / values</td></tr>"
+         "<tr><td>Middle or Shift+drag, Shift+wheel</td><td>&nbsp;&nbsp;Pan a plot</td></tr>"
+         "<tr><td>Double-click a plot</td><td>&nbsp;&nbsp;Show all of it</td></tr>"
+         "<tr><td>Right-click a plot</td><td>&nbsp;&nbsp;Its channels to show or hide</td></tr>"
          "</table>";
 }
 

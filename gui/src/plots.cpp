@@ -2,8 +2,11 @@
 
 #include <QDateTime>
 #include <QEvent>
+#include <QMenu>
 #include <QTimer>
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "document.h"
 #include "playback.h"
@@ -22,27 +25,57 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
     views_[p]->vtk().setPlayhead([this, p]() -> std::optional<VtkBridge::Playhead> {
       if (!charts_[p] || document_.frameCount() == 0) return std::nullopt;
       const double t = document_.frame() * document_.frameTime();
-      const auto [x, y0] = charts_[p]->toScreen(t, charts_[p]->yMin());
-      const double y1 = charts_[p]->toScreen(t, charts_[p]->yMax()).second;
+      const vis::ChartView::Range shown = charts_[p]->visibleRange();
+      if (t < shown.x0 || t > shown.x1) return std::nullopt;
+      const auto [x, y0] = charts_[p]->toScreen(t, shown.y0);
+      const double y1 = charts_[p]->toScreen(t, shown.y1).second;
       return VtkBridge::Playhead{x, y0, y1};
     });
-    connect(&views_[p]->vtk(), &VtkBridge::clicked, this, [this, p](double x, double y) {
-      // Clicking a plot seeks the timeline to the time under the mouse.
+    // Clicking or dragging a plot seeks the timeline to the time under the mouse.
+    auto seek = [this, p](double x, double y) {
       if (!charts_[p]) return;
-      const auto [t, value] = charts_[p]->fromScreen(x, y);
-      (void)value;
+      const double t = charts_[p]->fromScreen(x, y).first;
       const double dt = document_.frameTime();
       if (std::isfinite(t) && dt > 0) document_.setFrame(static_cast<int>(std::lround(t / dt)));
+    };
+    VtkBridge& vtk = views_[p]->vtk();
+    connect(&vtk, &VtkBridge::clicked, this, seek);
+    connect(&vtk, &VtkBridge::scrubbed, this, seek);
+    connect(&vtk, &VtkBridge::wheeled, this,
+            [this, p](double x, double y, double steps, Qt::KeyboardModifiers keys) {
+              // The wheel zooms time about the mouse, Ctrl+wheel the values, Shift+wheel pans
+              // time (a tenth of the view per step).
+              if (!charts_[p]) return;
+              if (keys & Qt::ShiftModifier) {
+                const vis::ChartView::Range r = charts_[p]->visibleRange();
+                pan(p, -0.1 * steps * (r.x1 - r.x0), 0);
+              } else {
+                zoom(p, x, y, std::pow(0.8, steps), keys & Qt::ControlModifier);
+              }
+            });
+    connect(&vtk, &VtkBridge::panned, this, [this, p](double dx, double dy) {
+      if (!charts_[p]) return;
+      const auto [x0, y0] = charts_[p]->fromScreen(0, 0);
+      const auto [x1, y1] = charts_[p]->fromScreen(dx, dy);
+      pan(p, x0 - x1, y0 - y1);
     });
+    connect(&vtk, &VtkBridge::doubleClicked, this, [this, p] { resetView(p); });
+    connect(&vtk, &VtkBridge::menuRequested, this, [this, p](QPoint at) { showMenu(p, at); });
   }
   connect(&document_.session(), &Session::built, this, [this] {
     invalidate(1u << Trajectory | 1u << Response | 1u << BoneLength | 1u << Segments);
   });
   connect(&document_, &Document::started, this, [this] {
-    // What a worker filters for the last document is dropped.
+    // What a worker filters for the last document is dropped, and so are the zooms and hidden
+    // channels of its plots.
     response_.reset();
     responseTake_.clear();
     responseRequested_ = false;
+    for (int p = 0; p < Count; ++p) {
+      times_[p].reset();
+      values_[p].reset();
+      hidden_[p].clear();
+    }
   });
   connect(&document_, &Document::selectedJointChanged, this,
           [this] { invalidate(1u << Trajectory | 1u << Response); });
@@ -51,8 +84,11 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
   connect(&document_.session(), &Session::segmentsChanged, this,
           [this] { invalidate(1u << Segments); });
   connect(&document_, &Document::labelsChanged, this, [this] { invalidate(1u << Segments); });
-  connect(&document_, &Document::unitsChanged, this,
-          [this] { invalidate(1u << Trajectory | 1u << Response); });
+  connect(&document_, &Document::unitsChanged, this, [this] {
+    values_[Trajectory].reset();
+    values_[Response].reset();
+    invalidate(1u << Trajectory | 1u << Response);
+  });
   connect(&document_, &Document::frameChanged, this, [this] {
     // Moving a playhead shows the chart's last frame again with the line over it (no render of
     // the chart), but even that is a pass over the plot's pixels with a software rasterizer:
@@ -70,8 +106,7 @@ Plots::~Plots() = default;
 bool Plots::eventFilter(QObject* watched, QEvent* event) {
   if (event->type() == QEvent::Resize)
     for (int p = 0; p < Count; ++p)
-      if (watched == views_[p] && charts_[p] &&
-          views_[p]->width() * views_[p]->devicePixelRatioF() > decimatedFor_[p] + 0.5)
+      if (watched == views_[p] && charts_[p] && pixelsFor(p) > decimatedFor_[p] + 0.5)
         invalidate(1u << p);
   return QObject::eventFilter(watched, event);
 }
@@ -122,8 +157,116 @@ void Plots::requestResponse() {
 }
 
 void Plots::install(int plot, std::unique_ptr<vis::ChartView> chart) {
+  // A remade chart keeps the user's zoom and hidden channels.
+  for (const std::string& name : hidden_[plot]) chart->setSeriesVisible(name, false);
+  if (times_[plot] || values_[plot]) {
+    vis::ChartView::Range r = chart->visibleRange();
+    if (times_[plot]) std::tie(r.x0, r.x1) = *times_[plot];
+    if (values_[plot]) std::tie(r.y0, r.y1) = *values_[plot];
+    chart->setVisibleRange(r);
+  }
   views_[plot]->setRenderer(chart->renderer());
   charts_[plot] = std::move(chart);
+}
+
+void Plots::showRange(int plot, vis::ChartView::Range range) {
+  // Time within the data, at least ten frames wide; values at least a millionth of the data's.
+  vis::ChartView& chart = *charts_[plot];
+  const double dataX = chart.xMax() - chart.xMin(), dataY = chart.yMax() - chart.yMin();
+  const double minX = std::min(dataX, 10 * document_.frameTime()), minY = 1e-6 * dataY;
+  auto fit = [](double& a, double& b, double lo, double hi, double least) {
+    double span = std::clamp(b - a, least, hi - lo);
+    const double middle = 0.5 * (a + b);
+    a = std::clamp(middle - 0.5 * span, lo, hi - span);
+    b = a + span;
+  };
+  fit(range.x0, range.x1, chart.xMin(), chart.xMax(), minX);
+  fit(range.y0, range.y1, chart.yMin() - 10 * dataY, chart.yMax() + 10 * dataY, minY);
+  const vis::ChartView::Range before = chart.visibleRange();
+  chart.setVisibleRange(range);
+  if (range.x0 != before.x0 || range.x1 != before.x1) times_[plot] = {range.x0, range.x1};
+  if (range.y0 != before.y0 || range.y1 != before.y1) values_[plot] = {range.y0, range.y1};
+  views_[plot]->vtk().requestRender();
+  // Zoomed in further than the lines were thinned for: remade with more of their samples.
+  if (pixelsFor(plot) > decimatedFor_[plot] + 0.5) invalidate(1u << plot);
+}
+
+double Plots::pixelsFor(int plot) const {
+  const double pixels = views_[plot]->width() * views_[plot]->devicePixelRatioF();
+  const double take = document_.frameCount() * document_.frameTime();
+  if (!times_[plot] || !(take > 0)) return pixels;
+  const double shown = times_[plot]->second - times_[plot]->first;
+  return pixels * std::clamp(take / std::max(shown, 1e-9), 1.0, 1e4);
+}
+
+void Plots::zoom(int plot, double x, double y, double factor, bool values) {
+  if (!charts_[plot]) return;
+  const auto [tx, ty] = charts_[plot]->fromScreen(x, y);
+  if (!std::isfinite(tx) || !std::isfinite(ty)) return;
+  vis::ChartView::Range r = charts_[plot]->visibleRange();
+  // The point under the mouse stays under it.
+  if (values) {
+    r.y0 = ty + (r.y0 - ty) * factor;
+    r.y1 = ty + (r.y1 - ty) * factor;
+  } else {
+    r.x0 = tx + (r.x0 - tx) * factor;
+    r.x1 = tx + (r.x1 - tx) * factor;
+  }
+  showRange(plot, r);
+}
+
+void Plots::pan(int plot, double dx, double dy) {
+  if (!charts_[plot]) return;
+  vis::ChartView::Range r = charts_[plot]->visibleRange();
+  r.x0 += dx;
+  r.x1 += dx;
+  r.y0 += dy;
+  r.y1 += dy;
+  showRange(plot, r);
+}
+
+void Plots::resetView(int plot) {
+  times_[plot].reset();
+  values_[plot].reset();
+  if (!charts_[plot]) return;
+  charts_[plot]->resetVisibleRange();
+  views_[plot]->vtk().requestRender();
+}
+
+void Plots::setChannelVisible(int plot, const std::string& name, bool shown) {
+  if (shown)
+    hidden_[plot].erase(name);
+  else
+    hidden_[plot].insert(name);
+  if (!charts_[plot]) return;
+  charts_[plot]->setSeriesVisible(name, shown);
+  views_[plot]->vtk().requestRender();
+}
+
+QMenu* Plots::menu(int plot) {
+  // Built when asked for: the channels are the chart's lines now.
+  auto* m = new QMenu(views_[plot]);
+  m->setAttribute(Qt::WA_DeleteOnClose);
+  m->addAction("Reset the view (double-click)", this, [this, plot] { resetView(plot); });
+  if (charts_[plot] && charts_[plot]->seriesNames().size() > 1) {
+    m->addSection("Channels");
+    m->addAction("Show all", this, [this, plot] {
+      for (const std::string& name : std::set<std::string>(hidden_[plot]))
+        setChannelVisible(plot, name, true);
+    });
+    for (const std::string& name : charts_[plot]->seriesNames()) {
+      QAction* a = m->addAction(QString::fromStdString(name));
+      a->setCheckable(true);
+      a->setChecked(!hidden_[plot].count(name));
+      connect(a, &QAction::toggled, this,
+              [this, plot, name](bool on) { setChannelVisible(plot, name, on); });
+    }
+  }
+  return m;
+}
+
+void Plots::showMenu(int plot, QPoint at) {
+  menu(plot)->popup(at);
 }
 
 void Plots::rebuild(int plot) {
@@ -135,7 +278,7 @@ void Plots::rebuild(int plot) {
   try {
     auto chart = std::make_unique<vis::ChartView>(scale);
     // No more points than the plot has pixels for (remade when it grows: eventFilter).
-    decimatedFor_[plot] = static_cast<int>(std::lround(views_[plot]->width() * scale));
+    decimatedFor_[plot] = static_cast<int>(std::lround(pixelsFor(plot)));
     chart->setLineDecimation(decimatedFor_[plot]);
     if (plot == Segments) {
       const auto& cue = document_.session().cue();

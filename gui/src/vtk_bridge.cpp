@@ -255,6 +255,8 @@ void VtkBridge::forwardButton(QMouseEvent* event, bool pressed) {
 
 void VtkBridge::mousePress(QMouseEvent* event) {
   pressedAt_ = event->position().toPoint();
+  lastAt_ = event->position();
+  moved_ = false;
   const double dpr = surface_.pixelRatio();
   if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier)) {
     dragging_ = true;
@@ -272,22 +274,48 @@ void VtkBridge::mouseRelease(QMouseEvent* event) {
     return;
   }
   if (interactive_) forwardButton(event, false);
-  if (event->button() == Qt::LeftButton &&
-      (event->position().toPoint() - pressedAt_).manhattanLength() <= 4)
+  const bool click = !moved_ && (event->position().toPoint() - pressedAt_).manhattanLength() <= 4;
+  if (event->button() == Qt::LeftButton && click)
     emit clicked(event->position().x() * dpr, displayY(event->position().y()));
+  if (!interactive_ && event->button() == Qt::RightButton && click)
+    emit menuRequested(event->globalPosition().toPoint());
 }
 
 void VtkBridge::mouseMove(QMouseEvent* event) {
+  const double dpr = surface_.pixelRatio();
   if (dragging_) {
-    emit dragged(event->position().x() * surface_.pixelRatio(), displayY(event->position().y()));
+    emit dragged(event->position().x() * dpr, displayY(event->position().y()));
     return;
   }
-  if (interactive_) forward(event, vtkCommand::MouseMoveEvent);
+  if (interactive_) {
+    forward(event, vtkCommand::MouseMoveEvent);
+    return;
+  }
+  if ((event->position().toPoint() - pressedAt_).manhattanLength() > 4) moved_ = true;
+  const QPointF delta = event->position() - lastAt_;
+  lastAt_ = event->position();
+  const bool pan =
+      (event->buttons() & Qt::MiddleButton) ||
+      ((event->buttons() & Qt::LeftButton) && (event->modifiers() & Qt::ShiftModifier));
+  if (pan)
+    emit panned(delta.x() * dpr, -delta.y() * dpr);
+  else if ((event->buttons() & Qt::LeftButton) && moved_)
+    emit scrubbed(event->position().x() * dpr, displayY(event->position().y()));
+}
+
+void VtkBridge::mouseDoubleClick(QMouseEvent* event) {
+  if (!interactive_ && event->button() == Qt::LeftButton)
+    emit doubleClicked(event->position().x() * surface_.pixelRatio(),
+                       displayY(event->position().y()));
 }
 
 void VtkBridge::wheel(QWheelEvent* event) {
-  if (!interactive_) return;
   const double dpr = surface_.pixelRatio();
+  if (!interactive_) {
+    emit wheeled(event->position().x() * dpr, displayY(event->position().y()),
+                 event->angleDelta().y() / 120.0, event->modifiers());
+    return;
+  }
   const QPointF p = event->position();
   interactor_->SetEventInformationFlipY(static_cast<int>(p.x() * dpr),
                                         static_cast<int>(p.y() * dpr));

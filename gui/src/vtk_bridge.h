@@ -82,6 +82,7 @@ class VtkBridge : public QObject {
   void mouseRelease(QMouseEvent* event);
   void mouseMove(QMouseEvent* event);
   void wheel(QWheelEvent* event);
+  void mouseDoubleClick(QMouseEvent* event);
 
   // Milliseconds the last paint spent in VTK's Render() (or showing the last frame again).
   double lastRenderMs() const { return lastRenderMs_; }
@@ -95,6 +96,15 @@ class VtkBridge : public QObject {
   void dragStarted(double x, double y);
   void dragged(double x, double y);
   void dragFinished(double x, double y);
+  // Views without VTK's interaction (the plots) report the rest of the mouse instead, in VTK
+  // display pixels: a left drag (`scrubbed` at every move), a middle or Shift+left drag
+  // (`panned` by each move), the wheel (`wheeled`, in steps of 15°, with the keys held), a
+  // double click, and a right click (`menuRequested`, at a global position for a menu).
+  void scrubbed(double x, double y);
+  void panned(double dx, double dy);
+  void wheeled(double x, double y, double steps, Qt::KeyboardModifiers modifiers);
+  void doubleClicked(double x, double y);
+  void menuRequested(QPoint globalPosition);
   void painted();
 
  private:
@@ -111,6 +121,8 @@ class VtkBridge : public QObject {
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkRenderer> warmUp_;
   QPoint pressedAt_;
+  QPointF lastAt_;      // the last press or move, in logical pixels
+  bool moved_ = false;  // beyond a click's few pixels since the press
   bool inPaint_ = false;
   bool dragging_ = false;
   bool needsRender_ = true;

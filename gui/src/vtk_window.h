@@ -32,6 +32,7 @@ class VtkWindow : public QWindow, private VtkBridge::Surface {
   void mouseReleaseEvent(QMouseEvent* event) override { vtk_.mouseRelease(event); }
   void mouseMoveEvent(QMouseEvent* event) override { vtk_.mouseMove(event); }
   void wheelEvent(QWheelEvent* event) override { vtk_.wheel(event); }
+  void mouseDoubleClickEvent(QMouseEvent* event) override { vtk_.mouseDoubleClick(event); }
 
  private:
   QOpenGLContext* glContext() const override { return context_.get(); }

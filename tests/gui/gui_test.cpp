@@ -608,6 +608,98 @@ TEST_F(Gui, UnitsAreShownAsChosenAndThePanelShowsWhatIsInEffect) {
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
+// The plots zoom and pan like a graph editor's, seek when dragged, reset with a double click,
+// and their right-click menu hides and shows channels; zoom and hidden channels last through a
+// rebuild of the chart.
+TEST_F(Gui, PlotsZoomPanScrubResetAndHideChannels) {
+  open("asf-amc/02/02_05.amc");
+  struct Restore {
+    ~Restore() { QSettings().remove("units"); }
+  } restore;
+  trajex::gui::VtkViewWidget& view = window->plotView(MainWindow::TrajectoryPlot);
+  QObject* input = view.nativeWindow() ? static_cast<QObject*>(view.nativeWindow())
+                                       : static_cast<QObject*>(view.glWidget());
+  auto chart = [&] { return window->chart(MainWindow::TrajectoryPlot); };
+  const double dpr = view.devicePixelRatioF();
+  auto display = [&](QPointF p) {
+    return std::make_pair(p.x() * dpr, (view.height() - p.y()) * dpr);
+  };
+  auto timeAt = [&](QPointF p) {
+    const auto [x, y] = display(p);
+    return chart()->fromScreen(x, y).first;
+  };
+  auto send = [&](QEvent::Type type, QPointF at, Qt::MouseButton button, Qt::MouseButtons buttons,
+                  Qt::KeyboardModifiers keys = {}) {
+    QMouseEvent e(type, at, view.mapToGlobal(at), button, buttons, keys);
+    QApplication::sendEvent(input, &e);
+  };
+  auto wheel = [&](QPointF at, int steps, Qt::KeyboardModifiers keys = {}) {
+    QWheelEvent e(at, view.mapToGlobal(at), QPoint(), QPoint(0, 120 * steps), Qt::NoButton, keys,
+                  Qt::NoScrollPhase, false);
+    QApplication::sendEvent(input, &e);
+  };
+  const auto full = chart()->visibleRange();
+  const QPointF middle(view.width() * 0.5, view.height() * 0.5);
+  const double underMouse = timeAt(middle);
+  wheel(middle, 2);
+  auto zoomed = chart()->visibleRange();
+  EXPECT_NEAR(zoomed.x1 - zoomed.x0, 0.64 * (full.x1 - full.x0), 1e-6);
+  EXPECT_NEAR(timeAt(middle), underMouse, 1e-6) << "the time under the mouse stays there";
+  EXPECT_DOUBLE_EQ(zoomed.y0, full.y0) << "the wheel zooms time only";
+  wheel(middle, 1, Qt::ControlModifier);
+  EXPECT_LT(chart()->visibleRange().y1 - chart()->visibleRange().y0, full.y1 - full.y0);
+  // A middle drag to the right shows earlier times.
+  zoomed = chart()->visibleRange();
+  send(QEvent::MouseButtonPress, middle, Qt::MiddleButton, Qt::MiddleButton);
+  send(QEvent::MouseMove, middle + QPointF(50, 0), Qt::NoButton, Qt::MiddleButton);
+  send(QEvent::MouseMove, middle + QPointF(100, 0), Qt::NoButton, Qt::MiddleButton);
+  send(QEvent::MouseButtonRelease, middle + QPointF(100, 0), Qt::MiddleButton, Qt::NoButton);
+  const auto panned = chart()->visibleRange();
+  EXPECT_LT(panned.x0, zoomed.x0 - 0.05 * (zoomed.x1 - zoomed.x0));
+  EXPECT_NEAR(panned.x1 - panned.x0, zoomed.x1 - zoomed.x0, 1e-9);
+  settle();
+  // A left drag scrubs: the frame follows the mouse.
+  const QPointF from(view.width() * 0.3, view.height() * 0.5),
+      to(view.width() * 0.6, view.height() * 0.5);
+  send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+  for (int i = 1; i <= 6; ++i)
+    send(QEvent::MouseMove, from + (to - from) * i / 6, Qt::NoButton, Qt::LeftButton);
+  const int scrubbedTo = window->frame();
+  send(QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+  EXPECT_NEAR(scrubbedTo * window->document().frameTime(), timeAt(to),
+              1.5 * window->document().frameTime());
+  EXPECT_EQ(window->chart(MainWindow::TrajectoryPlot)->visibleRange().x0, panned.x0)
+      << "a left drag does not pan";
+  // The right-click menu hides a channel.
+  const std::vector<std::string> names = chart()->seriesNames();
+  ASSERT_GE(names.size(), 3u);
+  QTimer::singleShot(200, [&] {
+    auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+    if (!menu) return;
+    for (QAction* a : menu->actions())
+      if (a->text().toStdString() == names[1]) a->trigger();
+    menu->close();
+  });
+  send(QEvent::MouseButtonPress, middle, Qt::RightButton, Qt::RightButton);
+  send(QEvent::MouseButtonRelease, middle, Qt::RightButton, Qt::NoButton);
+  QTest::qWait(400);
+  EXPECT_FALSE(chart()->seriesVisible(names[1]));
+  EXPECT_TRUE(chart()->seriesVisible(names[0]));
+  // A rebuilt chart (other units) keeps the zoom and the hidden channel.
+  QAction* metres = menuAction(*window, "Lengths in &metres");
+  ASSERT_NE(metres, nullptr);
+  metres->trigger();
+  settle();
+  EXPECT_NEAR(chart()->visibleRange().x0, panned.x0, 1e-9);
+  EXPECT_FALSE(chart()->seriesVisible(names[1]));
+  // A double click shows everything again.
+  send(QEvent::MouseButtonDblClick, middle, Qt::LeftButton, Qt::LeftButton);
+  const auto reset = chart()->visibleRange();
+  EXPECT_DOUBLE_EQ(reset.x0, chart()->xMin());
+  EXPECT_DOUBLE_EQ(reset.x1, chart()->xMax());
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
   open("asf-amc/02/02_05.amc");
   const double before = window->chart(MainWindow::ResponsePlot)->yMax();

@@ -165,6 +165,12 @@ struct ChartView::Impl {
   vtkPlot* cursorPlot = nullptr;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   bool finished = false;
+  std::vector<std::pair<std::string, vtkPlot*>> series;  // the named lines, in order
+
+  // Bands and vertical lines reach far beyond the data's range (the chart clips them), so they
+  // stay full height when the view is panned or zoomed.
+  double reachLow() const { return y0 - 1000 * (y1 - y0); }
+  double reachHigh() const { return y1 + 1000 * (y1 - y0); }
 
   void font(vtkTextProperty* p, double size, bool bold = false) const {
     p->SetFontSize(static_cast<int>(std::lround(size * scale)));
@@ -264,6 +270,42 @@ void ChartView::addLine(const std::string& label, std::span<const double> x,
   }
   vtkPlot* plot = impl_->line(table(x, y), color, width, dashed);
   plot->SetLabel(label);
+  impl_->series.emplace_back(label, plot);
+}
+
+std::vector<std::string> ChartView::seriesNames() const {
+  std::vector<std::string> names;
+  for (const auto& [name, plot] : impl_->series) names.push_back(name);
+  return names;
+}
+
+void ChartView::setSeriesVisible(const std::string& name, bool shown) {
+  for (auto& [n, plot] : impl_->series)
+    if (n == name) plot->SetVisible(shown);
+  impl_->chart->Modified();
+}
+
+bool ChartView::seriesVisible(const std::string& name) const {
+  for (const auto& [n, plot] : impl_->series)
+    if (n == name) return plot->GetVisible();
+  return false;
+}
+
+ChartView::Range ChartView::visibleRange() const {
+  vtkAxis* bottom = impl_->chart->GetAxis(vtkAxis::BOTTOM);
+  vtkAxis* left = impl_->chart->GetAxis(vtkAxis::LEFT);
+  return {bottom->GetMinimum(), bottom->GetMaximum(), left->GetMinimum(), left->GetMaximum()};
+}
+
+void ChartView::setVisibleRange(const Range& r) {
+  if (!(r.x1 > r.x0) || !(r.y1 > r.y0) || !std::isfinite(r.x0 + r.x1 + r.y0 + r.y1)) return;
+  impl_->chart->GetAxis(vtkAxis::BOTTOM)->SetRange(r.x0, r.x1);
+  impl_->chart->GetAxis(vtkAxis::LEFT)->SetRange(r.y0, r.y1);
+  impl_->chart->Modified();
+}
+
+void ChartView::resetVisibleRange() {
+  setVisibleRange({impl_->x0, impl_->x1, impl_->y0, impl_->y1});
 }
 
 void ChartView::addBand(double x0, double x1, const Rgb& color, const std::string& label) {
@@ -301,8 +343,8 @@ void ChartView::finish() {
     // Three samples: VTK 9.1's vtkPlotArea paints nothing from fewer.
     for (double x : {b.x0, 0.5 * (b.x0 + b.x1), b.x1}) {
       xs->InsertNextValue(x);
-      lo->InsertNextValue(impl_->y0);
-      hi->InsertNextValue(impl_->y1);
+      lo->InsertNextValue(impl_->reachLow());
+      hi->InsertNextValue(impl_->reachHigh());
     }
     t->AddColumn(xs);
     t->AddColumn(lo);
@@ -317,7 +359,7 @@ void ChartView::finish() {
     for (vtkIdType i = 0; i < c->GetNumberOfPlots(); ++i) c->LowerPlot(area);  // one step each
   }
   for (const auto& [x, style] : impl_->verticals) {
-    const double xs[2] = {x, x}, ys[2] = {impl_->y0, impl_->y1};
+    const double xs[2] = {x, x}, ys[2] = {impl_->reachLow(), impl_->reachHigh()};
     vtkPlot* p = impl_->line(table(xs, ys), style.first, 1.5, style.second);
     p->SetLegendVisibility(false);
   }
@@ -337,8 +379,8 @@ void ChartView::setCursor(double x) {
   auto* ys = vtkDoubleArray::SafeDownCast(impl_->cursor->GetColumn(1));
   xs->SetValue(0, x);
   xs->SetValue(1, x);
-  ys->SetValue(0, impl_->y0);
-  ys->SetValue(1, impl_->y1);
+  ys->SetValue(0, impl_->reachLow());
+  ys->SetValue(1, impl_->reachHigh());
   impl_->cursor->Modified();
 }
 

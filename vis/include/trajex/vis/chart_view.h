@@ -48,6 +48,20 @@ class ChartView {
   // A vertical line at x that can be moved (the GUI's playhead); NaN hides it.
   void setCursor(double x);
 
+  // The lines by their labels, in the order added, to show or hide (a channel list).
+  std::vector<std::string> seriesNames() const;
+  void setSeriesVisible(const std::string& name, bool shown);
+  bool seriesVisible(const std::string& name) const;
+
+  // The part of the data the axes show: after finish(), everything; zoomed or panned with
+  // setVisibleRange (the bands and marker lines stay full height, the labels on their bands).
+  struct Range {
+    double x0, x1, y0, y1;
+  };
+  Range visibleRange() const;
+  void setVisibleRange(const Range& range);
+  void resetVisibleRange();
+
   // The data range finish() fixed, and where a data point lands on screen after a render.
   double xMin() const;
   double xMax() const;
