@@ -46,8 +46,10 @@ endif()
 if(TARGET trajex_gui)
   add_executable(trajex_gui_bench gui_bench.cpp)
   target_link_libraries(trajex_gui_bench PRIVATE trajex_gui Qt6::Test benchmark::benchmark)
+  add_dependencies(trajex_gui_bench trajex-gui)
   target_compile_definitions(trajex_gui_bench PRIVATE
     TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh"
+    TRAJEX_GUI_EXE="$<TARGET_FILE:trajex-gui>"
     TRAJEX_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/mocap")
   trajex_set_warnings(trajex_gui_bench)
 endif()

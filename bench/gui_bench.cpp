@@ -1,13 +1,15 @@
 // trajex-gui speed under Xvfb (scripts/bench starts one). Goals: playback of two characters at
 // ≥ 60 frames per second in a 1280x720 3D view (frames shown over 10 s of playback), a
-// 3.6 MB AMC take (CMU 86_01) from "open" to its first frame on screen in under 0.5 s, and no
-// edit of that take holding the UI thread for more than 50 ms.
+// 3.6 MB AMC take (CMU 86_01) from "open" to its first frame on screen in under 0.5 s and from
+// the start of a trajex-gui process opening it in under 1 s, and no edit of that take holding
+// the UI thread for more than 50 ms.
 
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QEventLoop>
+#include <QProcess>
 #include <QTest>
 #include <QTimer>
 #include <QUndoStack>
@@ -164,6 +166,31 @@ void BM_Open86_01ToFirstFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Open86_01ToFirstFrame)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+
+// What a user waits for who runs `trajex-gui 86_01.amc`: from starting the process (loading
+// its libraries, Qt, the window, the GL context, reading and building the take) until its
+// first frame is on screen, as the program itself reports with --exit-after-first-frame.
+void BM_Launch86_01ToFirstFrame(benchmark::State& state) {
+  const std::string amc = take86_01(state);
+  if (amc.empty()) return;
+  for (auto _ : state) {
+    QProcess process;
+    process.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+    QElapsedTimer clock;
+    clock.start();
+    process.start(TRAJEX_GUI_EXE, {"--exit-after-first-frame", QString::fromStdString(amc)});
+    if (!process.waitForFinished(60000) || process.exitCode() != 0 ||
+        !process.readAllStandardOutput().contains("first frame")) {
+      state.SkipWithError("trajex-gui did not show the first frame");
+      return;
+    }
+    state.SetIterationTime(static_cast<double>(clock.nsecsElapsed()) / 1e9);
+  }
+}
+BENCHMARK(BM_Launch86_01ToFirstFrame)
+    ->UseManualTime()
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond);
 
 // The UI thread's longest stall: the largest gap between the ticks of a 1 ms timer on it (a tick
 // that cannot run on time means the event loop was busy: no input, no paint). Measured from

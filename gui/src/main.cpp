@@ -1,10 +1,12 @@
 // trajex-gui: the desktop application.
-// `trajex-gui [--widget-views] [FILE.bvh|FILE.amc|SCENE.json]`.
+// `trajex-gui [--widget-views] [--exit-after-first-frame] [FILE.bvh|FILE.amc|SCENE.json]`.
 
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <QTimer>
+#include <cstdio>
+#include <cstdlib>
 
 #include "main_window.h"
 #include "surface_format.h"
@@ -28,12 +30,24 @@ int main(int argc, char** argv) {
       "(slower without a GPU driver; for platforms where native child windows "
       "misbehave).");
   parser.addOption(widgetViews);
+  const QCommandLineOption exitAfterFirstFrame(
+      "exit-after-first-frame",
+      "Quit as soon as the opened file's first frame is on screen, printing \"first frame\" "
+      "(for measuring how long a user waits, e.g. trajex_gui_bench).");
+  parser.addOption(exitAfterFirstFrame);
   parser.addPositionalArgument("file", "A take (BVH, ASF/AMC) or a scene file to open.", "[file]");
   parser.process(app);
   trajex::gui::MainWindow window(parser.isSet(widgetViews) ? trajex::gui::VtkSurface::Widget
                                                            : trajex::gui::VtkSurface::NativeWindow);
   window.resize(1440, 900);
   window.show();
+  if (parser.isSet(exitAfterFirstFrame))
+    QObject::connect(&window.view3d().vtk(), &trajex::gui::VtkBridge::painted, &window, [&window] {
+      if (!window.sceneView()) return;  // not the opened file's frame yet
+      std::fputs("first frame\n", stdout);
+      std::fflush(stdout);
+      std::_Exit(0);  // at once: what follows the first frame is not part of the wait
+    });
   if (!parser.positionalArguments().isEmpty()) {
     const QString path = parser.positionalArguments().first();
     QTimer::singleShot(0, &window, [&window, path] {

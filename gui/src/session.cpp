@@ -7,6 +7,7 @@
 #include <QPointer>
 #include <QUnhandledException>
 #include <QtConcurrent/QtConcurrentRun>
+#include <algorithm>
 
 #include "scene_edits.h"
 #include "trajex/core/error.h"
@@ -82,6 +83,8 @@ void waitFor(Future& future) {
 
 Session::Session(QObject* parent) : QObject(parent) {
   connect(&watcher_, &QFutureWatcher<std::shared_ptr<const Build>>::finished, this, [this] {
+    // Superseded by a remembered build shown meanwhile: dropped (kept if it completed).
+    const bool superseded = startedGeneration_ != generation_ && !pending_;
     try {
       std::shared_ptr<const Build> result;
       try {
@@ -97,7 +100,12 @@ Session::Session(QObject* parent) : QObject(parent) {
         start();
         return;
       }
+      if (superseded) {
+        remember(result);
+        return;
+      }
       build_ = std::move(result);
+      remember(build_);
       emit built();
     } catch (const core::IkCancelled&) {
       if (pending_) {
@@ -105,14 +113,14 @@ Session::Session(QObject* parent) : QObject(parent) {
         start();
         return;
       }
-      emit buildCancelled();
+      if (!superseded) emit buildCancelled();
     } catch (const std::exception& e) {
       if (pending_) {
         pending_ = false;
         start();
         return;
       }
-      emit buildFailed(QString::fromStdString(e.what()));
+      if (!superseded) emit buildFailed(QString::fromStdString(e.what()));
     }
   });
 }
@@ -125,11 +133,32 @@ Session::~Session() {
 
 void Session::startDocument() {
   ++document_;
+  remembered_.clear();
   std::erase_if(running_, [](const QFuture<void>& f) { return f.isFinished(); });
 }
 
 void Session::setScene(const scene::Scene& scene) {
   scene_ = scene;
+  const auto known = std::find_if(remembered_.begin(), remembered_.end(),
+                                  [&](const auto& r) { return r.first == scene_; });
+  if (known != remembered_.end()) {
+    // Built before: shown in the next turn of the event loop, as a build arriving would be. A
+    // build still running is of another scene: stopped, its result dropped.
+    if (watcher_.isRunning()) *cancel_ = true;
+    pending_ = false;
+    build_ = known->second;
+    std::rotate(known, known + 1, remembered_.end());  // the latest last
+    const int generation = ++generation_;
+    ++announcing_;
+    QMetaObject::invokeMethod(
+        this,
+        [this, generation] {
+          --announcing_;
+          if (generation == generation_) emit built();
+        },
+        Qt::QueuedConnection);
+    return;
+  }
   if (watcher_.isRunning()) {
     *cancel_ = true;
     pending_ = true;
@@ -138,7 +167,15 @@ void Session::setScene(const scene::Scene& scene) {
   start();
 }
 
+void Session::remember(const std::shared_ptr<const Build>& build) {
+  std::erase_if(remembered_, [&](const auto& r) { return r.first == building_; });
+  remembered_.emplace_back(building_, build);
+  if (remembered_.size() > kRememberedBuilds) remembered_.erase(remembered_.begin());
+}
+
 void Session::start() {
+  startedGeneration_ = ++generation_;
+  building_ = scene_;
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   emit buildStarted();
   const scene::Scene scene = scene_;
@@ -160,7 +197,7 @@ void Session::start() {
 }
 
 bool Session::busy() const {
-  return watcher_.isRunning() || pending_ || jobs_ > 0;
+  return watcher_.isRunning() || pending_ || jobs_ > 0 || announcing_ > 0;
 }
 
 void Session::cancel() {

@@ -4,6 +4,7 @@
 // the opened take is its first character, with its exaggeration; more characters are other
 // takes or retargeted children, each placed) and the segments of the first take. The scene is
 // rebuilt on a worker thread whenever it changes; the window shows the last completed build.
+// The last few builds are kept, so going back to a scene (undo, redo) shows its build at once.
 // Other long work on a build (segmenting the take, the plots' filter responses) runs on a
 // worker too, through run(). No widgets here: panels edit the session through undo commands.
 
@@ -79,6 +80,17 @@ class Session : public QObject {
 
  private:
   void start();
+  void remember(const std::shared_ptr<const Build>& build);
+
+  // Builds of recent scenes, the latest last: an undo or redo finds its scene here. A few, since
+  // a build of a long take with a child holds tens of megabytes.
+  static constexpr std::size_t kRememberedBuilds = 6;
+  std::vector<std::pair<scene::Scene, std::shared_ptr<const Build>>> remembered_;
+  scene::Scene building_;  // the scene the running build is of
+  // Counts builds started and remembered builds shown: a build finishing with another
+  // generation than it started with was superseded.
+  int generation_ = 0, startedGeneration_ = 0;
+  int announcing_ = 0;  // remembered builds whose built() is still to come
 
   scene::Scene scene_;
   std::shared_ptr<const Build> build_;

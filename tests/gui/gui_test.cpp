@@ -700,6 +700,37 @@ TEST_F(Gui, PlotsZoomPanScrubResetAndHideChannels) {
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
+// Undo and redo show the builds made before instead of building again (trajex_gui_bench
+// measures them on CMU 86_01: under 100 ms against about a second for a build).
+TEST_F(Gui, UndoAndRedoShowRememberedBuildsWithoutBuilding) {
+  open("asf-amc/02/02_01.amc");
+  const auto opened = window->session().sharedBuild();
+  window->setExaggeration("cartoon", 0.1, 0, true);
+  settle();
+  const auto exaggerated = window->session().sharedBuild();
+  ASSERT_NE(exaggerated, opened);
+  int builds = 0;
+  const auto counting =
+      QObject::connect(&window->session(), &trajex::gui::Session::buildStarted, [&] { ++builds; });
+  window->undoStack().undo();
+  settle();
+  EXPECT_EQ(window->session().sharedBuild(), opened);
+  window->undoStack().redo();
+  settle();
+  EXPECT_EQ(window->session().sharedBuild(), exaggerated);
+  EXPECT_EQ(builds, 0);
+  // A new scene builds.
+  window->addChild(6, "sync");
+  settle();
+  EXPECT_EQ(builds, 1);
+  EXPECT_EQ(characters(), 2);
+  QObject::disconnect(counting);
+  // Another document forgets them.
+  open("asf-amc/02/02_01.amc");
+  EXPECT_NE(window->session().sharedBuild(), opened);
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
   open("asf-amc/02/02_05.amc");
   const double before = window->chart(MainWindow::ResponsePlot)->yMax();

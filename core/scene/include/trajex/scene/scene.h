@@ -32,6 +32,7 @@ struct RetargetSpec {
   double height = 0;  // metres
   core::RetargetMethod method = core::RetargetMethod::Sync;
   double velocityRatio = 0;
+  bool operator==(const RetargetSpec&) const = default;
 };
 
 struct ExaggerateSpec {
@@ -61,6 +62,7 @@ struct CharacterSpec {
   double timeOffsetS = 0;
   std::optional<RetargetSpec> retarget;
   std::optional<ExaggerateSpec> exaggerate;
+  bool operator==(const CharacterSpec&) const = default;
 };
 
 // A joint of one character held to a joint of another on every frame of [first, last] (an adult
@@ -74,12 +76,15 @@ struct ContactSpec {
   int first = 0, last = -1;  // scene frames, 0-based inclusive; last -1 = to the end
   double weight = 200;
   double blendS = 0.25;
+  bool operator==(const ContactSpec&) const = default;
 };
 
 struct Scene {
   std::string path;
   std::vector<CharacterSpec> characters;
   std::vector<ContactSpec> contacts;
+  // Equal scenes build the same characters (while their files stay as they are).
+  bool operator==(const Scene&) const = default;
 };
 
 Scene readScene(const std::string& path);
