@@ -249,8 +249,9 @@ double runUntil(const std::function<bool()>& done, int linger = 300, int timeout
 
 // Every edit a user makes on CMU 86_01 (4,579 frames), in the main window on screen: the
 // longest time the UI thread was unavailable from the edit until its result was drawn (the
-// session idle and the 3D view painted since), per edit, in ms (goal: under 50), and how long
-// the result took to arrive.
+// session idle and the 3D view painted since), per edit, in ms (goal: under 50), how long the
+// whole result took to arrive, and how long until the 3D view first showed a result (a filter
+// edit's preview; goal: under 200 ms; undo and redo: under 100 ms).
 void BM_EditStalls86_01(benchmark::State& state) {
   const std::string amc = take86_01(state);
   if (amc.empty()) return;
@@ -265,15 +266,30 @@ void BM_EditStalls86_01(benchmark::State& state) {
     auto edit = [&](const std::string& name, bool rebuilds, const std::function<void()>& f) {
       runUntil([] { return true; }, 200);  // what earlier edits left behind, unmeasured
       const int painted = window.view3d().framesPainted();
+      // The first result on screen: the 3D view painted after the first build arrived (a
+      // preview of the frames around the one shown, for a filter edit).
+      QElapsedTimer clock;
+      double firstShownMs = -1;
+      bool arrived = false;
+      const auto onBuilt =
+          QObject::connect(&window.session(), &gui::Session::built, [&] { arrived = true; });
+      const auto onPaint = QObject::connect(&window.view3d().vtk(), &gui::VtkBridge::painted, [&] {
+        if (arrived && firstShownMs < 0)
+          firstShownMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+      });
       watch.reset();
+      clock.start();
       f();
       const double ms = runUntil([&] {
         return !window.session().busy() && (!rebuilds || window.view3d().framesPainted() > painted);
       });
+      QObject::disconnect(onBuilt);
+      QObject::disconnect(onPaint);
       const double stall = watch.longestMs();
       worst = std::max(worst, stall);
       state.counters["stall_ms_" + name] = stall;
       state.counters["result_ms_" + name] = ms;
+      if (rebuilds) state.counters["shown_ms_" + name] = firstShownMs;
     };
     edit("open", true, [&] { window.openFile(QString::fromStdString(amc)); });
     edit("segment", false, [&] {
@@ -287,6 +303,7 @@ void BM_EditStalls86_01(benchmark::State& state) {
     });
     edit("rename", false, [&] { window.renameSegment(0, "walk"); });
     edit("merge", false, [&] { window.mergeSegmentWithNext(0); });
+    window.seek(2000);
     edit("exaggerate", true, [&] { window.setExaggeration("cartoon", 0.1, 0, true); });
     edit("stretch", true, [&] { window.setStretch({"rwrist"}, 1000, 1400, 2); });
     edit("add_child", true, [&] { window.addChild(6, "sync"); });

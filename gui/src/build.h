@@ -33,6 +33,9 @@ struct Build {
   // original the 3D view draws under the result.
   std::optional<core::Trajectories> primaryPlaced;
   double seconds = 0;  // how long the build took
+  // A preview: the last build with the first character's new result spliced in over the frames
+  // around the one on screen; the whole build follows.
+  bool preview = false;
 };
 
 struct SegmentEntry {

@@ -113,7 +113,9 @@ void Document::setShowOriginal(bool on) {
 }
 
 void Document::pushScene(const std::optional<scene::Scene>& after, const QString& text) {
-  if (after) undo_->push(new SceneCommand(&session_, session_.scene(), *after, text));
+  if (!after) return;
+  session_.setPreviewFrame(frame_);
+  undo_->push(new SceneCommand(&session_, session_.scene(), *after, text));
 }
 
 void Document::pushSegments(const std::optional<edits::Segments>& after, const QString& text) {

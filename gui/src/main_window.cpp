@@ -165,6 +165,7 @@ void MainWindow::buildStatusBar() {
   connect(&session, &Session::buildProgress, this,
           [this](double f) { progress_->setValue(static_cast<int>(100 * f)); });
   connect(&session, &Session::built, this, [this] {
+    if (document_.build() && document_.build()->preview) return;  // the whole take follows
     progress_->hide();
     cancelButton_->hide();
     updateStatus();

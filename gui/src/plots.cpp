@@ -63,6 +63,8 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
     connect(&vtk, &VtkBridge::menuRequested, this, [this, p](QPoint at) { showMenu(p, at); });
   }
   connect(&document_.session(), &Session::built, this, [this] {
+    // A preview changes the 3D view only; the plots wait for the whole take.
+    if (document_.build() && document_.build()->preview) return;
     invalidate(1u << Trajectory | 1u << Response | 1u << BoneLength | 1u << Segments);
   });
   connect(&document_, &Document::started, this, [this] {

@@ -8,13 +8,16 @@
 #include <QUnhandledException>
 #include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
+#include <utility>
 
 #include "scene_edits.h"
 #include "trajex/core/error.h"
 #include "trajex/core/ik.h"
 #include "trajex/core/io/bvh.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/core/log_kernel.h"
 #include "trajex/ops/compose.h"
+#include "trajex/ops/exaggerate.h"
 
 namespace trajex::gui {
 
@@ -69,6 +72,107 @@ std::shared_ptr<const Build> prepareForViews(std::shared_ptr<const Build> built,
   return out;
 }
 
+bool previewsFilter(const scene::Scene& last, const scene::Scene& next, const Build& build);
+
+// Edits shown before their whole build arrives.
+enum class Preview {
+  None,
+  Filter,     // the first character's whole-take filter: the frames around the one shown
+  Placement,  // characters moved or turned: the last positions moved alike (exact)
+};
+
+// Whether the characters of `next` differ from those of `last` only by their offset and heading.
+bool onlyPlacementChanged(const scene::Scene& last, const scene::Scene& next) {
+  bool changed = false;
+  for (std::size_t i = 0; i < next.characters.size(); ++i) {
+    scene::CharacterSpec moved = last.characters[i];
+    moved.offset = next.characters[i].offset;
+    moved.headingDeg = next.characters[i].headingDeg;
+    if (!(moved == next.characters[i])) return false;
+    changed |= !(moved == last.characters[i]);
+  }
+  return changed;
+}
+
+// Which preview shows the change from `last` (the scene `build` is of) to `next`.
+Preview previewable(const scene::Scene& last, const scene::Scene& next, const Build& build) {
+  if (last.characters.empty() || next.characters.size() != last.characters.size() ||
+      build.characters.size() != next.characters.size() || !next.contacts.empty() ||
+      next.contacts != last.contacts)
+    return Preview::None;
+  if (onlyPlacementChanged(last, next)) return Preview::Placement;
+  return previewsFilter(last, next, build) ? Preview::Filter : Preview::None;
+}
+
+// The last build with every character placed as `next` places it (positions, and the original
+// under the first): rigid motions, exact.
+std::shared_ptr<const Build> placementPreview(const Build& last, const scene::Scene& lastScene,
+                                              const scene::Scene& next) {
+  auto out = std::make_shared<Build>(last);
+  out->preview = true;
+  for (std::size_t i = 0; i < next.characters.size(); ++i) {
+    const Eigen::Isometry3d move =
+        scene::placement(next.characters[i]) * scene::placement(lastScene.characters[i]).inverse();
+    if (move.isApprox(Eigen::Isometry3d::Identity())) continue;
+    auto apply = [&](core::Trajectories& p) {
+      for (int f = 0; f < p.frameCount(); ++f)
+        for (int j = 0; j < p.jointCount(); ++j) p.setPosition(j, f, move * p.position(j, f));
+    };
+    apply(out->characters[i].positions);
+    if (i == 0 && out->primaryPlaced) apply(*out->primaryPlaced);
+  }
+  return out;
+}
+
+// Whether `next` only changes the first character's whole-take filter from `last`, so that a
+// preview of the frames around the one shown is the new result there.
+bool previewsFilter(const scene::Scene& last, const scene::Scene& next, const Build& build) {
+  const scene::CharacterSpec& a = last.characters[0];
+  const scene::CharacterSpec& b = next.characters[0];
+  if (!b.exaggerate || b.exaggerate->movesEndPoints() || b.timeOffsetS != 0) return false;
+  scene::CharacterSpec unfiltered = b;
+  unfiltered.exaggerate = a.exaggerate;
+  if (!(unfiltered == a)) return false;
+  for (std::size_t i = 1; i < next.characters.size(); ++i)
+    if (!(next.characters[i] == last.characters[i])) return false;
+  // Children made from the first take are remade from it, but not from its filter: the
+  // retarget reads the file, not the result.
+  return build.primaryPositions.frameCount() == build.characters[0].positions.frameCount();
+}
+
+// The first character's filter and IK over the frames around `frame` only (with the filter's
+// reach on either side, whose frames are not shown), spliced into a copy of `last`. Tens of
+// milliseconds on a long take instead of the whole build's hundreds.
+std::shared_ptr<const Build> previewBuild(const Build& last, const scene::Scene& scene, int frame) {
+  const scene::CharacterSpec& spec = scene.characters[0];
+  const core::io::Take& source = last.primary;
+  const int frames = source.motion.frameCount();
+  const double fps = source.motion.fps();
+  ops::ExaggerateRequest request = ops::exaggerateRequest(*spec.exaggerate, "preview");
+  request.threads = 1;
+  const core::Sigma sigma = core::Sigma::parse(spec.exaggerate->sigma);
+  // The filter's reach, and with planted feet held a stance's length more: a foot is held where
+  // it stands over its whole contact, which the window must hold to put it in the same place.
+  const int reach = core::truncationRadius(sigma.frames(fps)) +
+                    static_cast<int>((spec.exaggerate->keepFeet ? 1.5 : 0.25) * fps);
+  const int shown = static_cast<int>(0.25 * fps);
+  const int first = std::clamp(frame - shown, 0, frames - 1);
+  const int last_ = std::clamp(frame + shown, first, frames - 1);
+  const int a = std::max(0, first - reach), b = std::min(frames - 1, last_ + reach);
+  core::io::Take window = source;
+  window.motion = source.motion.slice(a, b - a + 1);
+  core::Trajectories windowPositions(last.primaryPositions.jointCount(), b - a + 1);
+  windowPositions.data() = last.primaryPositions.data().middleRows(a, b - a + 1);
+  const ops::ExaggerateResult result = ops::exaggerate(window, windowPositions, request);
+  const core::Trajectories placed = edits::placed(spec, result.positions);
+  auto out = std::make_shared<Build>(last);
+  out->preview = true;
+  core::Trajectories& positions = out->characters[0].positions;
+  positions.data().middleRows(first, last_ - first + 1) =
+      placed.data().middleRows(first - a, last_ - first + 1);
+  return out;
+}
+
 // Waits for a job. Waiting rethrows what the job threw, which its finished handler has reported
 // (a failed build as buildFailed); here, and in the destructor most of all, it must only wait.
 template <class Future>
@@ -105,6 +209,8 @@ Session::Session(QObject* parent) : QObject(parent) {
         return;
       }
       build_ = std::move(result);
+      lastFull_ = build_;
+      lastFullScene_ = building_;
       remember(build_);
       emit built();
     } catch (const core::IkCancelled&) {
@@ -134,6 +240,7 @@ Session::~Session() {
 void Session::startDocument() {
   ++document_;
   remembered_.clear();
+  lastFull_.reset();
   std::erase_if(running_, [](const QFuture<void>& f) { return f.isFinished(); });
 }
 
@@ -146,7 +253,10 @@ void Session::setScene(const scene::Scene& scene) {
     // build still running is of another scene: stopped, its result dropped.
     if (watcher_.isRunning()) *cancel_ = true;
     pending_ = false;
+    previewFrame_ = -1;
     build_ = known->second;
+    lastFull_ = build_;
+    lastFullScene_ = scene_;
     std::rotate(known, known + 1, remembered_.end());  // the latest last
     const int generation = ++generation_;
     ++announcing_;
@@ -181,19 +291,53 @@ void Session::start() {
   const scene::Scene scene = scene_;
   auto cancel = cancel_;
   QPointer<Session> self(this);
-  watcher_.setFuture(QtConcurrent::run([scene, cancel, self] {
-    return prepareForViews(buildScene(scene, cancel,
-                                      [self](double f) {
-                                        if (self)
-                                          QMetaObject::invokeMethod(
-                                              self.data(),
-                                              [self, f] {
-                                                if (self) emit self->buildProgress(f);
-                                              },
-                                              Qt::QueuedConnection);
-                                      }),
-                           scene);
-  }));
+  // An edit of the first character's filter is previewed first around the frame on screen, a
+  // placement all over.
+  std::shared_ptr<const Build> base;
+  const int frame = std::exchange(previewFrame_, -1);
+  const Preview kind =
+      frame >= 0 && lastFull_ ? previewable(lastFullScene_, scene_, *lastFull_) : Preview::None;
+  if (kind != Preview::None) base = lastFull_;
+  const scene::Scene baseScene = lastFullScene_;
+  const int generation = generation_;
+  watcher_.setFuture(
+      QtConcurrent::run([scene, cancel, self, base, baseScene, kind, frame, generation] {
+        if (base) {
+          std::shared_ptr<const Build> preview;
+          try {
+            preview = kind == Preview::Placement
+                          ? placementPreview(*base, baseScene, scene)
+                          : previewBuild(*base, scene,
+                                         std::min(frame, base->primary.motion.frameCount() - 1));
+          } catch (const std::exception&) {
+            // The whole build that follows reports what is wrong.
+          }
+          if (preview && self)
+            QMetaObject::invokeMethod(
+                self.data(),
+                [self, preview, generation] {
+                  if (self) self->showPreview(preview, generation);
+                },
+                Qt::QueuedConnection);
+        }
+        return prepareForViews(buildScene(scene, cancel,
+                                          [self](double f) {
+                                            if (self)
+                                              QMetaObject::invokeMethod(
+                                                  self.data(),
+                                                  [self, f] {
+                                                    if (self) emit self->buildProgress(f);
+                                                  },
+                                                  Qt::QueuedConnection);
+                                          }),
+                               scene);
+      }));
+}
+
+void Session::showPreview(std::shared_ptr<const Build> preview, int generation) {
+  if (generation != generation_ || pending_) return;  // the scene changed meanwhile
+  build_ = std::move(preview);
+  emit built();
 }
 
 bool Session::busy() const {

@@ -33,6 +33,10 @@ class Session : public QObject {
   const scene::Scene& scene() const { return scene_; }
   // Replaces the scene and starts rebuilding it (a build in progress is cancelled).
   void setScene(const scene::Scene& scene);
+  // The frame on screen, for the next setScene: an edit of the first character's whole-take
+  // filter is then shown around it first (built() with a Build::preview) while the whole
+  // take follows.
+  void setPreviewFrame(int frame) { previewFrame_ = frame; }
   const Build* build() const { return build_.get(); }  // the last completed build, or null
   std::shared_ptr<const Build> sharedBuild() const { return build_; }
   // A build, or work run(), is in progress.
@@ -81,6 +85,7 @@ class Session : public QObject {
  private:
   void start();
   void remember(const std::shared_ptr<const Build>& build);
+  void showPreview(std::shared_ptr<const Build> preview, int generation);
 
   // Builds of recent scenes, the latest last: an undo or redo finds its scene here. A few, since
   // a build of a long take with a child holds tens of megabytes.
@@ -91,6 +96,10 @@ class Session : public QObject {
   // generation than it started with was superseded.
   int generation_ = 0, startedGeneration_ = 0;
   int announcing_ = 0;  // remembered builds whose built() is still to come
+  int previewFrame_ = -1;
+  // The last whole build shown and its scene: what a preview is made from.
+  std::shared_ptr<const Build> lastFull_;
+  scene::Scene lastFullScene_;
 
   scene::Scene scene_;
   std::shared_ptr<const Build> build_;

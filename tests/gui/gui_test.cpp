@@ -36,6 +36,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "gltf_reader.h"
@@ -728,6 +729,69 @@ TEST_F(Gui, UndoAndRedoShowRememberedBuildsWithoutBuilding) {
   // Another document forgets them.
   open("asf-amc/02/02_01.amc");
   EXPECT_NE(window->session().sharedBuild(), opened);
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
+// A filter edit of a long take shows its result around the frame on screen first (a preview
+// made from those frames alone), then the whole take; the preview's frames are the whole
+// build's, to the IK's own tolerance, and frames away from it keep the last result until then.
+TEST_F(Gui, FilterAndPlacementEditsArePreviewedBeforeTheWholeBuild) {
+  open("asf-amc/86/86_01.amc");
+  window->seek(2000);
+  settle();
+  const auto before = window->session().sharedBuild();
+  std::vector<std::shared_ptr<const trajex::gui::Build>> shown;
+  const auto watching = QObject::connect(&window->session(), &trajex::gui::Session::built,
+                                         [&] { shown.push_back(window->session().sharedBuild()); });
+  window->setExaggeration("cartoon", 0.1, 0, true);
+  settle();
+  QObject::disconnect(watching);
+  ASSERT_EQ(shown.size(), 2u);
+  ASSERT_TRUE(shown[0]->preview);
+  ASSERT_FALSE(shown[1]->preview);
+  const auto& preview = shown[0]->characters[0].positions;
+  const auto& whole = shown[1]->characters[0].positions;
+  const auto& old = before->characters[0].positions;
+  // Held feet are the preview's approximation: a foot is held over its whole contact and no
+  // faster than the take's fastest foot move, which the frames around the one shown only
+  // estimate. Every other joint is the whole build's to the IK's tolerance.
+  const auto& skeleton = shown[1]->characters[0].take.skeleton;
+  auto inLeg = [&](int j) {
+    for (int k = j; k >= 0; k = skeleton.parents()[k])
+      if (skeleton.name(k) == "lhipjoint" || skeleton.name(k) == "rhipjoint") return true;
+    return false;
+  };
+  double body = 0, legs = 0, moved = 0;
+  for (int f = 1980; f <= 2020; ++f)
+    for (int j = 0; j < whole.jointCount(); ++j) {
+      const double d = (preview.position(j, f) - whole.position(j, f)).norm();
+      (inLeg(j) ? legs : body) = std::max(inLeg(j) ? legs : body, d);
+      moved = std::max(moved, (whole.position(j, f) - old.position(j, f)).norm());
+    }
+  std::cout << "preview against the whole build: body " << body << " u, legs " << legs
+            << " u; the edit moved joints up to " << moved << " u\n";
+  EXPECT_GT(moved, 0.3) << "the edit changes these frames";
+  EXPECT_LT(body, 0.05 * moved) << "the preview shows what the whole build shows";
+  EXPECT_LT(legs, 1.0) << "held feet within 6 cm of the whole build's";
+  EXPECT_EQ(preview.position(0, 100), old.position(0, 100)) << "far frames wait for the build";
+
+  // Moving and turning a character is previewed over the whole take, exactly.
+  shown.clear();
+  const auto placing = QObject::connect(&window->session(), &trajex::gui::Session::built,
+                                        [&] { shown.push_back(window->session().sharedBuild()); });
+  window->placeCharacter(0, 20, -10, 35, 0);
+  settle();
+  QObject::disconnect(placing);
+  ASSERT_EQ(shown.size(), 2u);
+  ASSERT_TRUE(shown[0]->preview);
+  const auto& placedPreview = shown[0]->characters[0].positions;
+  const auto& placedWhole = shown[1]->characters[0].positions;
+  double placedWorst = 0;
+  for (int f = 0; f < placedWhole.frameCount(); f += 7)
+    for (int j = 0; j < placedWhole.jointCount(); ++j)
+      placedWorst =
+          std::max(placedWorst, (placedPreview.position(j, f) - placedWhole.position(j, f)).norm());
+  EXPECT_LT(placedWorst, 1e-6);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
