@@ -245,6 +245,7 @@ void ExaggerationPanel::showScene() {
     strength_->setValue(now->amount > 0 ? now->amount / (sigma * sigma) : 1.0);
   }
   showing_ = false;
+  if (!now->movesEndPoints()) document_.setResponseSigmaS(sigmaSeconds());  // the plots' σ too
 }
 
 void ExaggerationPanel::onBuilt() {

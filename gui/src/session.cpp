@@ -98,8 +98,8 @@ bool onlyPlacementChanged(const scene::Scene& last, const scene::Scene& next) {
 Preview previewable(const scene::Scene& last, const scene::Scene& next, const Build& build) {
   if (last.characters.empty() || next.characters.size() != last.characters.size() ||
       build.characters.size() != next.characters.size() || !next.contacts.empty() ||
-      next.contacts != last.contacts)
-    return Preview::None;
+      !last.contacts.empty())
+    return Preview::None;  // a contact ties characters' results together
   if (onlyPlacementChanged(last, next)) return Preview::Placement;
   return previewsFilter(last, next, build) ? Preview::Filter : Preview::None;
 }
@@ -135,8 +135,7 @@ bool previewsFilter(const scene::Scene& last, const scene::Scene& next, const Bu
   if (!(unfiltered == a)) return false;
   for (std::size_t i = 1; i < next.characters.size(); ++i)
     if (!(next.characters[i] == last.characters[i])) return false;
-  // Children made from the first take are remade from it, but not from its filter: the
-  // retarget reads the file, not the result.
+  // The preview splices by frame: the first character's frames must be its source's.
   return build.primaryPositions.frameCount() == build.characters[0].positions.frameCount();
 }
 
@@ -155,10 +154,10 @@ std::shared_ptr<const Build> previewBuild(const Build& last, const scene::Scene&
   // it stands over its whole contact, which the window must hold to put it in the same place.
   const int reach = core::truncationRadius(sigma.frames(fps)) +
                     static_cast<int>((spec.exaggerate->keepFeet ? 1.5 : 0.25) * fps);
-  const int shown = static_cast<int>(0.25 * fps);
-  const int first = std::clamp(frame - shown, 0, frames - 1);
-  const int last_ = std::clamp(frame + shown, first, frames - 1);
-  const int a = std::max(0, first - reach), b = std::min(frames - 1, last_ + reach);
+  const int around = static_cast<int>(0.25 * fps);
+  const int first = std::clamp(frame - around, 0, frames - 1);
+  const int lastShown = std::clamp(frame + around, first, frames - 1);
+  const int a = std::max(0, first - reach), b = std::min(frames - 1, lastShown + reach);
   core::io::Take window = source;
   window.motion = source.motion.slice(a, b - a + 1);
   core::Trajectories windowPositions(last.primaryPositions.jointCount(), b - a + 1);
@@ -168,8 +167,8 @@ std::shared_ptr<const Build> previewBuild(const Build& last, const scene::Scene&
   auto out = std::make_shared<Build>(last);
   out->preview = true;
   core::Trajectories& positions = out->characters[0].positions;
-  positions.data().middleRows(first, last_ - first + 1) =
-      placed.data().middleRows(first - a, last_ - first + 1);
+  positions.data().middleRows(first, lastShown - first + 1) =
+      placed.data().middleRows(first - a, lastShown - first + 1);
   return out;
 }
 
