@@ -34,7 +34,7 @@ Action addSegmentCommand(CLI::App& app) {
   addTakeOptions(*cmd, a->take);
   addSegmentMethodOptions(*cmd, a->method);
   cmd->add_option("-o,--output", a->output,
-                  "Segments CSV (segment,start_frame,end_frame,start_s,end_s,score)")
+                  "Segments CSV (segment,start_frame,end_frame,start_s,end_s,score,label)")
       ->required();
   cmd->add_option("--json", a->json, "Segments as JSON");
   cmd->add_option("--cue", a->cue, "The cue as CSV (frame,time,cue)");

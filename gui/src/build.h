@@ -34,7 +34,8 @@ struct Build {
   std::optional<core::Trajectories> primaryPlaced;
   double seconds = 0;  // how long the build took
   // A preview: the last build with the first character's new result spliced in over the frames
-  // around the one on screen; the whole build follows.
+  // around the one on screen, or with the characters moved to their new places; the whole
+  // build follows.
   bool preview = false;
 };
 

@@ -75,7 +75,7 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
   connect(addChild, &QPushButton::clicked, this,
           [this] { document_.addChild(age_->value(), method_->currentText()); });
   connect(placeButton, &QPushButton::clicked, this, [this] {
-    const double shown = document_.units().lengthScale(document_.metresPerUnit());
+    const double shown = lengthScale(list_->currentRow());
     document_.placeCharacter(list_->currentRow(), offsetX_->value() / shown,
                              offsetZ_->value() / shown, heading_->value(), timeOffset_->value());
   });
@@ -85,17 +85,29 @@ CharactersPanel::CharactersPanel(Document& document, QWidget* parent)
   showPlacement(-1);
 }
 
+double CharactersPanel::lengthScale(int row) const {
+  // A character's offset is in its own take's unit.
+  const Build* b = document_.build();
+  const double metresPerUnit = b && row >= 0 && row < static_cast<int>(b->characters.size())
+                                   ? b->characters[row].take.skeleton.lengthUnit().metresPerUnit
+                                   : document_.metresPerUnit();
+  return document_.units().lengthScale(metresPerUnit);
+}
+
 int CharactersPanel::currentCharacter() const {
   return std::max(0, list_->currentRow());
 }
 
 void CharactersPanel::showPlacement(int row) {
   const QString suffix = QString(" ") + document_.units().lengthName();
-  offsetX_->setSuffix(suffix);
-  offsetZ_->setSuffix(suffix);
+  const int decimals = document_.units().length == LengthDisplay::Metres ? 3 : 1;
+  for (QDoubleSpinBox* b : {offsetX_, offsetZ_}) {
+    b->setSuffix(suffix);
+    b->setDecimals(decimals);
+  }
   const auto& cs = document_.scene().characters;
   if (row < 0 || row >= static_cast<int>(cs.size())) return;
-  const double shown = document_.units().lengthScale(document_.metresPerUnit());
+  const double shown = lengthScale(row);
   offsetX_->setValue(cs[row].offset[0] * shown);
   offsetZ_->setValue(cs[row].offset[2] * shown);
   heading_->setValue(cs[row].headingDeg);

@@ -24,6 +24,8 @@ class CharactersPanel : public QWidget {
  private:
   void refresh();
   void showPlacement(int row);
+  // One unit of character `row`'s offsets, as shown.
+  double lengthScale(int row) const;
 
   Document& document_;
   QListWidget* list_;

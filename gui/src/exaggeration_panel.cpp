@@ -146,13 +146,15 @@ void ExaggerationPanel::showUnits() {
   const edits::EndPointOptions range = endPointOptions();
   showing_ = true;
   const bool inSeconds = u.sigma == SigmaDisplay::Seconds;
-  sigma_->setDecimals(inSeconds ? 3 : 1);
+  // Four decimals of a second: a width in frames at 120 fps (1/120 s) shows and goes back as it
+  // was.
+  sigma_->setDecimals(inSeconds ? 4 : 1);
   sigma_->setSingleStep(inSeconds ? 0.01 : 1);
   sigma_->setRange(inSeconds ? 0.01 : 1, inSeconds ? 2.0 : 2.0 / dt);
   sigma_->setSuffix(inSeconds ? " s" : " frames");
   sigma_->setValue(u.sigmaShown(seconds, dt));
   for (QDoubleSpinBox* b : {sigma1_, sigma2_}) {
-    b->setDecimals(inSeconds ? 3 : 2);
+    b->setDecimals(inSeconds ? 4 : 2);
     b->setSingleStep(inSeconds ? 0.001 : 0.1);
     b->setRange(0, inSeconds ? 20 * dt : 20);
     b->setSuffix(inSeconds ? " s" : " frames");
@@ -201,11 +203,14 @@ void ExaggerationPanel::showInEffect() {
     else {
       const double sigma = core::Sigma::parse(e.sigma).seconds(1.0 / dt);
       const double amount = e.amount > 0 ? e.amount : sigma * sigma;
-      text = QString("In effect: %1 filter, σ %2, exaggeration × %3 (A = %4 s²)%5.")
-                 .arg(QString::fromStdString(std::string(core::choiceName(e.mode))), width(e.sigma))
-                 .arg(amount / (sigma * sigma), 0, 'f', 2)
-                 .arg(amount, 0, 'g', 3)
-                 .arg(feet);
+      const QString mode = QString::fromStdString(std::string(core::choiceName(e.mode)));
+      text = core::choiceRow(e.mode).takesAmount
+                 ? QString("In effect: %1 filter, σ %2, exaggeration × %3 (A = %4 s²)%5.")
+                       .arg(mode, width(e.sigma))
+                       .arg(amount / (sigma * sigma), 0, 'f', 2)
+                       .arg(amount, 0, 'g', 3)
+                       .arg(feet)
+                 : QString("In effect: %1 filter, σ %2%3.").arg(mode, width(e.sigma), feet);
     }
   }
   inEffect_->setText(text);

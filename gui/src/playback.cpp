@@ -18,7 +18,8 @@ Playback::Playback(Document& document, QObject* parent) : QObject(parent), docum
 }
 
 int Playback::rangeFirst() const {
-  return hasRange() ? rangeFirst_ : 0;
+  // Inside the take as it is now (a scene can get shorter under a range).
+  return hasRange() ? std::min(rangeFirst_, std::max(0, document_.frameCount() - 1)) : 0;
 }
 
 int Playback::rangeLast() const {

@@ -79,10 +79,15 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
       hidden_[p].clear();
     }
   });
-  connect(&document_, &Document::selectedJointChanged, this,
-          [this] { invalidate(1u << Trajectory | 1u << Response); });
-  connect(&document_, &Document::responseSigmaChanged, this,
-          [this] { invalidate(1u << Response); });
+  connect(&document_, &Document::selectedJointChanged, this, [this] {
+    values_[Trajectory].reset();
+    values_[Response].reset();
+    invalidate(1u << Trajectory | 1u << Response);
+  });
+  connect(&document_, &Document::responseSigmaChanged, this, [this] {
+    values_[Response].reset();
+    invalidate(1u << Response);
+  });
   connect(&document_.session(), &Session::segmentsChanged, this,
           [this] { invalidate(1u << Segments); });
   connect(&document_, &Document::labelsChanged, this, [this] { invalidate(1u << Segments); });

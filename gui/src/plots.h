@@ -69,12 +69,11 @@ class Plots : public QObject {
   Playback& playback_;
   VtkViewWidget* views_[Count] = {};
   std::unique_ptr<vis::ChartView> charts_[Count];
-  int decimatedFor_[Count] = {};
-  // Zoomed or panned by the user: the times shown, and the values (dropped when the plot's
-  // units change).
+  int decimatedFor_[Count] = {};  // the line samples (pixels) each chart was fitted to
+  // Zoomed or panned by the user: the times shown, and the values (dropped when what the plot
+  // shows changes: its unit, joint or σ).
   std::optional<std::pair<double, double>> times_[Count], values_[Count];
-  std::set<std::string> hidden_[Count];  // channels the user hid  // the width (device pixels) each
-                                         // chart's lines were fitted to
+  std::set<std::string> hidden_[Count];  // channels the user hid
   unsigned dirty_ = 0;
   // The LoG response of the first take before any edit (the same in every build of a document:
   // `responseTake_` names it) at σ `responseSigma_`.

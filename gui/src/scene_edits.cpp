@@ -257,8 +257,8 @@ std::vector<segmentation::Segment> asSegments(const Segments& segments) {
 }
 
 std::string clipFileName(const std::string& stem, std::size_t index, const std::string& label) {
-  // The label as a portable file-name part: letters, digits, '-' and '.' kept (any UTF-8
-  // letter too), every other run of characters one '_', at most 60 bytes.
+  // The label as a portable file-name part: ASCII letters, digits, '-' and '.' kept, and
+  // non-ASCII characters as they are; every other run of characters one '_'; at most 60 bytes.
   std::string slug;
   for (const char c : label) {
     const auto u = static_cast<unsigned char>(c);
@@ -271,9 +271,14 @@ std::string clipFileName(const std::string& stem, std::size_t index, const std::
   while (!slug.empty() && (slug.back() == '_' || slug.back() == '.')) slug.pop_back();
   if (slug.size() > 60) {
     slug.resize(60);
-    while (!slug.empty() && (static_cast<unsigned char>(slug.back()) & 0xC0) == 0x80)
-      slug.pop_back();
-    if (!slug.empty() && static_cast<unsigned char>(slug.back()) >= 0xC0) slug.pop_back();
+    // A character cut short by that goes whole.
+    std::size_t lead = slug.size();
+    while (lead > 0 && (static_cast<unsigned char>(slug[lead - 1]) & 0xC0) == 0x80) --lead;
+    if (lead > 0) {
+      const auto c = static_cast<unsigned char>(slug[lead - 1]);
+      const std::size_t length = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 1;
+      if (slug.size() - (lead - 1) < length) slug.resize(lead - 1);
+    }
   }
   char number[24];
   std::snprintf(number, sizeof number, "_%02zu", index + 1);

@@ -130,11 +130,14 @@ void SceneViewport::frameSelected(int character) {
   if (b && character < static_cast<int>(b->characters.size()) &&
       !document_.selectedJoint().isEmpty())
     if (const auto j =
-            b->characters[character].take.skeleton.find(document_.selectedJoint().toStdString())) {
-      const Eigen::Vector3d joint = scene_->jointPosition(character, *j);
-      radius += (joint - center).norm();
-      center = joint;
-    }
+            b->characters[character].take.skeleton.find(document_.selectedJoint().toStdString()))
+      try {
+        // The scene shown may still be of the last build (it is remade a turn later).
+        const Eigen::Vector3d joint = scene_->jointPosition(character, *j);
+        radius += (joint - center).norm();
+        center = joint;
+      } catch (const std::out_of_range&) {
+      }
   scene_->frameSphere(
       center, radius,
       static_cast<double>(std::max(1, view_->width())) / std::max(1, view_->height()));
@@ -158,7 +161,11 @@ void SceneViewport::setFollow(int character) {
 Eigen::Vector3d SceneViewport::followedRoot() const {
   if (!scene_ || followed_ < 0 || followed_ >= scene_->characterCount())
     return Eigen::Vector3d::Zero();
-  return scene_->jointPosition(followed_, 0);
+  try {
+    return scene_->jointPosition(followed_, 0);
+  } catch (const std::out_of_range&) {  // a character without frames
+    return Eigen::Vector3d::Zero();
+  }
 }
 
 void SceneViewport::follow() {
@@ -255,7 +262,9 @@ ExportedView::ExportedView(const SceneViewport& viewport, int width, int height)
   else
     scene_.frameCamera(0, scene_.frameCount() - 1, window_.aspect());
   scene_.setFrame(viewport.document().frame());
-  if (followed_ >= scene_.characterCount()) followed_ = -1;
+  if (followed_ >= scene_.characterCount() ||
+      (followed_ >= 0 && build_->characters[followed_].positions.frameCount() == 0))
+    followed_ = -1;
   if (followed_ >= 0) followedAt_ = scene_.jointPosition(followed_, 0);
   scene_.renderer()->ResetCameraClippingRange();
 }

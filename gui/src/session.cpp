@@ -72,13 +72,13 @@ std::shared_ptr<const Build> prepareForViews(std::shared_ptr<const Build> built,
   return out;
 }
 
-bool previewsFilter(const scene::Scene& last, const scene::Scene& next, const Build& build);
+bool previewsExaggeration(const scene::Scene& last, const scene::Scene& next, const Build& build);
 
 // Edits shown before their whole build arrives.
 enum class Preview {
   None,
-  Filter,     // the first character's whole-take filter: the frames around the one shown
-  Placement,  // characters moved or turned: the last positions moved alike (exact)
+  Exaggeration,  // the first character's whole-take filter: the frames around the one shown
+  Placement,     // characters moved or turned: the last positions moved alike (exact)
 };
 
 // Whether the characters of `next` differ from those of `last` only by their offset and heading.
@@ -101,7 +101,7 @@ Preview previewable(const scene::Scene& last, const scene::Scene& next, const Bu
       !last.contacts.empty())
     return Preview::None;  // a contact ties characters' results together
   if (onlyPlacementChanged(last, next)) return Preview::Placement;
-  return previewsFilter(last, next, build) ? Preview::Filter : Preview::None;
+  return previewsExaggeration(last, next, build) ? Preview::Exaggeration : Preview::None;
 }
 
 // The last build with every character placed as `next` places it (positions, and the original
@@ -126,9 +126,11 @@ std::shared_ptr<const Build> placementPreview(const Build& last, const scene::Sc
 
 // Whether `next` only changes the first character's whole-take filter from `last`, so that a
 // preview of the frames around the one shown is the new result there.
-bool previewsFilter(const scene::Scene& last, const scene::Scene& next, const Build& build) {
+bool previewsExaggeration(const scene::Scene& last, const scene::Scene& next, const Build& build) {
   const scene::CharacterSpec& a = last.characters[0];
   const scene::CharacterSpec& b = next.characters[0];
+  // Moved end points wait for the whole build: their fit filters with widths that may reach
+  // far past their range.
   if (!b.exaggerate || b.exaggerate->movesEndPoints() || b.timeOffsetS != 0) return false;
   scene::CharacterSpec unfiltered = b;
   unfiltered.exaggerate = a.exaggerate;
@@ -139,21 +141,21 @@ bool previewsFilter(const scene::Scene& last, const scene::Scene& next, const Bu
   return build.primaryPositions.frameCount() == build.characters[0].positions.frameCount();
 }
 
-// The first character's filter and IK over the frames around `frame` only (with the filter's
-// reach on either side, whose frames are not shown), spliced into a copy of `last`. Tens of
-// milliseconds on a long take instead of the whole build's hundreds.
+// The first character's filter and IK over the frames within 0.25 s of `frame` only (solved
+// with the filter's reach on either side and, with planted feet, a stance's length more: a foot
+// is held where it stands over its whole contact, which the window must hold to put it in the
+// same place), spliced into a copy of `last`. On CMU 86_01 tens of milliseconds, by which the
+// whole build that follows is later too. Null for a take too short to preview.
 std::shared_ptr<const Build> previewBuild(const Build& last, const scene::Scene& scene, int frame) {
   const scene::CharacterSpec& spec = scene.characters[0];
+  const scene::ExaggerateSpec& e = *spec.exaggerate;
   const core::io::Take& source = last.primary;
   const int frames = source.motion.frameCount();
+  if (frames < 2) return nullptr;
   const double fps = source.motion.fps();
-  ops::ExaggerateRequest request = ops::exaggerateRequest(*spec.exaggerate, "preview");
-  request.threads = 1;
-  const core::Sigma sigma = core::Sigma::parse(spec.exaggerate->sigma);
-  // The filter's reach, and with planted feet held a stance's length more: a foot is held where
-  // it stands over its whole contact, which the window must hold to put it in the same place.
-  const int reach = core::truncationRadius(sigma.frames(fps)) +
-                    static_cast<int>((spec.exaggerate->keepFeet ? 1.5 : 0.25) * fps);
+  const ops::ExaggerateRequest request = ops::exaggerateRequest(e, "preview");
+  const int reach = core::truncationRadius(core::Sigma::parse(e.sigma).frames(fps)) +
+                    static_cast<int>((e.keepFeet ? 1.5 : 0.25) * fps);
   const int around = static_cast<int>(0.25 * fps);
   const int first = std::clamp(frame - around, 0, frames - 1);
   const int lastShown = std::clamp(frame + around, first, frames - 1);
@@ -163,12 +165,13 @@ std::shared_ptr<const Build> previewBuild(const Build& last, const scene::Scene&
   core::Trajectories windowPositions(last.primaryPositions.jointCount(), b - a + 1);
   windowPositions.data() = last.primaryPositions.data().middleRows(a, b - a + 1);
   const ops::ExaggerateResult result = ops::exaggerate(window, windowPositions, request);
-  const core::Trajectories placed = edits::placed(spec, result.positions);
   auto out = std::make_shared<Build>(last);
   out->preview = true;
-  core::Trajectories& positions = out->characters[0].positions;
-  positions.data().middleRows(first, lastShown - first + 1) =
-      placed.data().middleRows(first - a, lastShown - first + 1);
+  const int count = lastShown - first + 1;
+  out->characters[0].positions.data().middleRows(first, count) =
+      edits::placed(spec, result.positions).data().middleRows(first - a, count);
+  // The original drawn see-through under the result, as the whole build will have it.
+  if (!out->primaryPlaced) out->primaryPlaced = edits::placed(spec, out->primaryPositions);
   return out;
 }
 
@@ -218,13 +221,17 @@ Session::Session(QObject* parent) : QObject(parent) {
         start();
         return;
       }
-      if (!superseded) emit buildCancelled();
+      if (!superseded) {
+        dropPreview();
+        emit buildCancelled();
+      }
     } catch (const std::exception& e) {
       if (pending_) {
         pending_ = false;
         start();
         return;
       }
+      if (!superseded) dropPreview();
       if (!superseded) emit buildFailed(QString::fromStdString(e.what()));
     }
   });
@@ -334,8 +341,16 @@ void Session::start() {
 }
 
 void Session::showPreview(std::shared_ptr<const Build> preview, int generation) {
-  if (generation != generation_ || pending_) return;  // the scene changed meanwhile
+  // Not when the scene changed meanwhile, nor when the build it previews was cancelled.
+  if (generation != generation_ || pending_ || (cancel_ && *cancel_)) return;
   build_ = std::move(preview);
+  emit built();
+}
+
+void Session::dropPreview() {
+  // A build that did not complete leaves the last whole one on screen, not half of its preview.
+  if (!build_ || !build_->preview) return;
+  build_ = lastFull_;
   emit built();
 }
 

@@ -31,13 +31,15 @@ class Session : public QObject {
   ~Session() override;
 
   const scene::Scene& scene() const { return scene_; }
-  // Replaces the scene and starts rebuilding it (a build in progress is cancelled).
+  // Replaces the scene and starts rebuilding it (a build in progress is cancelled), or shows a
+  // build of it remembered from before (undo, redo).
   void setScene(const scene::Scene& scene);
   // The frame on screen, for the next setScene: an edit of the first character's whole-take
-  // filter is then shown around it first (built() with a Build::preview) while the whole
-  // take follows.
+  // filter or of where characters stand is then shown first (built() with a Build::preview:
+  // around that frame, or moved all over) while the whole build follows.
   void setPreviewFrame(int frame) { previewFrame_ = frame; }
-  const Build* build() const { return build_.get(); }  // the last completed build, or null
+  // The last build shown (completed, remembered, or a preview of the one running), or null.
+  const Build* build() const { return build_.get(); }
   std::shared_ptr<const Build> sharedBuild() const { return build_; }
   // A build, or work run(), is in progress.
   bool busy() const;
@@ -86,6 +88,7 @@ class Session : public QObject {
   void start();
   void remember(const std::shared_ptr<const Build>& build);
   void showPreview(std::shared_ptr<const Build> preview, int generation);
+  void dropPreview();
 
   // Builds of recent scenes, the latest last: an undo or redo finds its scene here. A few, since
   // a build of a long take with a child holds tens of megabytes.

@@ -9,7 +9,9 @@ namespace trajex::gui {
 
 std::optional<std::string> skeletonFor(const QString& take, QWidget* parent) {
   const QFileInfo info(take);
-  if (info.suffix().compare("amc", Qt::CaseInsensitive) != 0) return std::string();
+  // Not an AMC, or no such file (the reader says so, with the path): nothing to ask.
+  if (info.suffix().compare("amc", Qt::CaseInsensitive) != 0 || !info.isFile())
+    return std::string();
   QString why;
   try {
     core::io::findSkeletonFor(take.toStdString());

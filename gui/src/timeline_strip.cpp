@@ -51,7 +51,7 @@ double TimelineStrip::margin() const {
   return 0.5 * slider_.style()->pixelMetric(QStyle::PM_SliderLength, nullptr, &slider_);
 }
 
-double TimelineStrip::xOf(int frame) const {
+double TimelineStrip::xOf(double frame) const {
   const int last = std::max(1, document_.frameCount() - 1);
   return margin() + (width() - 2 * margin()) * frame / static_cast<double>(last);
 }
@@ -69,7 +69,8 @@ void TimelineStrip::paintEvent(QPaintEvent*) {
   // Segments: bands with their labels cut short to fit.
   const auto& segments = document_.session().segments();
   for (std::size_t i = 0; i < segments.size(); ++i) {
-    const double a = xOf(segments[i].first), b = xOf(segments[i].last + 1);
+    // A frame covers half a frame either side of where the slider puts it.
+    const double a = xOf(segments[i].first - 0.5), b = xOf(segments[i].last + 0.5);
     const QRectF band(a, 0, std::max(1.0, b - a), height());
     painter.fillRect(band, kShades[i % 2]);
     const QString label = fontMetrics().elidedText(QString::fromStdString(segments[i].label),
@@ -80,14 +81,14 @@ void TimelineStrip::paintEvent(QPaintEvent*) {
   // A label file's cuts.
   painter.setPen(QPen(qColor(vis::kLabelCut), 2));
   for (const int cut : document_.labelCuts()) {
-    const double x = 0.5 * (xOf(cut) + xOf(cut + 1));
+    const double x = xOf(cut + 0.5);
     painter.drawLine(QPointF(x, 0), QPointF(x, height()));
   }
   // Outside the playback range, shaded.
   if (playback_.hasRange()) {
     const QColor shade(0, 0, 0, 70);
-    painter.fillRect(QRectF(0, 0, xOf(playback_.rangeFirst()), height()), shade);
-    const double end = xOf(playback_.rangeLast() + 1);
+    painter.fillRect(QRectF(0, 0, xOf(playback_.rangeFirst() - 0.5), height()), shade);
+    const double end = xOf(playback_.rangeLast() + 0.5);
     painter.fillRect(QRectF(end, 0, width() - end, height()), shade);
   }
   // The current frame.

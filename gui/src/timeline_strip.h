@@ -22,7 +22,7 @@ class TimelineStrip : public QWidget {
                 QWidget* parent = nullptr);
 
   // Where frame `frame` is drawn, in the strip's pixels, and the frame under pixel `x`.
-  double xOf(int frame) const;
+  double xOf(double frame) const;
   int frameAt(double x) const;
 
  protected:

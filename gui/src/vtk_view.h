@@ -25,7 +25,11 @@ class VtkView : public QOpenGLWidget, private VtkBridge::Surface {
   void mouseReleaseEvent(QMouseEvent* event) override { vtk_.mouseRelease(event); }
   void mouseMoveEvent(QMouseEvent* event) override { vtk_.mouseMove(event); }
   void wheelEvent(QWheelEvent* event) override { vtk_.wheel(event); }
-  void mouseDoubleClickEvent(QMouseEvent* event) override { vtk_.mouseDoubleClick(event); }
+  // A widget gets the second press of a double click as this event alone.
+  void mouseDoubleClickEvent(QMouseEvent* event) override {
+    vtk_.mousePress(event);
+    vtk_.mouseDoubleClick(event);
+  }
 
  private:
   QOpenGLContext* glContext() const override { return context(); }

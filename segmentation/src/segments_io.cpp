@@ -16,9 +16,12 @@
 namespace trajex::segmentation {
 
 namespace {
-// A CSV field as RFC 4180 writes it: quoted, with quotes doubled, when it holds a separator.
-std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+// A label as one CSV field: on one line (line breaks become spaces, so the file reads back line
+// by line), quoted as RFC 4180 has it, quotes doubled, when it holds a comma or quote.
+std::string csvField(std::string text) {
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  if (text.find_first_of(",\"") == std::string::npos) return text;
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + '"';

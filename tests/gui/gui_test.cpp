@@ -483,7 +483,8 @@ TEST_F(Gui, ClosingWithChangesOffersToSaveThem) {
 }
 
 // An exported image is what the view shows from its camera (turned here by a drag), with the
-// floor, but without the end-point handle and the selected joint's path.
+// floor, but without the end-point handle (the selected joint's path and the see-through
+// original are left out the same way: ExportedView draws the characters only).
 TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
   open("asf-amc/02/02_05.amc");
   window->setStretch({"rwrist"}, 300, 420, 3);
@@ -555,8 +556,10 @@ TEST_F(Gui, UnitsAreShownAsChosenAndThePanelShowsWhatIsInEffect) {
   EXPECT_NE(axisTitle().find("(cm)"), std::string::npos) << axisTitle();
   EXPECT_NEAR(window->chart(MainWindow::TrajectoryPlot)->yMax(), 100 * inMetres,
               1e-6 * std::abs(100 * inMetres));
-  // CMU's unit is 5.644 cm: 1 m of metres-per-unit 0.05644 is 17.72 units.
-  EXPECT_GT(std::abs(inMetres), 0.05) << "the plot is in metres, not in take units";
+  // The top of the plot is about the wrist's highest point, a person's reach: 1–3 m, not the
+  // take's units (CMU's are 5.644 cm: about 28) nor centimetres.
+  EXPECT_GT(inMetres, 0.5);
+  EXPECT_LT(inMetres, 3.0) << "the plot is in metres, not in take units";
   const auto offset = window->findChildren<QDoubleSpinBox*>();
   bool cmOffset = false;
   for (QDoubleSpinBox* b : offset) cmOffset |= b->suffix() == " cm";
@@ -793,6 +796,30 @@ TEST_F(Gui, FilterAndPlacementEditsArePreviewedBeforeTheWholeBuild) {
           std::max(placedWorst, (placedPreview.position(j, f) - placedWhole.position(j, f)).norm());
   EXPECT_LT(placedWorst, 1e-6);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
+// Cancelling a build whose preview is on screen leaves the last whole result, not the preview.
+TEST_F(Gui, CancellingAfterAPreviewShowsTheLastWholeResult) {
+  open("asf-amc/86/86_01.amc");
+  window->seek(2000);
+  settle();
+  const auto before = window->session().sharedBuild();
+  bool previewed = false;
+  const auto cancelling = QObject::connect(&window->session(), &trajex::gui::Session::built, [&] {
+    if (!window->session().build()->preview) return;
+    previewed = true;
+    window->session().cancel();
+  });
+  window->setExaggeration("cartoon", 0.1, 0, true);
+  // Events flowing (settle() waits on the build, which would let it finish first).
+  QElapsedTimer clock;
+  clock.start();
+  while (!previewed && clock.elapsed() < 10000) QTest::qWait(2);
+  settle();
+  QObject::disconnect(cancelling);
+  ASSERT_TRUE(previewed);
+  EXPECT_FALSE(window->session().build()->preview);
+  EXPECT_EQ(window->session().sharedBuild(), before);
 }
 
 TEST_F(Gui, ChangingSigmaUpdatesThePlots) {
@@ -1076,8 +1103,7 @@ TEST_F(Gui, SegmentsReadClearlyInThePanelPlotsExportsAndTimeline) {
   EXPECT_GT(middle.blue(), middle.red() + 30) << "the third band is blue";
   int greenTicks = 0;
   for (const int cut : truth) {
-    const int x =
-        static_cast<int>(0.5 * (strip->xOf(cut) + strip->xOf(cut + 1)) * shot.devicePixelRatio());
+    const int x = static_cast<int>(strip->xOf(cut + 0.5) * shot.devicePixelRatio());
     for (int dx = -1; dx <= 1; ++dx) {
       const QColor c = shot.pixelColor(x + dx, shot.height() / 2);
       if (c.green() > c.red() + 40) {

@@ -18,6 +18,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
+#include <vtkWeakPointer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -106,19 +107,21 @@ class BandLabels : public vtkContextItem {
   static BandLabels* New();
   vtkTypeMacro(BandLabels, vtkContextItem)
 
-      vtkChartXY* chart = nullptr;
-  const std::vector<Band>* bands = nullptr;
+      // Both kept by the item: the renderer (and the scene with this item) may outlive the
+      // ChartView, a Qt view still holding it.
+      vtkWeakPointer<vtkChartXY> chart;
+  std::vector<Band> bands;
   double scale = 1;
   vtkNew<vtkTextProperty> text;
 
   bool Paint(vtkContext2D* painter) override {
-    if (!chart || !bands) return true;
+    if (!chart || bands.empty()) return true;
     const PlotFrame f = plotFrame(chart);
     if (!(f.sx1 > f.sx0) || !(f.x1 > f.x0)) return true;
     painter->ApplyTextProp(text);
     auto screenX = [&](double x) { return f.sx0 + (x - f.x0) / (f.x1 - f.x0) * (f.sx1 - f.sx0); };
     const double gap = 4 * scale;
-    for (const Band& b : *bands) {
+    for (const Band& b : bands) {
       const double a = screenX(std::max(b.x0, f.x0)), c = screenX(std::min(b.x1, f.x1));
       const double room = c - a - gap;
       if (room <= 0) continue;
@@ -126,10 +129,12 @@ class BandLabels : public vtkContextItem {
       if (width(painter, label) > room) {
         // Characters off the end (whole UTF-8 sequences) until it fits with the ellipsis.
         while (!label.empty() && width(painter, label + "…") > room) {
-          label.pop_back();
-          while (!label.empty() && (static_cast<unsigned char>(label.back()) & 0xC0) == 0x80)
+          // One character off the end: its continuation bytes, then its first.
+          while (!label.empty()) {
+            const auto byte = static_cast<unsigned char>(label.back());
             label.pop_back();
-          if (!label.empty() && static_cast<unsigned char>(label.back()) >= 0xC0) label.pop_back();
+            if ((byte & 0xC0) != 0x80) break;
+          }
         }
         if (label.empty()) continue;
         label += "…";
@@ -196,7 +201,6 @@ ChartView::ChartView(double scale) : impl_(std::make_unique<Impl>()) {
   impl_->actor->GetScene()->AddItem(impl_->chart);
   impl_->actor->GetScene()->AddItem(impl_->labels);  // after the chart: painted over it
   impl_->labels->chart = impl_->chart;
-  impl_->labels->bands = &impl_->bands;
   impl_->labels->scale = scale;
   impl_->font(impl_->labels->text, 12, true);
   impl_->labels->text->SetJustificationToCentered();
@@ -334,6 +338,7 @@ void ChartView::finish() {
   c->GetAxis(vtkAxis::LEFT)->SetBehavior(vtkAxis::FIXED);
   // Bands under the lines: vtkChartXY paints plots in their stacking order, so each band is
   // lowered to the bottom.
+  impl_->labels->bands = impl_->bands;
   for (const Band& b : impl_->bands) {
     auto t = vtkSmartPointer<vtkTable>::New();
     vtkNew<vtkDoubleArray> xs, lo, hi;

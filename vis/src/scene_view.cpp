@@ -407,8 +407,8 @@ int SceneView::frame() const {
 
 Eigen::Vector3d SceneView::jointPosition(int character, int joint) const {
   const Character& c = impl_->characters.at(character);
-  if (joint < 0 || joint >= c.positions->jointCount())
-    throw std::out_of_range("no joint " + std::to_string(joint));
+  if (joint < 0 || joint >= c.positions->jointCount() || c.positions->frameCount() == 0)
+    throw std::out_of_range("no joint " + std::to_string(joint) + " to draw");
   const int f = std::min(impl_->frame, c.positions->frameCount() - 1);
   return c.positions->position(joint, f);
 }

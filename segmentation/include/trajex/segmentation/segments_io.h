@@ -13,7 +13,7 @@
 namespace trajex::segmentation {
 
 // CSV `segment,start_frame,end_frame,start_s,end_s,score,label` (0-based, inclusive; the label
-// quoted as RFC 4180 has it when it holds a comma, quote or line break) and JSON. The
+// on one line, quoted as RFC 4180 has it when it holds a comma or quote) and JSON. The
 // keys of `extra` (an object: the take's metres_per_unit, the clips exported with it) are added
 // to the JSON's top level.
 std::string formatSegmentsCsv(const std::vector<Segment>& segments, double frameTime);
