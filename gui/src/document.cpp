@@ -179,6 +179,7 @@ bool Document::addTake(const QString& path, const std::string& skeleton) {
   try {
     core::io::ReadOptions options;
     options.skeletonPath = skeleton;
+    options.decoding = core::Decoding::ChannelsOnly;  // checked here, decoded by the build
     core::io::readTake(path.toStdString(), options);
   } catch (const std::exception& e) {
     emit failed("Cannot add " + QFileInfo(path).fileName(), QString::fromStdString(e.what()));

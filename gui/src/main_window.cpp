@@ -497,10 +497,13 @@ bool MainWindow::openFile(const QString& path) {
   c.name = QFileInfo(path).completeBaseName().toStdString();
   c.skeleton = *skeleton;
   s.characters.push_back(c);
-  // Reading the take here, not only on the worker, gives the dialog its file and line at once.
+  // Reading the take here, not only on the worker, gives the dialog its file and line at once:
+  // every number is read and checked, but not turned into rotations (the build does that), so
+  // a long take holds the UI thread less.
   try {
     core::io::ReadOptions options;
     options.skeletonPath = c.skeleton;
+    options.decoding = core::Decoding::ChannelsOnly;
     core::io::readTake(c.file, options);
   } catch (const std::exception& e) {
     fail("Cannot open " + QFileInfo(path).fileName(), QString::fromStdString(e.what()));

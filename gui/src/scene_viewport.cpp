@@ -57,6 +57,10 @@ SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* pa
   // Rebuilt in a turn of the event loop of its own, not in the handler of the build's arrival
   // with every other panel's update: each turn stays short.
   connect(&document_.session(), &Session::built, this, &SceneViewport::scheduleRebuild);
+  // Once the empty view is on screen, its GL programs are made (warmUp).
+  connect(&vtk, &VtkBridge::painted, this, [this] {
+    if (!warmedUp_) document_.steps().post(UiStepWarmUp, [this] { warmUp(); });
+  });
   connect(&document_, &Document::selectedJointChanged, this, &SceneViewport::scheduleRebuild);
   connect(&document_, &Document::viewOptionsChanged, this, &SceneViewport::scheduleRebuild);
   connect(&document_, &Document::started, this, [this] {
@@ -77,33 +81,34 @@ void SceneViewport::scheduleRebuild() {
   document_.steps().post(UiStepScene, [this] {
     rebuild();
     document_.steps().awaitPaint(*view_);
-    if (!referenceWarmedUp_ && document_.build() && !document_.build()->characters.empty())
-      document_.steps().post(UiStepWarmUp, [this] { warmUpReference(); });
   });
 }
 
-void SceneViewport::warmUpReference() {
-  // The see-through original is drawn with GL programs of its own, and compiling them (Mesa's
-  // software rasterizer) made the first exaggeration's first paint 25-40 ms longer, over the
-  // 50 ms an edit may hold the UI thread. They are compiled once per view here, in a paint of
-  // their own after the first scene is shown: a reference skeleton behind a camera of its own,
-  // so it draws no pixel.
-  const Build* b = document_.build();
-  if (referenceWarmedUp_ || !b || b->characters.empty()) return;
-  const BuiltCharacter& c = b->characters.front();
-  if (c.positions.frameCount() == 0) return;
-  referenceWarmedUp_ = true;
-  vis::CharacterInput reference;
-  reference.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
-  reference.positions = core::Trajectories(c.positions.jointCount(), 1);
-  const double nearest =
-      c.positions.data().row(0).reshaped(3, c.positions.jointCount()).row(2).minCoeff();
-  for (int j = 0; j < c.positions.jointCount(); ++j)
-    reference.positions.setPosition(
-        j, 0, c.positions.position(j, 0) + Eigen::Vector3d(0, 0, 10 - nearest));
-  reference.reference = true;
+void SceneViewport::warmUp() {
+  // Everything a scene draws — a character, the see-through original, paths, a handle, the
+  // floor — is drawn with GL programs of its own, and compiling them (Mesa's software
+  // rasterizer) made the first paint of an opened take 60-70 ms long and the first
+  // exaggeration's 25-40 ms longer, over the 50 ms an edit may hold the UI thread. They are
+  // compiled once per view here, in a paint of their own before any take is opened: a small
+  // scene behind a camera of its own, so it draws no pixel.
+  if (warmedUp_) return;
+  warmedUp_ = true;
+  core::Trajectories chain(3, 2);  // three joints in a line, two frames, all at z >= 10
+  for (int f = 0; f < 2; ++f)
+    for (int j = 0; j < 3; ++j)
+      chain.setPosition(j, f, Eigen::Vector3d(0.1 * f, 1.0 - 0.5 * j, 10));
   vis::SceneView warm;
-  warm.addCharacter(std::move(reference));
+  for (const bool reference : {false, true}) {
+    vis::CharacterInput c;
+    c.parents = {-1, 0, 1};
+    c.positions = chain;
+    c.reference = reference;
+    warm.addCharacter(std::move(c));
+  }
+  warm.addTrajectory(0, 2, chain, 0, 1, vis::TrajectoryStyle::Modified);
+  warm.addTrajectory(0, 2, chain, 0, 1, vis::TrajectoryStyle::Original);
+  warm.addHandle(chain.position(2, 1), vis::kTargetMarker);
+  warm.placeGround(0, 1);
   vtkSmartPointer<vtkRenderer> renderer = warm.renderer();
   // Not culled (a culled prop is not drawn, so its programs are not made), and behind the
   // camera: every joint lies at z >= 10 and the camera looks from the origin towards -z.

@@ -71,7 +71,7 @@ class SceneViewport : public QObject {
  private:
   void scheduleRebuild();
   void rebuild();
-  void warmUpReference();
+  void warmUp();
   void pick(double x, double y);
   void follow();
   void showHandles();
@@ -85,7 +85,7 @@ class SceneViewport : public QObject {
   bool cameraFramed_ = false;
   int followed_ = -1;
   Eigen::Vector3d followedAt_ = Eigen::Vector3d::Zero();  // its root when the camera last moved
-  bool referenceWarmedUp_ = false;
+  bool warmedUp_ = false;
   double measuredFps_ = 0;
   int paintsAtLastSample_ = 0;
   qint64 lastFpsSample_ = 0;
