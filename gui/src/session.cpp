@@ -201,7 +201,12 @@ Session::Session(QObject* parent) : QObject(parent) {
         if (wrapped.exception()) std::rethrow_exception(wrapped.exception());
         throw;
       }
-      if (pending_) {  // a newer scene came in while this one was building
+      if (pending_ && building_ == scene_) {
+        // The scene changed and came back while it was building (an undo and a redo): this
+        // result is the one wanted.
+        pending_ = false;
+        previewFrame_ = -1;
+      } else if (pending_) {  // a newer scene came in while this one was building
         pending_ = false;
         start();
         return;
