@@ -301,14 +301,14 @@ bool Document::exportClips(const QString& folder) {
   }
 }
 
-void Document::checkExport(const QString& path) const {
+void Document::checkExport(const QString& path, core::io::OutputKind kind) const {
   std::vector<std::string> inputs;
   for (const auto& c : session_.scene().characters) {
     inputs.push_back(c.file);
     inputs.push_back(c.skeleton);
   }
   inputs.push_back(session_.scenePath().toStdString());
-  ops::checkOutputs({{path.toStdString(), core::io::OutputKind::Take, path.toStdString()}}, inputs);
+  ops::checkOutputs({{path.toStdString(), kind, path.toStdString()}}, inputs);
 }
 
 bool Document::exportTake(int character, const QString& path, core::OutputUnits units) {

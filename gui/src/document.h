@@ -13,6 +13,7 @@
 #include "display_units.h"
 #include "scene_edits.h"
 #include "session.h"
+#include "trajex/core/io/formats.h"
 #include "trajex/core/output_units.h"
 
 class QUndoStack;
@@ -94,6 +95,10 @@ class Document : public QObject {
   // Every character in one glTF file (.glb or .gltf), each its own skinned figure.
   bool exportScene(const QString& path);
   bool saveScene(const QString& path);
+  // ops::checkOutputs for an export of `kind` (a take, an image, a video): a writer's extension
+  // for it, and none of the scene's files. Throws core::InputError.
+  void checkExport(const QString& path,
+                   core::io::OutputKind kind = core::io::OutputKind::Take) const;
   // The score as one line, or empty after failed(). The label file's cuts stay drawn (plots,
   // timeline) until another take is opened or another label file compared; the score line
   // stays while the segments keep the cuts it scored (a rename keeps it, a new run, merge or
@@ -116,8 +121,6 @@ class Document : public QObject {
  private:
   void pushScene(const std::optional<scene::Scene>& after, const QString& text);
   void pushSegments(const std::optional<edits::Segments>& after, const QString& text);
-  // ops::checkOutputs for an export: a take writer's extension, and none of the scene's files.
-  void checkExport(const QString& path) const;
 
   Session session_;
   QUndoStack* undo_;

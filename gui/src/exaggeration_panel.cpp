@@ -124,6 +124,12 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
 }
 
 // The σ boxes hold values in the units (and for the frame time) they were last shown with.
+double ExaggerationPanel::shownSigma(const std::string& text) const {
+  if (text.empty()) return 0;
+  return shownUnits_.sigmaShown(core::Sigma::parse(text).seconds(1.0 / shownFrameTime_),
+                                shownFrameTime_);
+}
+
 double ExaggerationPanel::sigmaSeconds() const {
   return shownUnits_.sigmaSeconds(sigma_->value(), shownFrameTime_);
 }
@@ -173,10 +179,7 @@ void ExaggerationPanel::showInEffect() {
   const double dt = document_.frameTime();
   const DisplayUnits& u = document_.units();
   auto width = [&](const std::string& text) {
-    const core::Sigma s = core::Sigma::parse(text);
-    return QString("%1 %2")
-        .arg(u.sigmaShown(s.seconds(1.0 / dt), dt), 0, 'g', 4)
-        .arg(u.sigmaName());
+    return QString("%1 %2").arg(shownSigma(text), 0, 'g', 4).arg(u.sigmaName());
   };
   QString text = "In effect: the take as recorded.";
   if (!characters.empty() && characters[0].exaggerate) {
@@ -226,7 +229,6 @@ void ExaggerationPanel::showScene() {
   shownScene_ = now;
   if (!now) return;
   const double dt = shownFrameTime_;
-  const DisplayUnits& u = shownUnits_;
   showing_ = true;
   keepFeet_->setChecked(now->keepFeet);
   if (now->movesEndPoints()) {
@@ -236,17 +238,14 @@ void ExaggerationPanel::showScene() {
     stretchFirst_->setValue(now->first);
     stretchLast_->setValue(now->last < 0 ? stretchLast_->maximum() : now->last);
     if (now->stretch > 0) stretchFactor_->setValue(now->stretch);
-    auto shownWidth = [&](const std::string& text) {
-      return text.empty() ? 0.0 : u.sigmaShown(core::Sigma::parse(text).seconds(1.0 / dt), dt);
-    };
-    sigma1_->setValue(shownWidth(now->sigma1));
-    sigma2_->setValue(shownWidth(now->sigma2));
+    sigma1_->setValue(shownSigma(now->sigma1));
+    sigma2_->setValue(shownSigma(now->sigma2));
   } else {
     const int mode =
         mode_->findData(QString::fromStdString(std::string(core::choiceName(now->mode))));
     if (mode >= 0) mode_->setCurrentIndex(mode);
     const double sigma = core::Sigma::parse(now->sigma).seconds(1.0 / dt);
-    sigma_->setValue(u.sigmaShown(sigma, dt));
+    sigma_->setValue(shownSigma(now->sigma));
     strength_->setValue(now->amount > 0 ? now->amount / (sigma * sigma) : 1.0);
   }
   showing_ = false;

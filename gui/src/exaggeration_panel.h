@@ -37,6 +37,8 @@ class ExaggerationPanel : public QWidget {
   void showInEffect();
   void showScene();
   double sigmaSeconds() const;
+  // A scene's σ string ("0.1s", "12f") as the σ boxes show it; 0 for none.
+  double shownSigma(const std::string& text) const;
 
   Document& document_;
   QComboBox* mode_;

@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
+#include <QBuffer>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDockWidget>
@@ -24,7 +25,6 @@
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
-#include <filesystem>
 #include <functional>
 
 #include "characters_panel.h"
@@ -37,6 +37,7 @@
 #include "skeleton_prompt.h"
 #include "timeline.h"
 #include "trajex/core/error.h"
+#include "trajex/core/io/atomic_file.h"
 #include "trajex/core/io/formats.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/io/take_writer.h"
@@ -44,8 +45,6 @@
 #include "trajex/vis/scene_view.h"
 
 namespace trajex::gui {
-
-namespace fs = std::filesystem;
 
 static_assert(static_cast<int>(MainWindow::PlotCount) == static_cast<int>(Plots::Count) &&
               static_cast<int>(MainWindow::SegmentPlot) == static_cast<int>(Plots::Segments));
@@ -576,21 +575,22 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 bool MainWindow::writeImage(const QImage& image, const QString& path) {
-  // Through a temporary file renamed into place: never a partial image.
-  const QString temporary = path + ".partial.png";
-  if (image.isNull() || !image.save(temporary, "PNG")) {
-    QFile::remove(temporary);
-    fail("Cannot export", "cannot write " + path);
+  // Encoded here, written as every trajex output is (core/io/atomic_file.h): never over an
+  // input, never a partial file.
+  QByteArray png;
+  QBuffer buffer(&png);
+  try {
+    document_.checkExport(path, core::io::OutputKind::Image);
+    if (image.isNull() || !buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG"))
+      throw core::InputError(path.toStdString(), 0, "could not encode the image as PNG");
+    core::io::writeFileAtomically(
+        path.toStdString(),
+        std::string_view(png.constData(), static_cast<std::size_t>(png.size())));
+    return true;
+  } catch (const std::exception& e) {
+    fail("Cannot export", QString::fromStdString(e.what()));
     return false;
   }
-  std::error_code ec;
-  fs::rename(temporary.toStdString(), path.toStdString(), ec);
-  if (ec) {
-    QFile::remove(temporary);
-    fail("Cannot export", "cannot write " + path + ": " + QString::fromStdString(ec.message()));
-    return false;
-  }
-  return true;
 }
 
 QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes,
@@ -636,6 +636,7 @@ QString MainWindow::saveTakeFileName(const QString& title, bool severalTakes,
 
 bool MainWindow::exportViewPng(const QString& path) {
   try {
+    document_.checkExport(path, core::io::OutputKind::Image);
     // The view's size in device pixels, its camera, the current frame.
     const double dpr = viewport_->view().devicePixelRatioF();
     ExportedView exported(*viewport_,
@@ -670,6 +671,7 @@ bool MainWindow::exportVideo(int first, int last, const QString& path) {
   const Build* b = document_.build();
   if (!b) return false;
   try {
+    document_.checkExport(path, core::io::OutputKind::Video);
     // The view's camera at 1280 × 720 (a renderer lives in one window at a time, so the export
     // has a scene of its own).
     ExportedView exported(*viewport_, 1280, 720);

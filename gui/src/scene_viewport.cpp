@@ -15,6 +15,14 @@
 
 namespace trajex::gui {
 
+namespace {
+// How far a followed root moved from `from` to `to` along the floor: the camera does not bob
+// with the hips.
+Eigen::Vector3d alongTheFloor(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  return {to.x() - from.x(), 0, to.z() - from.z()};
+}
+}  // namespace
+
 SceneViewport::SceneViewport(Document& document, VtkSurface surface, QWidget* parent)
     : QObject(parent), document_(document), view_(new VtkViewWidget(true, surface, parent)) {
   VtkBridge& vtk = view_->vtk();
@@ -175,9 +183,8 @@ Eigen::Vector3d SceneViewport::followedRoot() const {
 
 void SceneViewport::follow() {
   if (!scene_ || followed_ < 0 || followed_ >= scene_->characterCount()) return;
-  // Along the floor only: the camera does not bob with the hips.
   const Eigen::Vector3d root = followedRoot();
-  scene_->moveCamera(Eigen::Vector3d(root.x() - followedAt_.x(), 0, root.z() - followedAt_.z()));
+  scene_->moveCamera(alongTheFloor(followedAt_, root));
   followedAt_ = root;
 }
 
@@ -278,7 +285,7 @@ vis::Image ExportedView::render(int frame) {
   scene_.setFrame(frame);
   if (followed_ >= 0) {
     const Eigen::Vector3d root = scene_.jointPosition(followed_, 0);
-    scene_.moveCamera(Eigen::Vector3d(root.x() - followedAt_.x(), 0, root.z() - followedAt_.z()));
+    scene_.moveCamera(alongTheFloor(followedAt_, root));
     followedAt_ = root;
   }
   scene_.renderer()->ResetCameraClippingRange();

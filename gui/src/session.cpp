@@ -72,7 +72,22 @@ std::shared_ptr<const Build> prepareForViews(std::shared_ptr<const Build> built,
   return out;
 }
 
-bool previewsExaggeration(const scene::Scene& last, const scene::Scene& next, const Build& build);
+// Whether `next` only changes the first character's whole-take filter from `last`, so that a
+// preview of the frames around the one shown is the new result there.
+bool previewsExaggeration(const scene::Scene& last, const scene::Scene& next, const Build& build) {
+  const scene::CharacterSpec& a = last.characters[0];
+  const scene::CharacterSpec& b = next.characters[0];
+  // Moved end points wait for the whole build: their fit filters with widths that may reach
+  // far past their range.
+  if (!b.exaggerate || b.exaggerate->movesEndPoints() || b.timeOffsetS != 0) return false;
+  scene::CharacterSpec unfiltered = b;
+  unfiltered.exaggerate = a.exaggerate;
+  if (!(unfiltered == a)) return false;
+  for (std::size_t i = 1; i < next.characters.size(); ++i)
+    if (!(next.characters[i] == last.characters[i])) return false;
+  // The preview splices by frame: the first character's frames must be its source's.
+  return build.primaryPositions.frameCount() == build.characters[0].positions.frameCount();
+}
 
 // Edits shown before their whole build arrives.
 enum class Preview {
@@ -122,23 +137,6 @@ std::shared_ptr<const Build> placementPreview(const Build& last, const scene::Sc
     if (i == 0 && out->primaryPlaced) apply(*out->primaryPlaced);
   }
   return out;
-}
-
-// Whether `next` only changes the first character's whole-take filter from `last`, so that a
-// preview of the frames around the one shown is the new result there.
-bool previewsExaggeration(const scene::Scene& last, const scene::Scene& next, const Build& build) {
-  const scene::CharacterSpec& a = last.characters[0];
-  const scene::CharacterSpec& b = next.characters[0];
-  // Moved end points wait for the whole build: their fit filters with widths that may reach
-  // far past their range.
-  if (!b.exaggerate || b.exaggerate->movesEndPoints() || b.timeOffsetS != 0) return false;
-  scene::CharacterSpec unfiltered = b;
-  unfiltered.exaggerate = a.exaggerate;
-  if (!(unfiltered == a)) return false;
-  for (std::size_t i = 1; i < next.characters.size(); ++i)
-    if (!(next.characters[i] == last.characters[i])) return false;
-  // The preview splices by frame: the first character's frames must be its source's.
-  return build.primaryPositions.frameCount() == build.characters[0].positions.frameCount();
 }
 
 // The first character's filter and IK over the frames within 0.25 s of `frame` only (solved

@@ -569,7 +569,8 @@ TEST_F(Cli, SegmentAndEvaluateAgainstTheLabels) {
   Result r = run("segment " + amc + " -o " + csv.string() + " --json " + json.string() + " --cue " +
                  cue.string() + " --export-clips " + clips.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(slurp(csv).rfind("segment,start_frame,end_frame,start_s,end_s,score,label\n0,0,", 0), 0u);
+  EXPECT_EQ(slurp(csv).rfind("segment,start_frame,end_frame,start_s,end_s,score,label\n0,0,", 0),
+            0u);
   EXPECT_EQ(nlohmann::json::parse(slurp(json))["frames_are_zero_based"], true);
   EXPECT_EQ(slurp(cue).rfind("frame,time,cue\n", 0), 0u);
   EXPECT_TRUE(fs::exists(clips / "86_01_segment00.bvh"));

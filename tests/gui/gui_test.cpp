@@ -36,6 +36,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -158,6 +159,19 @@ class Gui : public ::testing::Test {
       QTest::keyClick(v.glWidget(), key);
   }
   void showsATakeAndPicksAJoint();
+  // Every build the session shows (previews, then the whole one) while `edit` is made and
+  // settles.
+  std::vector<std::shared_ptr<const trajex::gui::Build>> buildsShownBy(
+      const std::function<void()>& edit) {
+    std::vector<std::shared_ptr<const trajex::gui::Build>> shown;
+    const auto watching = QObject::connect(&window->session(), &trajex::gui::Session::built, [&] {
+      shown.push_back(window->session().sharedBuild());
+    });
+    edit();
+    settle();
+    QObject::disconnect(watching);
+    return shown;
+  }
   int characters() const { return static_cast<int>(window->session().build()->characters.size()); }
 
   std::unique_ptr<MainWindow> window;
@@ -743,12 +757,7 @@ TEST_F(Gui, FilterAndPlacementEditsArePreviewedBeforeTheWholeBuild) {
   window->seek(2000);
   settle();
   const auto before = window->session().sharedBuild();
-  std::vector<std::shared_ptr<const trajex::gui::Build>> shown;
-  const auto watching = QObject::connect(&window->session(), &trajex::gui::Session::built,
-                                         [&] { shown.push_back(window->session().sharedBuild()); });
-  window->setExaggeration("cartoon", 0.1, 0, true);
-  settle();
-  QObject::disconnect(watching);
+  auto shown = buildsShownBy([&] { window->setExaggeration("cartoon", 0.1, 0, true); });
   ASSERT_EQ(shown.size(), 2u);
   ASSERT_TRUE(shown[0]->preview);
   ASSERT_FALSE(shown[1]->preview);
@@ -779,12 +788,7 @@ TEST_F(Gui, FilterAndPlacementEditsArePreviewedBeforeTheWholeBuild) {
   EXPECT_EQ(preview.position(0, 100), old.position(0, 100)) << "far frames wait for the build";
 
   // Moving and turning a character is previewed over the whole take, exactly.
-  shown.clear();
-  const auto placing = QObject::connect(&window->session(), &trajex::gui::Session::built,
-                                        [&] { shown.push_back(window->session().sharedBuild()); });
-  window->placeCharacter(0, 20, -10, 35, 0);
-  settle();
-  QObject::disconnect(placing);
+  shown = buildsShownBy([&] { window->placeCharacter(0, 20, -10, 35, 0); });
   ASSERT_EQ(shown.size(), 2u);
   ASSERT_TRUE(shown[0]->preview);
   const auto& placedPreview = shown[0]->characters[0].positions;

@@ -85,7 +85,8 @@ TEST(Cuts, PeaksAboveTheThresholdAndApart) {
 TEST(SegmentFiles, CsvReadsBackAsCuts) {
   Cue cue{"test", std::vector<double>(500, 1.0)};
   const std::string csv = formatSegmentsCsv(segmentsFromCuts({99, 299}, 500, cue), 0.01);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "segment,start_frame,end_frame,start_s,end_s,score,label");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "segment,start_frame,end_frame,start_s,end_s,score,label");
   const std::string path = std::filesystem::temp_directory_path() / "trajex-segments-test.csv";
   std::ofstream(path) << csv;
   int frames = 0;
