@@ -607,15 +607,40 @@ std::vector<int> contiguousRuns(const std::vector<char>& flags, std::vector<int>
   return starts;
 }
 
-// The largest distance a joint travels from one frame to the next.
-double largestFrameMove(const Trajectories& positions, int joint) {
+// The largest distance a joint travels from one frame to the next; with `counted`, only steps
+// between two counted frames.
+double largestFrameMove(const Trajectories& positions, int joint,
+                        const std::vector<char>* counted = nullptr) {
   const int frames = positions.frameCount();
   if (frames < 2) return 0;
-  return (positions.joint(joint).bottomRows(frames - 1) -
-          positions.joint(joint).topRows(frames - 1))
-      .rowwise()
-      .norm()
-      .maxCoeff();
+  const Eigen::VectorXd steps =
+      (positions.joint(joint).bottomRows(frames - 1) - positions.joint(joint).topRows(frames - 1))
+          .rowwise()
+          .norm();
+  if (!counted) return steps.maxCoeff();
+  double largest = 0;
+  for (int f = 0; f + 1 < frames; ++f)
+    if ((*counted)[f] && (*counted)[f + 1]) largest = std::max(largest, steps[f]);
+  return largest;
+}
+
+// footSkate over the contact frames that are `counted` (with the next frame, for the step).
+double footSkateOver(const FootContacts& contacts, const Trajectories& positions, double fps,
+                     const std::vector<char>& counted) {
+  double total = 0;
+  long count = 0;
+  for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
+    const auto& c = contacts.contact[i];
+    for (int f = 0; f + 1 < static_cast<int>(c.size()); ++f) {
+      if (!c[f] || !counted[f] || !counted[f + 1]) continue;
+      for (int j : contacts.feet[i]) {
+        const Eigen::Vector3d d = positions.position(j, f + 1) - positions.position(j, f);
+        total += std::hypot(d.x(), d.z()) * fps;
+        ++count;
+      }
+    }
+  }
+  return count ? total / static_cast<double>(count) : 0.0;
 }
 
 // Holds each planted foot still over its contact and, given a speed limit, keeps it from moving
@@ -793,20 +818,9 @@ FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& po
 }
 
 double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps) {
-  double total = 0;
-  long count = 0;
-  for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
-    const auto& c = contacts.contact[i];
-    for (int f = 0; f + 1 < static_cast<int>(c.size()); ++f) {
-      if (!c[f]) continue;  // a stance frame, and the step off the last one
-      for (int j : contacts.feet[i]) {
-        const Eigen::Vector3d d = positions.position(j, f + 1) - positions.position(j, f);
-        total += std::hypot(d.x(), d.z()) * fps;
-        ++count;
-      }
-    }
-  }
-  return count ? total / static_cast<double>(count) : 0.0;
+  // A stance frame, and the step off the last one.
+  return footSkateOver(contacts, positions, fps,
+                       std::vector<char>(static_cast<std::size_t>(positions.frameCount()), 1));
 }
 
 IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,
@@ -865,9 +879,48 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
   std::vector<Eigen::Vector3d> translations(rotations.size());
   std::vector<int> iterations(frames, 0);
-  constexpr int kChunk = 240;  // frames solved in sequence; chunks are independent
-  constexpr int kRunIn = 24;   // frames a chunk solves before its first one
+  constexpr int kChunk = kIkChunkFrames;
+  constexpr int kRunIn = 24;  // frames a chunk solves before its first one
   const int chunks = (frames + kChunk - 1) / kChunk;
+  // What becomes of each chunk: solved; taken from options.previous, which solved it for the
+  // same goals and weights (its run-in frames included); or, outside options.solveOnly, kept
+  // in the original pose.
+  enum class Fate : char { Solve, Reuse, Keep };
+  std::vector<Fate> fate(static_cast<std::size_t>(chunks), Fate::Solve);
+  if (!options.solveOnly.empty()) {
+    std::fill(fate.begin(), fate.end(), Fate::Keep);
+    for (const FrameRange& r : options.solveOnly) {
+      const int first = std::clamp(r.first, 0, frames - 1);
+      const int last = std::clamp(r.last, first, frames - 1);
+      for (int c = first / kChunk; c <= last / kChunk; ++c) fate[c] = Fate::Solve;
+    }
+  }
+  const IkResult* earlier = options.previous;
+  if (earlier && (earlier->goal.frameCount() != frames || earlier->goal.jointCount() != n ||
+                  earlier->weight.size() != weight.size() ||
+                  static_cast<int>(earlier->solved.size()) != frames))
+    earlier = nullptr;
+  if (earlier)
+    for (int c = 0; c < chunks; ++c) {
+      const int first = c * kChunk, last = std::min(frames, first + kChunk);
+      const int start = std::max(0, first - kRunIn);
+      const auto rows = [&](const Trajectories& t) {
+        return t.data().middleRows(start, last - start).array();
+      };
+      const auto from = static_cast<std::ptrdiff_t>(start) * n;
+      const auto to = static_cast<std::ptrdiff_t>(last) * n;
+      if (std::all_of(earlier->solved.begin() + first, earlier->solved.begin() + last,
+                      [](char done) { return done != 0; }) &&
+          (rows(earlier->goal) == rows(goal)).all() &&
+          std::equal(weight.begin() + from, weight.begin() + to, earlier->weight.begin() + from))
+        fate[c] = Fate::Reuse;
+    }
+  std::vector<int> solving;
+  for (int c = 0; c < chunks; ++c)
+    if (fate[c] == Fate::Solve) solving.push_back(c);
+  std::vector<char> solved(static_cast<std::size_t>(frames), 1);
+  for (int f = 0; f < frames; ++f) solved[f] = fate[f / kChunk] != Fate::Keep;
+  const int toSolve = static_cast<int>(solving.size());
 
   std::atomic<int> chunksDone{0};
   std::atomic<bool> cancelled{false};
@@ -876,16 +929,16 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range<int>(0, chunks), [&](const tbb::blocked_range<int>& range) {
+        tbb::blocked_range<int>(0, toSolve), [&](const tbb::blocked_range<int>& range) {
           FrameSolver solver(model, options, limits);
           std::vector<Eigen::Quaterniond> reference(n);
           std::vector<Eigen::Vector3d> point(n);
           std::vector<double> w(n);
           std::vector<Eigen::Quaterniond> previous(n);
           std::vector<Eigen::Vector3d> previousTranslation(n);
-          for (int c = range.begin(); c != range.end(); ++c) {
+          for (int k = range.begin(); k != range.end(); ++k) {
             if (cancelled) return;
-            const int first = c * kChunk;
+            const int first = solving[k] * kChunk;
             const int last = std::min(frames, first + kChunk);
             // A chunk starts a few frames early and discards them, so it joins the previous chunk
             // on the same branch of the solution (no seam), whatever thread solves it.
@@ -930,7 +983,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
               }
               if (f >= first) iterations[f] = used;
             }
-            if (options.progress && !options.progress(++chunksDone, chunks)) cancelled = true;
+            if (options.progress && !options.progress(++chunksDone, toSolve)) cancelled = true;
           }
         });
   });
@@ -938,15 +991,41 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
 
   IkResult result;
   result.skeleton = s;
-  result.motion = Motion::fromPose(s, original.frameTime(), rotations, translations);
-  result.positions = jointPositions(s, result.motion);
+  if (toSolve == chunks) {
+    result.motion = Motion::fromPose(s, original.frameTime(), rotations, translations);
+    result.positions = jointPositions(s, result.motion);
+  } else {
+    // Only what was solved is encoded; the rest is the earlier solve's or the original.
+    result.motion = earlier ? earlier->motion : m0;
+    result.positions = earlier ? earlier->positions : originalPositions;
+    for (int c = 0; c < chunks; ++c) {
+      const int first = c * kChunk, count = std::min(frames, first + kChunk) - first;
+      if (fate[c] == Fate::Solve) {
+        result.motion.setFrames(s, first, count, rotations, translations);
+        jointPositions(s, result.motion, first, count, result.positions);
+      } else if (fate[c] == Fate::Keep && earlier) {
+        result.motion.copyFrames(m0, first, count);
+        result.positions.data().middleRows(first, count) =
+            originalPositions.data().middleRows(first, count);
+      }
+    }
+  }
+  result.goal = std::move(goal);
+  result.weight = std::move(weight);
+  // Over the frames solved (all of them but in a preview).
   IkReport& report = result.report;
   report.trackingRms.assign(n, 0);
   report.trackingMax.assign(n, 0);
+  const int solvedFrames = static_cast<int>(std::count(solved.begin(), solved.end(), 1));
   for (int j = 0; j < n; ++j) {
     const Eigen::VectorXd err = (result.positions.joint(j) - targets.joint(j)).rowwise().norm();
-    report.trackingRms[j] = frames ? std::sqrt(err.squaredNorm() / frames) : 0;
-    report.trackingMax[j] = frames ? err.maxCoeff() : 0;
+    double squares = 0;
+    for (int f = 0; f < frames; ++f)
+      if (solved[f]) {
+        squares += err[f] * err[f];
+        report.trackingMax[j] = std::max(report.trackingMax[j], err[f]);
+      }
+    report.trackingRms[j] = solvedFrames ? std::sqrt(squares / solvedFrames) : 0;
     const int p = s.parent(j);
     if (p < 0) continue;
     const Eigen::VectorXd after =
@@ -954,26 +1033,31 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     const Eigen::VectorXd before =
         (originalPositions.joint(j) - originalPositions.joint(p)).rowwise().norm();
     for (int f = 0; f < frames; ++f)
-      if (before[f] > 1e-9 * model.scale)
+      if (solved[f] && before[f] > 1e-9 * model.scale)
         report.boneLengthError =
             std::max(report.boneLengthError, std::abs(after[f] / before[f] - 1));
   }
-  report.footSkateInput = footSkate(contacts, originalPositions, original.fps());
-  report.footSkateTargets = footSkate(contacts, targets, original.fps());
-  report.footSkateResult = footSkate(contacts, result.positions, original.fps());
+  const double fps = original.fps();
+  report.footSkateInput = footSkateOver(contacts, originalPositions, fps, solved);
+  report.footSkateTargets = footSkateOver(contacts, targets, fps, solved);
+  report.footSkateResult = footSkateOver(contacts, result.positions, fps, solved);
   for (const auto& foot : contacts.feet)
     for (int j : foot) {
       const double input = largestFrameMove(originalPositions, j);
       if (input > 1e-9 * model.scale)
-        report.footMoveOverInput =
-            std::max(report.footMoveOverInput, largestFrameMove(result.positions, j) / input);
+        report.footMoveOverInput = std::max(report.footMoveOverInput,
+                                            largestFrameMove(result.positions, j, &solved) / input);
     }
   double sum = 0;
-  for (int it : iterations) {
-    sum += it;
-    report.maxIterationsUsed = std::max(report.maxIterationsUsed, it);
-  }
-  report.meanIterations = frames ? sum / frames : 0;
+  int solvedNow = 0;
+  for (int f = 0; f < frames; ++f)
+    if (fate[f / kChunk] == Fate::Solve) {
+      sum += iterations[f];
+      ++solvedNow;
+      report.maxIterationsUsed = std::max(report.maxIterationsUsed, iterations[f]);
+    }
+  report.meanIterations = solvedNow ? sum / solvedNow : 0;
+  result.solved = std::move(solved);
   return result;
 }
 

@@ -53,6 +53,31 @@ Trajectories jointPositions(const Skeleton& skeleton, const Motion& motion) {
   return forwardKinematics(skeleton, motion).positions;
 }
 
+void jointPositions(const Skeleton& skeleton, const Motion& motion, int first, int count,
+                    Trajectories& positions) {
+  const int n = skeleton.jointCount();
+  if (motion.jointCount() != n || positions.jointCount() != n ||
+      positions.frameCount() != motion.frameCount() || first < 0 || count < 0 ||
+      first + count > motion.frameCount())
+    throw std::logic_error("jointPositions: frames of the motion's own trajectories");
+  // Frame by frame: few frames of every joint.
+  std::vector<Eigen::Quaterniond> world(static_cast<std::size_t>(n));
+  std::vector<Eigen::Vector3d> at(static_cast<std::size_t>(n));
+  for (int f = first; f < first + count; ++f)
+    for (int j = 0; j < n; ++j) {
+      const int p = skeleton.parent(j);
+      const Eigen::Quaterniond& local = motion.localRotation(j, f);
+      if (p < 0) {
+        world[j] = local;
+        at[j] = motion.localTranslation(j, f);
+      } else {
+        world[j] = world[p] * local;
+        at[j] = at[p] + world[p] * motion.localTranslation(j, f);
+      }
+      positions.setPosition(j, f, at[j]);
+    }
+}
+
 Trajectories endSitePositions(const Skeleton& skeleton, const Motion& motion,
                               const WorldMotion& world) {
   if (world.rotations.empty())

@@ -1,5 +1,6 @@
 #include "trajex/core/motion.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -151,28 +152,189 @@ Motion Motion::fromPose(const Skeleton& skeleton, double frameTime,
   if (rotations.size() % n != 0 || translations.size() != rotations.size())
     throw std::logic_error("fromPose: rotations and translations must be joints × frames");
   const int frames = static_cast<int>(rotations.size() / n);
-  ChannelMatrix values(frames, skeleton.channelCount());
-  const bool degrees = skeleton.angleUnit() == AngleUnit::Degrees;
+  // The channels' matrix and what decoding it would give (Motion::decode), without decoding.
+  Motion m = fromChannels(skeleton, frameTime, ChannelMatrix::Zero(frames, skeleton.channelCount()),
+                          Decoding::ChannelsOnly);
+  m.decoded_ = true;
+  m.rotations_.assign(rotations.size(), Eigen::Quaterniond::Identity());
+  m.translationSlot_.assign(n, -1);
+  m.restOffsets_.resize(n);
+  int slots = 0;
   for (int j = 0; j < n; ++j) {
-    const Joint& joint = skeleton.joint(j);
-    const int base = skeleton.channelOffset(j);
-    const EulerOrder& order = skeleton.rotationOrder(j);
-    const auto& rc = skeleton.rotationChannels(j);
-    const bool rotated = skeleton.rotationChannelCount(j) == 3;
-    Eigen::Vector3d previous = Eigen::Vector3d::Zero();
-    for (int f = 0; f < frames; ++f) {
-      const std::size_t i = static_cast<std::size_t>(j) * frames + f;
-      if (rotated) {
-        previous = quaternionToEuler(rotations[i], order, previous);
-        for (int m = 0; m < 3; ++m)
-          values(f, base + rc[m]) = degrees ? radToDeg(previous[m]) : previous[m];
-      }
-      for (int c = 0; c < static_cast<int>(joint.channels.size()); ++c)
-        if (isTranslation(joint.channels[c]))
-          values(f, base + c) = translations[i][channelAxis(joint.channels[c])];
-    }
+    m.restOffsets_[j] = skeleton.joint(j).offset;
+    if (skeleton.hasAnimatedTranslation(j)) m.translationSlot_[j] = slots++;
   }
-  return fromChannels(skeleton, frameTime, std::move(values));
+  m.translations_.resize(static_cast<std::size_t>(slots) * frames);
+  for (int j = 0; j < n; ++j) {
+    const int slot = m.translationSlot_[j];
+    if (skeleton.rotationChannelCount(j) == 3)
+      m.encodeRotations(skeleton, j, 0,
+                        rotations.subspan(static_cast<std::size_t>(j) * frames,
+                                          static_cast<std::size_t>(frames)));
+    if (slot >= 0)
+      m.encodeTranslations(skeleton, j, 0,
+                           translations.subspan(static_cast<std::size_t>(j) * frames,
+                                                static_cast<std::size_t>(frames)));
+  }
+  return m;
+}
+
+void Motion::encodeRotations(const Skeleton& skeleton, int joint, int firstFrame,
+                             std::span<const Eigen::Quaterniond> rotations) {
+  const int base = skeleton.channelOffset(joint);
+  const EulerOrder& order = skeleton.rotationOrder(joint);
+  const auto& rc = skeleton.rotationChannels(joint);
+  const bool degrees = skeleton.angleUnit() == AngleUnit::Degrees;
+  // Continuous with the frame before, as one encoding of all frames would be.
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  if (firstFrame > 0)
+    for (int a = 0; a < 3; ++a) {
+      const double v = channels_(firstFrame - 1, base + rc[a]);
+      previous[a] = degrees ? degToRad(v) : v;
+    }
+  for (std::size_t k = 0; k < rotations.size(); ++k) {
+    const int f = firstFrame + static_cast<int>(k);
+    previous = quaternionToEuler(rotations[k], order, previous);
+    for (int a = 0; a < 3; ++a)
+      channels_(f, base + rc[a]) = degrees ? radToDeg(previous[a]) : previous[a];
+    rotations_[static_cast<std::size_t>(joint) * frames_ + f] = rotations[k];
+  }
+}
+
+void Motion::encodeTranslations(const Skeleton& skeleton, int joint, int firstFrame,
+                                std::span<const Eigen::Vector3d> translations) {
+  // BVH channels set their axes of the offset; the others stay the rest offset's.
+  const Joint& j = skeleton.joint(joint);
+  const int base = skeleton.channelOffset(joint);
+  Eigen::Vector3d* out =
+      translations_.data() + static_cast<std::size_t>(translationSlot_[joint]) * frames_;
+  for (std::size_t k = 0; k < translations.size(); ++k) {
+    const int f = firstFrame + static_cast<int>(k);
+    Eigen::Vector3d t = j.offset;
+    for (int c = 0; c < static_cast<int>(j.channels.size()); ++c)
+      if (isTranslation(j.channels[c])) {
+        const int axis = channelAxis(j.channels[c]);
+        channels_(f, base + c) = translations[k][axis];
+        t[axis] = translations[k][axis];
+      }
+    out[f] = t;
+  }
+}
+
+void Motion::setFrames(const Skeleton& skeleton, int first, int count,
+                       std::span<const Eigen::Quaterniond> rotations,
+                       std::span<const Eigen::Vector3d> translations) {
+  const std::size_t cells = static_cast<std::size_t>(joints_) * frames_;
+  if (!decoded_ || skeleton.jointCount() != joints_ || rotations.size() != cells ||
+      translations.size() != cells || first < 0 || count < 0 || first + count > frames_)
+    throw std::logic_error("setFrames: a pose of every joint and frame of this motion");
+  for (int j = 0; j < joints_; ++j) {
+    const std::size_t at = static_cast<std::size_t>(j) * frames_ + first;
+    if (skeleton.rotationChannelCount(j) == 3)
+      encodeRotations(skeleton, j, first, rotations.subspan(at, static_cast<std::size_t>(count)));
+    if (translationSlot_[j] >= 0)
+      encodeTranslations(skeleton, j, first,
+                         translations.subspan(at, static_cast<std::size_t>(count)));
+  }
+}
+
+Motion Motion::withTranslations(const Skeleton& skeleton,
+                                std::span<const Eigen::Vector3d> translations) const {
+  if (!decoded_ || !skeleton.isBvhCompatible() || skeleton.jointCount() != joints_ ||
+      skeleton.channelCount() != channels_.cols() ||
+      translations.size() != static_cast<std::size_t>(joints_) * frames_)
+    throw std::logic_error("withTranslations: a skeleton like this motion's, every joint's frames");
+  Motion m = *this;
+  for (int j = 0; j < joints_; ++j) {
+    m.restOffsets_[j] = skeleton.joint(j).offset;
+    if ((translationSlot_[j] >= 0) != skeleton.hasAnimatedTranslation(j))
+      throw std::logic_error("withTranslations: the skeletons animate other translations");
+    if (translationSlot_[j] >= 0)
+      m.encodeTranslations(skeleton, j, 0,
+                           translations.subspan(static_cast<std::size_t>(j) * frames_,
+                                                static_cast<std::size_t>(frames_)));
+  }
+  return m;
+}
+
+void Motion::copyFrames(const Motion& other, int first, int count) {
+  if (other.frames_ != frames_ || other.joints_ != joints_ ||
+      other.channels_.cols() != channels_.cols() || first < 0 || count < 0 ||
+      first + count > frames_ || other.translations_.size() != translations_.size())
+    throw std::logic_error("copyFrames: a motion of the same skeleton and frames");
+  channels_.middleRows(first, count) = other.channels_.middleRows(first, count);
+  for (int j = 0; j < joints_; ++j) {
+    const auto at = static_cast<std::ptrdiff_t>(j) * frames_ + first;
+    std::copy_n(other.rotations_.begin() + at, count, rotations_.begin() + at);
+  }
+  const int slots = static_cast<int>(translations_.size() /
+                                     std::max<std::size_t>(1, static_cast<std::size_t>(frames_)));
+  for (int s = 0; s < slots; ++s) {
+    const auto at = static_cast<std::ptrdiff_t>(s) * frames_ + first;
+    std::copy_n(other.translations_.begin() + at, count, translations_.begin() + at);
+  }
+}
+
+Motion Motion::placed(const Skeleton& skeleton, const Eigen::Isometry3d& where, int delay) const {
+  if (!skeleton.isBvhCompatible() || skeleton.jointCount() != joints_ || !decoded_)
+    throw std::logic_error("placed needs the decoded motion of a BVH-compatible skeleton");
+  const int frames = std::max(1, frames_ + delay);
+  auto source = [&](int f) { return std::clamp(f - delay, 0, frames_ - 1); };
+  const Eigen::Quaterniond heading(where.rotation());
+  const bool turned = !heading.isApprox(Eigen::Quaterniond::Identity(), 1e-15);
+  const bool moved = !where.translation().isZero(0);
+  // A root whose channels cannot hold its new place (fewer than three rotation channels, or
+  // no translation ones) takes the general way.
+  for (int r : skeleton.roots())
+    if ((turned && skeleton.rotationChannelCount(r) != 3) ||
+        ((turned || moved) && !skeleton.hasAnimatedTranslation(r))) {
+      std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(joints_) * frames);
+      std::vector<Eigen::Vector3d> translations(rotations.size());
+      for (int j = 0; j < joints_; ++j)
+        for (int f = 0; f < frames; ++f) {
+          const std::size_t i = static_cast<std::size_t>(j) * frames + f;
+          rotations[i] = localRotation(j, source(f));
+          translations[i] = localTranslation(j, source(f));
+          if (skeleton.parent(j) < 0) {
+            rotations[i] = heading * rotations[i];
+            translations[i] = heading * translations[i] + where.translation();
+          }
+        }
+      return fromPose(skeleton, frameTime_, rotations, translations);
+    }
+  Motion m;
+  m.frames_ = frames;
+  m.joints_ = joints_;
+  m.frameTime_ = frameTime_;
+  m.decoded_ = true;
+  m.translationSlot_ = translationSlot_;
+  m.restOffsets_ = restOffsets_;
+  m.channels_.resize(frames, channels_.cols());
+  for (int f = 0; f < frames; ++f) m.channels_.row(f) = channels_.row(source(f));
+  m.rotations_.resize(static_cast<std::size_t>(joints_) * frames);
+  for (int j = 0; j < joints_; ++j)
+    for (int f = 0; f < frames; ++f)
+      m.rotations_[static_cast<std::size_t>(j) * frames + f] = localRotation(j, source(f));
+  int slots = 0;
+  for (int s : translationSlot_) slots = std::max(slots, s + 1);
+  m.translations_.resize(static_cast<std::size_t>(slots) * frames);
+  for (int j = 0; j < joints_; ++j)
+    if (translationSlot_[j] >= 0)
+      for (int f = 0; f < frames; ++f)
+        m.translations_[static_cast<std::size_t>(translationSlot_[j]) * frames + f] =
+            localTranslation(j, source(f));
+  if (!turned && !moved) return m;
+  for (int r : skeleton.roots()) {
+    std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(frames));
+    std::vector<Eigen::Vector3d> translations(rotations.size());
+    for (int f = 0; f < frames; ++f) {
+      rotations[f] = heading * m.localRotation(r, f);
+      translations[f] = heading * m.localTranslation(r, f) + where.translation();
+    }
+    if (turned) m.encodeRotations(skeleton, r, 0, rotations);
+    m.encodeTranslations(skeleton, r, 0, translations);
+  }
+  return m;
 }
 
 std::size_t Motion::memoryBytes() const {

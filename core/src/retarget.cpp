@@ -543,7 +543,10 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
   if (options.method == RetargetMethod::Sync) report.velocityRatio = 1;
   RetargetResult result;
   result.skeleton = child;
-  result.motion = Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
+  // Unresampled, the rotations are the source's own: only the translations are new.
+  result.motion = childFrames == frames
+                      ? source.motion.withTranslations(child, translations)
+                      : Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
 
   const FootContacts sourceContacts = detectFootContacts(s, sourcePositions, fps);
   if (options.method == RetargetMethod::Sync) {
@@ -656,11 +659,11 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
       const std::size_t i = static_cast<std::size_t>(mover) * frames + f;
       translations[i] += shift[f] - Eigen::Vector3d(0, drop[f], 0);
     }
-    const Motion start =
-        Motion::fromPose(child, source.motion.frameTime(), rotations, translations);
+    const Motion start = source.motion.withTranslations(child, translations);
     IkOptions ik;
     ik.frameWeights = std::move(weights);
     ik.maxIterations = 10;
+    ik.solveOnly = options.solveOnly;
     IkResult solved = solveIk(child, start, targets, ik);
     result.motion = std::move(solved.motion);
     report.boneLengthError = solved.report.boneLengthError;

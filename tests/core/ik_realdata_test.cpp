@@ -192,6 +192,90 @@ TEST(IkRealData, LocalEditLeavesOtherFramesAsTheyWere) {
   EXPECT_LT(outside, 1e-6);
 }
 
+// The largest distance between two takes' joints over frames [first, last).
+double largestGap(const Trajectories& a, const Trajectories& b, int first, int last) {
+  double worst = 0;
+  for (int f = first; f < last; ++f)
+    for (int j = 0; j < a.jointCount(); ++j)
+      worst = std::max(worst, (a.position(j, f) - b.position(j, f)).norm());
+  return worst;
+}
+
+// CMU 86_01 (4,579 frames, 20 IK chunks) and its cartoon-filtered trajectories.
+struct CartoonTake86_01 {
+  explicit CartoonTake86_01(const std::string& dir)
+      : take(io::readTake(dir + "/asf-amc/86/86_01.amc")),
+        positions(jointPositions(take.skeleton, take.motion)),
+        targets(cartoonFilter(positions, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps())) {}
+  io::Take take;
+  Trajectories positions, targets;
+};
+
+// A preview solves only the chunks of frames around the one on screen (IkOptions::solveOnly)
+// and gets there exactly what the whole solve gets, held feet and all (their holds are planned
+// over the whole take first); the other frames keep the input's pose and stay out of the report.
+TEST(IkRealData, SolvingSomeFramesGivesTheWholeSolvesFramesThere) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const CartoonTake86_01 t(dir);
+  const io::Take& take = t.take;
+  const Trajectories& p = t.positions;
+  const Trajectories& targets = t.targets;
+  IkOptions options;
+  options.keepFeet = true;
+  options.footSpeedLimit = kExaggeratedFootSpeedLimit;
+  const IkResult whole = solveIk(take.skeleton, take.motion, targets, options);
+  std::atomic<int> chunks{0};
+  options.progress = [&](int, int total) {
+    chunks = total;
+    return true;
+  };
+  options.solveOnly = {{1970, 2030}};  // within chunk 8: frames 1920–2159
+  const IkResult some = solveIk(take.skeleton, take.motion, targets, options);
+  EXPECT_EQ(chunks, 1);
+  const int first = 8 * kIkChunkFrames, last = 9 * kIkChunkFrames;
+  EXPECT_EQ(largestGap(some.positions, whole.positions, first, last), 0.0);
+  // Elsewhere the input's pose, in the same layout as the whole solve's.
+  EXPECT_LT(largestGap(some.positions, p, 0, first), 1e-9);
+  EXPECT_LT(largestGap(some.positions, p, last, p.frameCount()), 1e-9);
+  EXPECT_GT(largestGap(whole.positions, p, 0, first), 0.3) << "the edit moves those frames";
+  EXPECT_EQ(std::count(some.solved.begin(), some.solved.end(), 1), kIkChunkFrames);
+  // The report covers the frames solved: no jump where they meet the input's.
+  EXPECT_LT(some.report.footMoveOverInput, 1.2);
+  EXPECT_LE(some.report.boneLengthError, 1e-9);
+}
+
+// A second solve with some targets re-aimed (the passes that meet end points) re-solves only the
+// chunks whose goals changed, and its result is what a fresh solve gives.
+TEST(IkRealData, ASolveAfterAnotherReSolvesOnlyWhatChanged) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const CartoonTake86_01 t(dir);
+  const io::Take& take = t.take;
+  const Trajectories& p = t.positions;
+  const Trajectories& targets = t.targets;
+  IkOptions options;
+  options.keepFeet = true;
+  const IkResult first = solveIk(take.skeleton, take.motion, targets, options);
+  Trajectories aimed = targets;
+  const int wrist = *take.skeleton.find("rwrist");
+  for (int f = 1300; f <= 1400; ++f)
+    aimed.setPosition(wrist, f, aimed.position(wrist, f) + Eigen::Vector3d(0.5, 0.2, 0));
+  const IkResult fresh = solveIk(take.skeleton, take.motion, aimed, options);
+  std::atomic<int> chunks{0};
+  options.progress = [&](int, int total) {
+    chunks = total;
+    return true;
+  };
+  options.previous = &first;
+  const IkResult again = solveIk(take.skeleton, take.motion, aimed, options);
+  EXPECT_EQ(chunks, 1) << "frames 1300–1400 lie in chunk 5 (1200–1439) alone";
+  EXPECT_EQ(largestGap(again.positions, fresh.positions, 0, p.frameCount()), 0.0);
+  for (int j = 0; j < p.jointCount(); ++j)
+    for (int f = 0; f < p.frameCount(); f += 97)
+      EXPECT_TRUE(
+          again.motion.localRotation(j, f).isApprox(fresh.motion.localRotation(j, f), 1e-12));
+  EXPECT_LT((again.motion.channels() - fresh.motion.channels()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 TEST(IkRealData, KeepingFeetPlantedReducesFootSkate) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   const io::Take take = io::readTake(dir + "/asf-amc/02/02_01.amc");

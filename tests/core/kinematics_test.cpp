@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
+#include "trajex/core/rotation.h"
+
 namespace trajex::core {
 namespace {
 
@@ -61,7 +66,18 @@ TEST(Kinematics, TrajectoriesAreChannelContiguous) {
   EXPECT_EQ(t.channel(2, 1).data(), x + 3);
 }
 
-TEST(Kinematics, FromPoseEncodesChannelsThatDecodeToTheSamePose) {
+// A root with six channels and a child with three, moving over 50 frames: a spin about Y past
+// 180° and a turn about a skew axis.
+struct TwoJointTake {
+  Skeleton skeleton;
+  std::vector<Eigen::Quaterniond> rotations;
+  std::vector<Eigen::Vector3d> translations;
+  Motion motion;
+  static constexpr int kFrames = 50;
+  TwoJointTake();
+};
+
+TwoJointTake::TwoJointTake() {
   Joint root;
   root.name = "root";
   root.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
@@ -72,12 +88,11 @@ TEST(Kinematics, FromPoseEncodesChannelsThatDecodeToTheSamePose) {
   child.offset = {0, 2, 0};
   child.channels = {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation};
   child.endSite = Eigen::Vector3d(0, 1, 0);
-  const Skeleton s({root, child}, {}, AngleUnit::Degrees);
-  const int frames = 50;
-  std::vector<Eigen::Quaterniond> rotations(2 * frames);
-  std::vector<Eigen::Vector3d> translations(2 * frames);
+  skeleton = Skeleton({root, child}, {}, AngleUnit::Degrees);
+  const int frames = kFrames;
+  rotations.resize(2 * frames);
+  translations.resize(2 * frames);
   for (int f = 0; f < frames; ++f) {
-    // A spin about Y that goes past 180°: the encoded angles must stay continuous.
     rotations[f] =
         eulerToQuaternion(Eigen::Vector3d(0.1 * f, 0.2, -0.1), EulerOrder::fromString("YXZ"));
     rotations[frames + f] =
@@ -85,7 +100,78 @@ TEST(Kinematics, FromPoseEncodesChannelsThatDecodeToTheSamePose) {
     translations[f] = Eigen::Vector3d(f, 1, -f);
     translations[frames + f] = child.offset;
   }
-  const Motion m = Motion::fromPose(s, 1.0 / 60, rotations, translations);
+  motion = Motion::fromPose(skeleton, 1.0 / 60, rotations, translations);
+}
+
+// A placed motion (ops::compose's heading, offset and delay) is the general way's — the pose
+// turned and moved at the roots, shifted in time, encoded again — with only the roots encoded.
+TEST(Kinematics, APlacedMotionIsItsPoseMovedAndDelayed) {
+  const TwoJointTake t;
+  const Eigen::Isometry3d where =
+      Eigen::Translation3d(3, 0, -2) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY());
+  const Trajectories before = jointPositions(t.skeleton, t.motion);
+  for (int delay : {0, 7, -5}) {
+    SCOPED_TRACE(delay);
+    const Motion placed = t.motion.placed(t.skeleton, where, delay);
+    ASSERT_EQ(placed.frameCount(), TwoJointTake::kFrames + delay);
+    const Trajectories after = jointPositions(t.skeleton, placed);
+    const Motion decoded = Motion::fromChannels(t.skeleton, placed.frameTime(), placed.channels());
+    for (int f = 0; f < placed.frameCount(); ++f) {
+      const int from = std::clamp(f - delay, 0, TwoJointTake::kFrames - 1);
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_LT((after.position(j, f) - where * before.position(j, from)).norm(), 1e-12);
+        // Its channels say the same.
+        EXPECT_LT(decoded.localRotation(j, f).angularDistance(placed.localRotation(j, f)), 1e-12);
+        EXPECT_LT((decoded.localTranslation(j, f) - placed.localTranslation(j, f)).norm(), 1e-12);
+      }
+    }
+  }
+}
+
+// Frames set again (an IK chunk re-solved) or copied from another motion, and the positions of
+// a few frames, are what the whole motion would have.
+TEST(Kinematics, FramesSetOrCopiedAreThoseOfTheWholeMotion) {
+  TwoJointTake t;
+  Motion still =
+      Motion::fromPose(t.skeleton, 1.0 / 60, std::vector<Eigen::Quaterniond>(t.rotations.size()),
+                       std::vector<Eigen::Vector3d>(t.translations.size()));
+  Motion pieced = still;
+  pieced.setFrames(t.skeleton, 10, 20, t.rotations, t.translations);
+  pieced.copyFrames(t.motion, 30, 5);
+  Trajectories positions = jointPositions(t.skeleton, still);
+  jointPositions(t.skeleton, pieced, 10, 25, positions);
+  const Trajectories whole = jointPositions(t.skeleton, t.motion);
+  const Trajectories stillPositions = jointPositions(t.skeleton, still);
+  const Motion decoded = Motion::fromChannels(t.skeleton, pieced.frameTime(), pieced.channels());
+  for (int f = 0; f < TwoJointTake::kFrames; ++f) {
+    for (int j = 0; j < 2; ++j) {
+      const bool changed = f >= 10 && f < 35;
+      const Trajectories& expected = changed ? whole : stillPositions;
+      EXPECT_LT((positions.position(j, f) - expected.position(j, f)).norm(), 1e-12) << f;
+      EXPECT_LT(
+          (jointPositions(t.skeleton, pieced).position(j, f) - expected.position(j, f)).norm(),
+          1e-12);
+      // The channels say the same (on their own branch of the angles, continuing from frame 9).
+      EXPECT_LT(decoded.localRotation(j, f).angularDistance(pieced.localRotation(j, f)), 1e-12);
+    }
+  }
+  // Other translations on the same rotations.
+  std::vector<Eigen::Vector3d> moved = t.translations;
+  for (int f = 0; f < TwoJointTake::kFrames; ++f) moved[f] += Eigen::Vector3d(1, 2, 3);
+  const Motion shifted = t.motion.withTranslations(t.skeleton, moved);
+  EXPECT_EQ(shifted.channels().rightCols(6), t.motion.channels().rightCols(6));
+  EXPECT_TRUE(
+      shifted.localTranslation(0, 4).isApprox(t.translations[4] + Eigen::Vector3d(1, 2, 3)));
+}
+
+// The spin about Y goes past 180°: the encoded angles must stay continuous.
+TEST(Kinematics, FromPoseEncodesChannelsThatDecodeToTheSamePose) {
+  const TwoJointTake t;
+  const int frames = TwoJointTake::kFrames;
+  const auto& rotations = t.rotations;
+  const auto& translations = t.translations;
+  // What the channels decode to, as a BVH written from it reads back.
+  const Motion m = Motion::fromChannels(t.skeleton, t.motion.frameTime(), t.motion.channels());
   for (int f = 0; f < frames; ++f) {
     EXPECT_LT(m.localRotation(0, f).angularDistance(rotations[f]), 1e-12);
     EXPECT_LT(m.localRotation(1, f).angularDistance(rotations[frames + f]), 1e-12);

@@ -38,16 +38,11 @@
 
 #include "trajex/core/choices.h"
 #include "trajex/core/convolution.h"
+#include "trajex/core/frame_range.h"
 #include "trajex/core/log_kernel.h"
 #include "trajex/core/trajectories.h"
 
 namespace trajex::core {
-
-struct FrameRange {
-  int first = 0;
-  int last = 0;  // inclusive
-  int count() const { return last - first + 1; }
-};
 
 struct EndPointTarget {
   int joint = 0;

@@ -26,6 +26,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "trajex/core/frame_range.h"
 #include "trajex/core/motion.h"
 #include "trajex/core/skeleton.h"
 #include "trajex/core/trajectories.h"
@@ -50,6 +51,8 @@ FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& po
 double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps);
 
 inline constexpr int kDenseIkUnknowns = 240;
+// Frames solved in sequence from one cold start; chunks are independent of each other.
+inline constexpr int kIkChunkFrames = 240;
 inline constexpr double kExaggeratedFootSpeedLimit = 1.15;  // within the 1.2 the tests check
 
 enum class IkLinearSolver {
@@ -57,6 +60,8 @@ enum class IkLinearSolver {
   Dense,      // normal equations and Cholesky
   Iterative,  // matrix-free preconditioned conjugate gradients
 };
+
+struct IkResult;
 
 struct IkOptions {
   int maxIterations = 4;
@@ -82,6 +87,15 @@ struct IkOptions {
   std::vector<double> footHoldScale;
   FootContacts contacts;  // used with keepFeet; detected from the original when empty
   int threads = 0;        // 0 = TBB's default
+  // Frames to solve, for a preview of an edit around the frame on screen: each range is widened
+  // to the solver's chunks (kIkChunkFrames), which are solved as a whole solve would solve them,
+  // so every frame solved is exactly the whole solve's; the other frames keep the original pose
+  // and are left out of the report. Empty: every frame.
+  std::vector<FrameRange> solveOnly;
+  // A solve of the same take with the same options but other targets or weights (a pass that
+  // re-aims some of them): the chunks whose goals and weights equal its own are taken from it
+  // instead of solved again, which gives the same result, since chunks are solved alone.
+  const IkResult* previous = nullptr;
   IkLinearSolver linearSolver = IkLinearSolver::Auto;
   // Called after each chunk of frames with the chunks done and their total, from whichever
   // thread solved it (so it must be thread-safe); returning false stops the solve, which then
@@ -112,7 +126,12 @@ struct IkResult {
   Skeleton skeleton;  // BVH-compatible: the input's own for BVH takes, the CMU layout for ASF
   Motion motion;
   Trajectories positions;  // forward kinematics of the result
-  IkReport report;
+  IkReport report;         // over the frames solved; iterations over those solved by this call
+  // What was solved for, for a later IkOptions::previous: the goals (the targets with planted
+  // feet held) and their weights, frame-major, and the frames solved (all but in a preview).
+  Trajectories goal;
+  std::vector<double> weight;
+  std::vector<char> solved;
 };
 
 IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,

@@ -26,6 +26,10 @@ WorldMotion forwardKinematics(const Skeleton& skeleton, const Motion& motion,
 
 // Positions only; the common case.
 Trajectories jointPositions(const Skeleton& skeleton, const Motion& motion);
+// The positions of frames first … first + count − 1 into those rows of `positions` (a
+// trajectory of every joint over all of the motion's frames).
+void jointPositions(const Skeleton& skeleton, const Motion& motion, int first, int count,
+                    Trajectories& positions);
 
 // World positions of the end sites, one trajectory per joint that has an end site, in joint
 // order (jointCount = skeleton.endSiteCount()).

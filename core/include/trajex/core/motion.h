@@ -35,10 +35,34 @@ class Motion {
   // Builds a motion from local rotations and translations (joint-major, jointCount × frames
   // each; translations are used only where the skeleton animates them) and encodes the raw
   // channels. The skeleton must be BVH-compatible. Euler angles are chosen continuous over
-  // time (nearest to the previous frame), so curves written to a BVH have no 360° jumps.
+  // time (nearest to the previous frame), so curves written to a BVH have no 360° jumps. The
+  // rotations are kept as given (what the channels decode to, to rounding) for the joints with
+  // three rotation channels; a joint with fewer keeps none, as its channels would.
   static Motion fromPose(const Skeleton& skeleton, double frameTime,
                          std::span<const Eigen::Quaterniond> rotations,
                          std::span<const Eigen::Vector3d> translations);
+
+  // Frames first … first + count − 1 set to a pose given joint-major over all of this motion's
+  // frames, as fromPose takes it (only those frames are read), and encoded continuing from the
+  // frame before. The skeleton must be the BVH-compatible one this motion is of.
+  void setFrames(const Skeleton& skeleton, int first, int count,
+                 std::span<const Eigen::Quaterniond> rotations,
+                 std::span<const Eigen::Vector3d> translations);
+  // Frames first … first + count − 1 copied from `other`, a motion of the same skeleton and
+  // frame count.
+  void copyFrames(const Motion& other, int first, int count);
+
+  // This motion's rotations (channels and decoded) on `skeleton`, a BVH-compatible skeleton with
+  // the same joints and channels (another one's proportions), with other translations (joint-
+  // major, as fromPose takes them). Nothing is encoded but the translations.
+  Motion withTranslations(const Skeleton& skeleton,
+                          std::span<const Eigen::Vector3d> translations) const;
+
+  // This motion moved rigidly (every root turned and moved by `where`) and delayed by `delay`
+  // frames: frameCount() + delay frames (at least one), a delayed motion holding its first pose
+  // and an early one (delay < 0) starting part-way in. Only the roots' channels are encoded
+  // again. The skeleton must be BVH-compatible and the one this motion is of.
+  Motion placed(const Skeleton& skeleton, const Eigen::Isometry3d& where, int delay) const;
 
   int frameCount() const { return frames_; }
   int jointCount() const { return joints_; }
@@ -78,6 +102,13 @@ class Motion {
   void decode(const Skeleton& skeleton);
 
  private:
+  // Encodes frames firstFrame… of a joint's rotations (continuous Euler angles) or translations
+  // into the channels and keeps them as the decoded values.
+  void encodeRotations(const Skeleton& skeleton, int joint, int firstFrame,
+                       std::span<const Eigen::Quaterniond> rotations);
+  void encodeTranslations(const Skeleton& skeleton, int joint, int firstFrame,
+                          std::span<const Eigen::Vector3d> translations);
+
   int frames_ = 0;
   int joints_ = 0;
   double frameTime_ = 1.0 / 120.0;

@@ -93,6 +93,8 @@ struct RetargetOptions {
   RetargetMethod method = RetargetMethod::Sync;
   double velocityRatio = 0;        // velocity method: v_child / v_adult; 0: Froude, √k
   double sourceStatureMetres = 0;  // reported source stature; 0: measured from the head top
+  // Sync: the frames whose IK is solved (IkOptions::solveOnly), for a preview; empty: all.
+  std::vector<FrameRange> solveOnly;
 };
 
 // How a take walks: its feet's contacts, compared between the child and the adult. Lengths in
@@ -165,6 +167,6 @@ struct SkeletonRetargetResult {
 SkeletonRetargetResult retargetToSkeleton(
     const Skeleton& source, const Motion& motion, const Skeleton& target,
     const std::vector<std::pair<std::string, std::string>>& jointMap = {},
-    const RetargetOptions& options = {RetargetMethod::Naive, 0, 0});
+    const RetargetOptions& options = {RetargetMethod::Naive, 0, 0, {}});
 
 }  // namespace trajex::core
