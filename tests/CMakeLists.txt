@@ -60,7 +60,7 @@ trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentat
 
 trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::ops)
 trajex_add_test(ops_realdata_tests LABEL realdata SOURCES ops/exaggerate_realdata_test.cpp
-  ops/segment_benchmark_test.cpp ops/gltf_realdata_test.cpp
+  ops/segment_benchmark_test.cpp ops/gltf_realdata_test.cpp ops/compose_cache_realdata_test.cpp
   LIBS trajex::ops trajex_gltf_reader)
 
 if(TRAJEX_BUILD_VIS)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -26,33 +27,10 @@ std::string format(double v) {
 }
 
 // Heading, offset and time offset baked into the take.
-core::io::Take place(const core::io::Take& take, const scene::CharacterSpec& spec) {
-  const core::Skeleton& s = take.skeleton;
-  const core::Motion& m = take.motion;
-  const int n = s.jointCount();
-  const int shift = static_cast<int>(std::lround(spec.timeOffsetS * m.fps()));
-  const int frames = std::max(1, m.frameCount() + shift);
-  const Eigen::Isometry3d where = scene::placement(spec);
-  const Eigen::Quaterniond heading(where.rotation());
-  const Eigen::Vector3d offset = where.translation();
-  std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(n) * frames);
-  std::vector<Eigen::Vector3d> translations(rotations.size());
-  for (int f = 0; f < frames; ++f) {
-    // A delayed character holds its first pose; an early one starts part-way into its take.
-    const int from = std::clamp(f - shift, 0, m.frameCount() - 1);
-    for (int j = 0; j < n; ++j) {
-      const std::size_t i = static_cast<std::size_t>(j) * frames + f;
-      rotations[i] = m.localRotation(j, from);
-      translations[i] = m.localTranslation(j, from);
-      if (s.parent(j) < 0) {
-        rotations[i] = heading * rotations[i];
-        translations[i] = heading * translations[i] + offset;
-      }
-    }
-  }
-  core::io::Take out = take;
-  out.motion = core::Motion::fromPose(s, m.frameTime(), rotations, translations);
-  return out;
+core::io::Take place(core::io::Take take, const scene::CharacterSpec& spec) {
+  const int delay = static_cast<int>(std::lround(spec.timeOffsetS * take.motion.fps()));
+  take.motion = take.motion.placed(take.skeleton, scene::placement(spec), delay);
+  return take;
 }
 
 // Pull of a blend frame `k` frames outside a contact's range of `blend` frames: smoothstep from 1
@@ -182,6 +160,8 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
       }
   }
   std::vector<core::Trajectories> solvedPositions = positions;
+  // Each pass after the first re-solves only the chunks of frames whose targets it re-aimed.
+  std::vector<std::optional<core::IkResult>> lastSolve(count);
   auto gap = [&](const std::vector<core::Trajectories>& p, const Resolved& r, int f) {
     return Eigen::Vector3d(p[r.a].position(r.ja, f) - p[r.b].position(r.jb, f));
   };
@@ -198,9 +178,11 @@ void holdContacts(const scene::Scene& scene, std::vector<ComposedCharacter>& cha
       // A contact over the first frame starts the solve cold with the full pull; twice the
       // usual iterations converge it, so that re-aiming moves the result where it should.
       ik.maxIterations = 8;
+      ik.previous = lastSolve[i] ? &*lastSolve[i] : nullptr;
       core::IkResult solved = core::solveIk(characters[i].take.skeleton, placed[i], targets[i], ik);
-      characters[i].take.motion = std::move(solved.motion);
-      solvedPositions[i] = std::move(solved.positions);
+      characters[i].take.motion = solved.motion;
+      solvedPositions[i] = solved.positions;
+      lastSolve[i] = std::move(solved);
     }
     bool held = true;
     for (const Resolved& r : resolved)
@@ -289,92 +271,240 @@ ExaggerateRequest exaggerateRequest(const scene::ExaggerateSpec& e, const std::s
   return r;
 }
 
-ComposeResult compose(const scene::Scene& scene, const std::function<bool(double)>& progress) {
+scene::CharacterSpec CharacterCache::keyOf(const scene::CharacterSpec& spec) {
+  scene::CharacterSpec key = spec;
+  key.name.clear();
+  key.offset = {0, 0, 0};
+  key.headingDeg = 0;
+  key.timeOffsetS = 0;
+  return key;
+}
+
+namespace {
+std::string stampsOf(const std::string& motion, const std::string& skeleton) {
+  std::string out;
+  for (const std::string* path : {&motion, &skeleton}) {
+    std::error_code error;
+    const auto time = std::filesystem::last_write_time(*path, error);
+    if (error) return {};  // gone, or never there: never unchanged
+    const auto size = std::filesystem::file_size(*path, error);
+    if (error) return {};
+    out += std::to_string(time.time_since_epoch().count()) + ":" + std::to_string(size) + ";";
+  }
+  return out;
+}
+}  // namespace
+
+CharacterCache::Files CharacterCache::Files::of(const core::io::Take& take) {
+  return {take.motionPath, take.skeletonPath, stampsOf(take.motionPath, take.skeletonPath)};
+}
+
+bool CharacterCache::Files::unchanged() const {
+  return !stamps.empty() && stampsOf(motion, skeleton) == stamps;
+}
+
+std::shared_ptr<const ComposedCharacter> CharacterCache::find(
+    const scene::CharacterSpec& spec) const {
+  const scene::CharacterSpec key = keyOf(spec);
+  const std::lock_guard lock(mutex_);
+  for (const Entry& e : built_)
+    if (e.key == key && e.files.unchanged()) return e.built;
+  return nullptr;
+}
+
+void CharacterCache::keep(const scene::CharacterSpec& spec, const core::io::Take& read,
+                          std::shared_ptr<const ComposedCharacter> built,
+                          const scene::Scene& scene) {
+  const scene::CharacterSpec key = keyOf(spec);
+  Files files = Files::of(read);
+  const std::lock_guard lock(mutex_);
+  std::erase_if(built_, [&](const Entry& e) { return e.key == key; });
+  built_.push_back({key, std::move(files), std::move(built)});
+  // The oldest go first, but not the scene's own characters.
+  auto inScene = [&](const scene::CharacterSpec& k) {
+    return std::any_of(scene.characters.begin(), scene.characters.end(),
+                       [&](const scene::CharacterSpec& c) { return keyOf(c) == k; });
+  };
+  for (auto it = built_.begin();
+       built_.size() > scene.characters.size() + kSpare && it != built_.end();)
+    it = inScene(it->key) ? it + 1 : built_.erase(it);
+}
+
+std::shared_ptr<const core::io::Take> CharacterCache::findTake(
+    const scene::CharacterSpec& spec) const {
+  const std::lock_guard lock(mutex_);
+  for (const TakeEntry& e : takes_)
+    if (e.file == spec.file && e.skeleton == spec.skeleton && e.fps == spec.fps &&
+        e.files.unchanged())
+      return e.take;
+  return nullptr;
+}
+
+void CharacterCache::keepTake(const scene::CharacterSpec& spec,
+                              std::shared_ptr<const core::io::Take> take) {
+  Files files = Files::of(*take);
+  const std::lock_guard lock(mutex_);
+  std::erase_if(takes_, [&](const TakeEntry& e) {
+    return e.file == spec.file && e.skeleton == spec.skeleton && e.fps == spec.fps;
+  });
+  takes_.push_back({spec.file, spec.skeleton, spec.fps, std::move(files), std::move(take)});
+  if (takes_.size() > kTakes) takes_.erase(takes_.begin());
+}
+
+void CharacterCache::clear() {
+  const std::lock_guard lock(mutex_);
+  built_.clear();
+  takes_.clear();
+}
+
+namespace {
+
+// One character retargeted and exaggerated as its spec asks, not placed. `progress` gets the
+// share of this character done. Errors name the spec's JSON path `where`.
+ComposedCharacter buildCharacter(const scene::CharacterSpec& spec, core::io::Take take,
+                                 const std::string& where,
+                                 const std::optional<core::FrameRange>& previewFrames,
+                                 const std::function<bool(double)>& progress) {
+  ComposedCharacter c;
+  c.name = spec.name;
+  c.summary = spec.file;
+  if (spec.retarget) {
+    const scene::RetargetSpec& r = *spec.retarget;
+    RetargetRequest request;
+    request.age = r.age;
+    request.height = r.height;
+    request.method = r.method;
+    request.velocityRatio = r.velocityRatio;
+    request.previewFrames = previewFrames;
+    RetargetResult result = retarget(take, request);
+    take.skeleton = std::move(result.skeleton);
+    take.motion = std::move(result.motion);
+    c.summary += "; retargeted to a child of " + format(result.report.child.targetStature) +
+                 " m (" + std::string(core::choiceName(r.method)) + ")";
+  }
+  c.source = take;
+  c.sourcePositions = positions(take);
+  if (spec.exaggerate) {
+    const scene::ExaggerateSpec& e = *spec.exaggerate;
+    ExaggerateRequest request = exaggerateRequest(e, where + "/exaggerate");
+    if (request.fit && request.fit->ranges.front().last < 0)
+      request.fit->ranges.front().last = take.motion.frameCount() - 1;
+    if (progress)
+      request.progress = [&](int done, int total) {
+        return progress(static_cast<double>(done) / total);
+      };
+    request.previewFrames = previewFrames;
+    ExaggerateResult result = exaggerate(take, c.sourcePositions, request);
+    c.movedJoints.clear();
+    if (result.report.fit)
+      for (const auto& s : result.report.fit->segments)
+        for (const auto& j : s.joints) c.movedJoints.push_back(j.fit.joint);
+    take.skeleton = std::move(result.skeleton);
+    take.motion = std::move(result.motion);
+    c.targets = std::move(result.targets);
+    c.exaggeration = std::move(result.report);
+    if (e.movesEndPoints()) {
+      int reached = 0;
+      double worst = 0;
+      for (const EndPointAfterIk& p : c.exaggeration->ik.endPoints) {
+        reached += p.reached ? 1 : 0;
+        worst = std::max(worst, p.errorMetres);
+      }
+      c.summary += "; end points moved (IK: " + std::to_string(reached) + " of " +
+                   std::to_string(c.exaggeration->ik.endPoints.size()) + " within 1 mm, " +
+                   "largest miss " + format(1e3 * worst) + " mm)";
+    } else {
+      c.summary +=
+          "; exaggerated (" + std::string(core::choiceName(e.mode)) + ", sigma " + e.sigma + ")";
+    }
+  }
+  c.take = std::move(take);
+  return c;
+}
+
+// A character's frames that lie within `aroundS` of scene frame `frame`, in its own frames
+// (a delayed character's frame f is its take's f − delay).
+core::FrameRange framesAround(const scene::CharacterSpec& spec, const core::io::Take& take,
+                              int frame, double aroundS) {
+  const double fps = take.motion.fps();
+  const int shift = static_cast<int>(std::lround(spec.timeOffsetS * fps));
+  const int around = static_cast<int>(std::lround(aroundS * fps));
+  const int last = take.motion.frameCount() - 1;
+  const int first = std::clamp(frame - shift - around, 0, last);
+  return {first, std::clamp(frame - shift + around, first, last)};
+}
+
+}  // namespace
+
+ComposeResult compose(const scene::Scene& scene, const ComposeOptions& options) {
   ComposeResult out;
-  const double n = static_cast<double>(std::max<std::size_t>(1, scene.characters.size()));
+  const std::size_t count = scene.characters.size();
+  const double n = static_cast<double>(std::max<std::size_t>(1, count));
+  const bool preview = options.previewFrame && scene.contacts.empty();
+  out.preview = preview;
+  // What the cache holds already (placed later like the rest).
+  std::vector<std::shared_ptr<const ComposedCharacter>> cached(count);
+  const bool caching = options.cache && scene.contacts.empty();
+  if (caching)
+    for (std::size_t i = 0; i < count; ++i) cached[i] = options.cache->find(scene.characters[i]);
   // Every take is read once, however many characters share it, and the whole scene's working
   // set is checked against the budget before any character is built.
-  std::map<std::tuple<std::string, std::string, double>, core::io::Take> takes;
+  std::map<std::tuple<std::string, std::string, double>, std::shared_ptr<const core::io::Take>>
+      takes;
   double memory = 0;
-  for (const scene::CharacterSpec& spec : scene.characters) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const scene::CharacterSpec& spec = scene.characters[i];
+    if (cached[i]) {
+      memory += workingSetBytes(cached[i]->source);
+      continue;
+    }
     auto key = std::make_tuple(spec.file, spec.skeleton, spec.fps);
     auto found = takes.find(key);
-    if (found == takes.end())
-      found = takes.emplace(key, core::io::toBvh(load({spec.file, spec.skeleton, spec.fps}))).first;
-    memory += workingSetBytes(found->second);
+    if (found == takes.end()) {
+      std::shared_ptr<const core::io::Take> take =
+          caching ? options.cache->findTake(spec) : nullptr;
+      if (!take) {
+        take = std::make_shared<const core::io::Take>(
+            core::io::toBvh(load({spec.file, spec.skeleton, spec.fps})));
+        if (caching) options.cache->keepTake(spec, take);
+      }
+      found = takes.emplace(key, std::move(take)).first;
+    }
+    memory += workingSetBytes(*found->second);
   }
   try {
-    core::checkMemory(memory,
-                      "the scene's " + std::to_string(scene.characters.size()) + " characters");
+    core::checkMemory(memory, "the scene's " + std::to_string(count) + " characters");
   } catch (const core::InputError& e) {
     throw e.within(scene.path);
   }
-  for (std::size_t i = 0; i < scene.characters.size(); ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto& progress = options.progress;
     if (progress && !progress(static_cast<double>(i) / n)) throw core::IkCancelled();
     const scene::CharacterSpec& spec = scene.characters[i];
-    const std::string where = "/characters/" + std::to_string(i);
-    core::io::Take take = takes.at(std::make_tuple(spec.file, spec.skeleton, spec.fps));
     ComposedCharacter c;
-    c.name = spec.name;
-    c.summary = spec.file;
-    try {
-      if (spec.retarget) {
-        const scene::RetargetSpec& r = *spec.retarget;
-        RetargetRequest request;
-        request.age = r.age;
-        request.height = r.height;
-        request.method = r.method;
-        request.velocityRatio = r.velocityRatio;
-        RetargetResult result = retarget(take, request);
-        take.skeleton = std::move(result.skeleton);
-        take.motion = std::move(result.motion);
-        c.summary += "; retargeted to a child of " + format(result.report.child.targetStature) +
-                     " m (" + std::string(core::choiceName(r.method)) + ")";
+    if (cached[i]) {
+      c = *cached[i];
+    } else {
+      const std::string where = "/characters/" + std::to_string(i);
+      const core::io::Take& take = *takes.at(std::make_tuple(spec.file, spec.skeleton, spec.fps));
+      std::optional<core::FrameRange> frames;
+      if (preview) frames = framesAround(spec, take, *options.previewFrame, options.previewAroundS);
+      std::function<bool(double)> share;
+      if (progress)
+        share = [&](double done) { return progress((static_cast<double>(i) + done) / n); };
+      try {
+        c = buildCharacter(spec, take, where, frames, share);
+      } catch (const core::InputError& e) {
+        // Name the character in the scene; a file's own error (with its line) stays as it is.
+        if (e.line() > 0) throw;
+        throw core::InputError(scene.path, 0, where + ": " + e.what());
       }
-      c.source = take;
-      c.sourcePositions = positions(take);
-      if (spec.exaggerate) {
-        const scene::ExaggerateSpec& e = *spec.exaggerate;
-        ExaggerateRequest request = exaggerateRequest(e, where + "/exaggerate");
-        if (request.fit && request.fit->ranges.front().last < 0)
-          request.fit->ranges.front().last = take.motion.frameCount() - 1;
-        if (progress)
-          request.progress = [&](int done, int total) {
-            return progress((static_cast<double>(i) + static_cast<double>(done) / total) / n);
-          };
-        ExaggerateResult result = exaggerate(take, c.sourcePositions, request);
-        c.movedJoints.clear();
-        if (result.report.fit)
-          for (const auto& s : result.report.fit->segments)
-            for (const auto& j : s.joints) c.movedJoints.push_back(j.fit.joint);
-        take.skeleton = std::move(result.skeleton);
-        take.motion = std::move(result.motion);
-        c.targets = std::move(result.targets);
-        c.exaggeration = std::move(result.report);
-        if (e.movesEndPoints()) {
-          int reached = 0;
-          double worst = 0;
-          for (const EndPointAfterIk& p : c.exaggeration->ik.endPoints) {
-            reached += p.reached ? 1 : 0;
-            worst = std::max(worst, p.errorMetres);
-          }
-          c.summary += "; end points moved (IK: " + std::to_string(reached) + " of " +
-                       std::to_string(c.exaggeration->ik.endPoints.size()) + " within 1 mm, " +
-                       "largest miss " + format(1e3 * worst) + " mm)";
-        } else {
-          c.summary += "; exaggerated (" + std::string(core::choiceName(e.mode)) + ", sigma " +
-                       e.sigma + ")";
-        }
-      }
-    } catch (const core::IkCancelled&) {
-      throw;
-    } catch (const core::InputError& ex) {
-      // Name the character in the scene; a file's own error (with its line) stays as it is.
-      if (ex.line() > 0) throw;
-      throw core::InputError(scene.path, 0, where + ": " + ex.what());
+      if (caching && !preview)
+        options.cache->keep(spec, take, std::make_shared<const ComposedCharacter>(c), scene);
     }
+    c.name = spec.name;
     c.placement = scene::placement(spec);
-    c.take = place(take, spec);
+    c.take = place(std::move(c.take), spec);
     out.characters.push_back(std::move(c));
   }
   holdContacts(scene, out.characters, out.contacts);

@@ -44,6 +44,7 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   ik.jointLimits = request.jointLimits;
   ik.threads = request.threads;
   ik.progress = request.progress;
+  if (request.previewFrames) ik.solveOnly = {*request.previewFrames};
   std::vector<double> plainWeights;  // the moved joints' weight without the end frames' swell
   if (t.fit) {
     // The joints whose end points were set matter most: the rest of the body gives way. Around
@@ -80,21 +81,25 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
         }
   }
   const double metresPerUnit = take.skeleton.lengthUnit().metresPerUnit;
-  auto solve = [&](const core::Trajectories& targets) {
+  // A pass after the first re-solves only the chunks of frames whose goals it changed.
+  auto solve = [&](const core::Trajectories& targets, const core::IkResult* previous = nullptr) {
+    ik.previous = previous;
     try {
       return core::solveIk(take.skeleton, take.motion, targets, ik);
     } catch (const core::InputError& e) {
       throw e.within(take.motionPath);
     }
   };
-  // The fitted end points, where the IK put them: the largest miss, file units.
+  // The fitted end points, where the IK put them: the largest miss, file units (of the end
+  // points solved, in a preview).
   auto worstMiss = [&](const core::IkResult& r) {
     double worst = 0;
     if (t.fit)
       for (const core::SegmentFit& seg : t.fit->segments)
         for (const core::JointFit& j : seg.joints)
-          worst =
-              std::max(worst, (r.positions.position(j.joint, seg.range.last) - j.target).norm());
+          if (r.solved[seg.range.last])
+            worst =
+                std::max(worst, (r.positions.position(j.joint, seg.range.last) - j.target).norm());
     return worst;
   };
   core::IkResult solved = solve(t.targets);
@@ -113,7 +118,7 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
           core::shiftEndPoint(next, take.motion.fps(), j.joint, seg.range,
                               j.target - solved.positions.position(j.joint, seg.range.last),
                               fitOptions);
-      core::IkResult again = solve(next);
+      core::IkResult again = solve(next, &solved);
       const double missed = worstMiss(again);
       if (!(missed < 0.9 * worst)) break;  // no longer closing in: the rest is out of reach
       solved = std::move(again);
@@ -126,7 +131,7 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
     // reported.
     if (request.keepFeet && solved.report.footMoveOverInput > kHeldFootMoveLimit) {
       ik.frameWeights = plainWeights;
-      solved = solve(t.targets);
+      solved = solve(t.targets, &solved);
       ++passes;
     }
   }

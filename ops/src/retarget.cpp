@@ -64,6 +64,7 @@ RetargetResult retarget(const core::io::Take& take, const RetargetRequest& reque
   options.method = request.method;
   options.velocityRatio = request.velocityRatio;
   options.sourceStatureMetres = request.sourceHeight;
+  if (request.previewFrames) options.solveOnly = {*request.previewFrames};
   RetargetResult out;
   out.report.file = take.motionPath;
   out.report.method = request.method;

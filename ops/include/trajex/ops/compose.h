@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,13 +60,74 @@ struct ContactReport {
 struct ComposeResult {
   std::vector<ComposedCharacter> characters;
   std::vector<ContactReport> contacts;
+  bool preview = false;  // built with ComposeOptions::previewFrame
+};
+
+// Characters built before, by what they were built from (their spec without name and
+// placement), not placed: a scene rebuilt after one character changed, was moved in space or
+// time, added or removed, builds only what changed. Takes read are kept too. What was read
+// from files that changed on disk since (the motion file or the skeleton file it was read with:
+// modification time or size), or have gone, is read and built again. Safe to share between
+// threads.
+class CharacterCache {
+ public:
+  std::shared_ptr<const ComposedCharacter> find(const scene::CharacterSpec& spec) const;
+  // Keeps `built`, made from `read`, dropping the oldest beyond `scene`'s characters and kSpare
+  // more.
+  void keep(const scene::CharacterSpec& spec, const core::io::Take& read,
+            std::shared_ptr<const ComposedCharacter> built, const scene::Scene& scene);
+  // Takes read before, in the BVH layout, by file, skeleton and frame rate: the last kTakes.
+  std::shared_ptr<const core::io::Take> findTake(const scene::CharacterSpec& spec) const;
+  void keepTake(const scene::CharacterSpec& spec, std::shared_ptr<const core::io::Take> take);
+  void clear();
+
+ private:
+  static constexpr std::size_t kSpare = 2;  // for an undo followed by another edit
+  static scene::CharacterSpec keyOf(const scene::CharacterSpec& spec);
+  // The files a take was read from, and their modification times and sizes then.
+  struct Files {
+    std::string motion, skeleton, stamps;
+    static Files of(const core::io::Take& take);
+    bool unchanged() const;
+  };
+  struct Entry {
+    scene::CharacterSpec key;
+    Files files;
+    std::shared_ptr<const ComposedCharacter> built;
+  };
+  struct TakeEntry {
+    std::string file, skeleton;
+    double fps = 0;
+    Files files;
+    std::shared_ptr<const core::io::Take> take;
+  };
+  static constexpr std::size_t kTakes = 4;
+  mutable std::mutex mutex_;
+  std::vector<Entry> built_;  // the latest last
+  std::vector<TakeEntry> takes_;
+};
+
+struct ComposeOptions {
+  // Called with the fraction done (0..1), possibly from worker threads; returning false stops
+  // the build (core::IkCancelled).
+  std::function<bool(double)> progress;
+  CharacterCache* cache = nullptr;  // characters reused from it, and those built kept in it
+  // A preview: the characters not in the cache are solved only over the frames within
+  // previewAroundS of this scene frame (IK chunks exact there, the input's pose elsewhere;
+  // ExaggerateRequest::previewFrames) and not kept in the cache. Ignored with contacts.
+  std::optional<int> previewFrame;
+  double previewAroundS = 0.25;
 };
 
 // The exaggeration a scene character asks for, as a request (its JSON path in errors).
 ExaggerateRequest exaggerateRequest(const scene::ExaggerateSpec& spec, const std::string& where);
 
-// `progress`, when given, is called with the fraction done (0..1), possibly from worker
-// threads; returning false stops the build (core::IkCancelled).
-ComposeResult compose(const scene::Scene& scene, const std::function<bool(double)>& progress = {});
+ComposeResult compose(const scene::Scene& scene, const ComposeOptions& options);
+inline ComposeResult compose(const scene::Scene& scene,
+                             const std::function<bool(double)>& progress = {}) {
+  ComposeOptions options;
+  options.progress = progress;
+  return compose(scene, options);
+}
 
 }  // namespace trajex::ops

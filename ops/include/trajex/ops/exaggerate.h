@@ -30,6 +30,11 @@ struct ExaggerateRequest {
   bool jointLimits = false;
   int threads = 0;  // IK threads; 0: TBB's default
   double movedJointWeight = kMovedJointWeight;
+  // A preview: the IK solved only around these frames (core::IkOptions::solveOnly), where it is
+  // the whole solve's; the result elsewhere is the input's pose and the report covers the
+  // frames solved. The passes that meet the end points run for end frames among those solved
+  // (elsewhere they change only frames near the end frame's range).
+  std::optional<core::FrameRange> previewFrames;
   // Chunks of IK frames done and their total; returning false cancels (core::IkCancelled).
   std::function<bool(int done, int total)> progress;
 };

@@ -3,6 +3,7 @@
 // Retargeting a take to a child's proportions (the exaggeration paper's child walking beside an
 // adult) or onto another skeleton file.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,8 @@ struct RetargetRequest {
   core::RetargetMethod method = core::RetargetMethod::Sync;
   double velocityRatio = 0;  // 0: Froude
   double sourceHeight = 0;   // metres, reported; 0: measured from the head top
+  // A preview: the IK solved only around these frames (core::IkOptions::solveOnly).
+  std::optional<core::FrameRange> previewFrames;
   bool toSkeleton() const { return !skeletonFile.empty(); }
 };
 
