@@ -33,9 +33,9 @@ struct Build {
   // original the 3D view draws under the result.
   std::optional<core::Trajectories> primaryPlaced;
   double seconds = 0;  // how long the build took
-  // A preview: the last build with the first character's new result spliced in over the frames
-  // around the one on screen, or with the characters moved to their new places; the whole
-  // build follows.
+  // A preview: the characters built again solved over the frames around the one on screen
+  // (their last result shown elsewhere), or the last build with the characters moved to their
+  // new places; the whole build follows.
   bool preview = false;
 };
 

@@ -13,29 +13,17 @@
 #include "scene_edits.h"
 #include "trajex/core/error.h"
 #include "trajex/core/ik.h"
-#include "trajex/core/io/bvh.h"
 #include "trajex/core/kinematics.h"
-#include "trajex/core/log_kernel.h"
 #include "trajex/ops/compose.h"
-#include "trajex/ops/exaggerate.h"
 
 namespace trajex::gui {
 
 namespace {
 
-// The build itself, on a worker thread. Throws core::InputError for bad files, IkCancelled when
-// cancelled.
-std::shared_ptr<const Build> buildScene(const scene::Scene& scene,
-                                        const std::shared_ptr<std::atomic<bool>>& cancel,
-                                        const std::function<void(double)>& report) {
-  QElapsedTimer timer;
-  timer.start();
+// What the views show of a composed scene.
+std::shared_ptr<Build> toBuild(ops::ComposeResult composed) {
   auto out = std::make_shared<Build>();
-  if (scene.characters.empty()) return out;
-  ops::ComposeResult composed = ops::compose(scene, [&](double f) {
-    report(f);
-    return !*cancel;
-  });
+  if (composed.characters.empty()) return out;
   // The first character before its exaggeration (as ops::compose read it, not read again):
   // the plots compare with it and the view draws it see-through over the result.
   ops::ComposedCharacter& first = composed.characters.front();
@@ -56,48 +44,48 @@ std::shared_ptr<const Build> buildScene(const scene::Scene& scene,
     out->bonesAfterIk = core::boneLengths(out->primary.skeleton, out->primaryPositions,
                                           out->characters[0].positions);
   }
+  out->preview = composed.preview;
+  return out;
+}
+
+// The build itself, on a worker thread: the characters `cache` holds are reused, those built
+// are kept there. Throws core::InputError for bad files, IkCancelled when cancelled.
+std::shared_ptr<Build> buildScene(const scene::Scene& scene, ops::CharacterCache& cache,
+                                  const std::shared_ptr<std::atomic<bool>>& cancel,
+                                  const std::function<void(double)>& report) {
+  QElapsedTimer timer;
+  timer.start();
+  ops::ComposeOptions options;
+  options.cache = &cache;
+  options.progress = [&](double f) {
+    report(f);
+    return !*cancel;
+  };
+  auto out = toBuild(ops::compose(scene, options));
   out->seconds = static_cast<double>(timer.nsecsElapsed()) / 1e9;
   return out;
 }
 
 // What the views need from a build beyond the build itself, made on the worker too so the UI
 // thread only draws: the original placed like the exaggerated character.
-std::shared_ptr<const Build> prepareForViews(std::shared_ptr<const Build> built,
+std::shared_ptr<const Build> prepareForViews(std::shared_ptr<Build> out,
                                              const scene::Scene& scene) {
-  // Freshly made by buildScene and not shared yet.
-  auto out = std::const_pointer_cast<Build>(std::move(built));
   if (out->filterTargets && !out->characters.empty() && !scene.characters.empty() &&
       out->characters[0].positions.frameCount() == out->primaryPositions.frameCount())
     out->primaryPlaced = edits::placed(scene.characters[0], out->primaryPositions);
   return out;
 }
 
-// Whether `next` only changes the first character's whole-take filter from `last`, so that a
-// preview of the frames around the one shown is the new result there.
-bool previewsExaggeration(const scene::Scene& last, const scene::Scene& next, const Build& build) {
-  const scene::CharacterSpec& a = last.characters[0];
-  const scene::CharacterSpec& b = next.characters[0];
-  // Moved end points wait for the whole build: their fit filters with widths that may reach
-  // far past their range.
-  if (!b.exaggerate || b.exaggerate->movesEndPoints() || b.timeOffsetS != 0) return false;
-  scene::CharacterSpec unfiltered = b;
-  unfiltered.exaggerate = a.exaggerate;
-  if (!(unfiltered == a)) return false;
-  for (std::size_t i = 1; i < next.characters.size(); ++i)
-    if (!(next.characters[i] == last.characters[i])) return false;
-  // The preview splices by frame: the first character's frames must be its source's.
-  return build.primaryPositions.frameCount() == build.characters[0].positions.frameCount();
-}
-
 // Edits shown before their whole build arrives.
 enum class Preview {
   None,
-  Exaggeration,  // the first character's whole-take filter: the frames around the one shown
-  Placement,     // characters moved or turned: the last positions moved alike (exact)
+  Placement,  // characters moved or turned: the last positions moved alike (exact)
+  Frames,     // characters to build: the frames around the one shown first
 };
 
 // Whether the characters of `next` differ from those of `last` only by their offset and heading.
 bool onlyPlacementChanged(const scene::Scene& last, const scene::Scene& next) {
+  if (next.characters.size() != last.characters.size()) return false;
   bool changed = false;
   for (std::size_t i = 0; i < next.characters.size(); ++i) {
     scene::CharacterSpec moved = last.characters[i];
@@ -109,14 +97,26 @@ bool onlyPlacementChanged(const scene::Scene& last, const scene::Scene& next) {
   return changed;
 }
 
-// Which preview shows the change from `last` (the scene `build` is of) to `next`.
-Preview previewable(const scene::Scene& last, const scene::Scene& next, const Build& build) {
-  if (last.characters.empty() || next.characters.size() != last.characters.size() ||
-      build.characters.size() != next.characters.size() || !next.contacts.empty() ||
+// A take this long or longer is previewed: shorter ones build whole about as fast as a preview
+// (which solves the IK chunks around the frame shown and the end frames, two or three).
+constexpr int kPreviewedFrames = 4 * core::kIkChunkFrames;
+
+// Which preview shows the change from `last` (the scene `build` is of) to `next`, whose
+// characters `cache` may hold.
+Preview previewable(const scene::Scene& last, const scene::Scene& next, const Build& build,
+                    const ops::CharacterCache& cache) {
+  if (last.characters.empty() || next.characters.empty() || !next.contacts.empty() ||
       !last.contacts.empty())
     return Preview::None;  // a contact ties characters' results together
-  if (onlyPlacementChanged(last, next)) return Preview::Placement;
-  return previewsExaggeration(last, next, build) ? Preview::Exaggeration : Preview::None;
+  if (onlyPlacementChanged(last, next) && build.characters.size() == next.characters.size())
+    return Preview::Placement;
+  int longest = 0;
+  for (const BuiltCharacter& c : build.characters)
+    longest = std::max(longest, c.positions.frameCount());
+  if (longest < kPreviewedFrames) return Preview::None;
+  for (const scene::CharacterSpec& c : next.characters)
+    if (!cache.find(c)) return Preview::Frames;
+  return Preview::None;  // built from the cache: about as fast as a preview
 }
 
 // The last build with every character placed as `next` places it (positions, and the original
@@ -139,38 +139,38 @@ std::shared_ptr<const Build> placementPreview(const Build& last, const scene::Sc
   return out;
 }
 
-// The first character's filter and IK over the frames within 0.25 s of `frame` only (solved
-// with the filter's reach on either side and, with planted feet, a stance's length more: a foot
-// is held where it stands over its whole contact, which the window must hold to put it in the
-// same place), spliced into a copy of `last`. On CMU 86_01 tens of milliseconds, by which the
-// whole build that follows is later too. Null for a take too short to preview.
-std::shared_ptr<const Build> previewBuild(const Build& last, const scene::Scene& scene, int frame) {
-  const scene::CharacterSpec& spec = scene.characters[0];
-  const scene::ExaggerateSpec& e = *spec.exaggerate;
-  const core::io::Take& source = last.primary;
-  const int frames = source.motion.frameCount();
-  if (frames < 2) return nullptr;
-  const double fps = source.motion.fps();
-  const ops::ExaggerateRequest request = ops::exaggerateRequest(e, "preview");
-  const int reach = core::truncationRadius(core::Sigma::parse(e.sigma).frames(fps)) +
-                    static_cast<int>((e.keepFeet ? 1.5 : 0.25) * fps);
-  const int around = static_cast<int>(0.25 * fps);
-  const int first = std::clamp(frame - around, 0, frames - 1);
-  const int lastShown = std::clamp(frame + around, first, frames - 1);
-  const int a = std::max(0, first - reach), b = std::min(frames - 1, lastShown + reach);
-  core::io::Take window = source;
-  window.motion = source.motion.slice(a, b - a + 1);
-  core::Trajectories windowPositions(last.primaryPositions.jointCount(), b - a + 1);
-  windowPositions.data() = last.primaryPositions.data().middleRows(a, b - a + 1);
-  const ops::ExaggerateResult result = ops::exaggerate(window, windowPositions, request);
-  auto out = std::make_shared<Build>(last);
-  out->preview = true;
-  const int count = lastShown - first + 1;
-  out->characters[0].positions.data().middleRows(first, count) =
-      edits::placed(spec, result.positions).data().middleRows(first - a, count);
-  // The original drawn see-through under the result, as the whole build will have it.
-  if (!out->primaryPlaced) out->primaryPlaced = edits::placed(spec, out->primaryPositions);
-  return out;
+// `next` built around scene frame `frame` (ops::ComposeOptions::previewFrame): the characters
+// the cache holds whole, the others solved over the IK chunks around the frame only, which are
+// the whole build's there. On CMU 86_01 under 0.2 s. A character the last build has too (the
+// same file, placed alike) shows its last result away from the frame until the whole build
+// arrives; a new one shows its pose before the IK there.
+std::shared_ptr<const Build> framesPreview(const Build& last, const scene::Scene& lastScene,
+                                           const scene::Scene& next, int frame,
+                                           ops::CharacterCache& cache) {
+  std::vector<char> cached;
+  for (const scene::CharacterSpec& c : next.characters) cached.push_back(cache.find(c) != nullptr);
+  ops::ComposeOptions options;
+  options.cache = &cache;
+  options.previewFrame = frame;
+  auto out = toBuild(ops::compose(next, options));
+  for (std::size_t i = 0; i < out->characters.size() && i < last.characters.size(); ++i) {
+    const scene::CharacterSpec& a = lastScene.characters[i];
+    const scene::CharacterSpec& b = next.characters[i];
+    core::Trajectories& shown = out->characters[i].positions;
+    const core::Trajectories& before = last.characters[i].positions;
+    if (cached[i] || a.file != b.file || a.offset != b.offset || a.headingDeg != b.headingDeg ||
+        a.timeOffsetS != b.timeOffsetS || shown.frameCount() != before.frameCount() ||
+        shown.jointCount() != before.jointCount())
+      continue;
+    const double fps = out->characters[i].take.motion.fps();
+    const int around = static_cast<int>(std::lround(options.previewAroundS * fps));
+    const int first = std::clamp(frame - around, 0, shown.frameCount() - 1);
+    const int count = std::clamp(frame + around, first, shown.frameCount() - 1) - first + 1;
+    core::Trajectories spliced = before;
+    spliced.data().middleRows(first, count) = shown.data().middleRows(first, count);
+    shown = std::move(spliced);
+  }
+  return prepareForViews(std::move(out), next);
 }
 
 // Waits for a job. Waiting rethrows what the job threw, which its finished handler has reported
@@ -250,6 +250,8 @@ void Session::startDocument() {
   ++document_;
   remembered_.clear();
   lastFull_.reset();
+  // A build of the last document still running keeps its own.
+  cache_ = std::make_shared<ops::CharacterCache>();
   std::erase_if(running_, [](const QFuture<void>& f) { return f.isFinished(); });
 }
 
@@ -300,24 +302,24 @@ void Session::start() {
   const scene::Scene scene = scene_;
   auto cancel = cancel_;
   QPointer<Session> self(this);
-  // An edit of the first character's filter is previewed first around the frame on screen, a
-  // placement all over.
+  // What must be built again is shown first around the frame on screen, a placement all over.
   std::shared_ptr<const Build> base;
   const int frame = std::exchange(previewFrame_, -1);
-  const Preview kind =
-      frame >= 0 && lastFull_ ? previewable(lastFullScene_, scene_, *lastFull_) : Preview::None;
+  const Preview kind = frame >= 0 && lastFull_
+                           ? previewable(lastFullScene_, scene_, *lastFull_, *cache_)
+                           : Preview::None;
   if (kind != Preview::None) base = lastFull_;
   const scene::Scene baseScene = lastFullScene_;
   const int generation = generation_;
+  auto cache = cache_;
   watcher_.setFuture(
-      QtConcurrent::run([scene, cancel, self, base, baseScene, kind, frame, generation] {
+      QtConcurrent::run([scene, cancel, self, base, baseScene, kind, frame, generation, cache] {
         if (base) {
           std::shared_ptr<const Build> preview;
           try {
             preview = kind == Preview::Placement
                           ? placementPreview(*base, baseScene, scene)
-                          : previewBuild(*base, scene,
-                                         std::min(frame, base->primary.motion.frameCount() - 1));
+                          : framesPreview(*base, baseScene, scene, frame, *cache);
           } catch (const std::exception&) {
             // The whole build that follows reports what is wrong.
           }
@@ -329,7 +331,7 @@ void Session::start() {
                 },
                 Qt::QueuedConnection);
         }
-        return prepareForViews(buildScene(scene, cancel,
+        return prepareForViews(buildScene(scene, *cache, cancel,
                                           [self](double f) {
                                             if (self)
                                               QMetaObject::invokeMethod(

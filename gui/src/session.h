@@ -4,7 +4,8 @@
 // the opened take is its first character, with its exaggeration; more characters are other
 // takes or retargeted children, each placed) and the segments of the first take. The scene is
 // rebuilt on a worker thread whenever it changes; the window shows the last completed build.
-// The last few builds are kept, so going back to a scene (undo, redo) shows its build at once.
+// The last few builds are kept, so going back to a scene (undo, redo) shows its build at once,
+// and so are the characters of recent builds, so an edit builds only the characters it changes.
 // Other long work on a build (segmenting the take, the plots' filter responses) runs on a
 // worker too, through run(). No widgets here: panels edit the session through undo commands.
 
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "build.h"
+#include "trajex/ops/compose.h"
 #include "trajex/scene/scene.h"
 #include "trajex/segmentation/segmentation.h"
 
@@ -34,9 +36,9 @@ class Session : public QObject {
   // Replaces the scene and starts rebuilding it (a build in progress is cancelled), or shows a
   // build of it remembered from before (undo, redo).
   void setScene(const scene::Scene& scene);
-  // The frame on screen, for the next setScene: an edit of the first character's whole-take
-  // filter or of where characters stand is then shown first (built() with a Build::preview:
-  // around that frame, or moved all over) while the whole build follows.
+  // The frame on screen, for the next setScene: an edit of a long take is then shown first
+  // (built() with a Build::preview: the characters to build solved around that frame, or,
+  // when they were only moved, moved all over) while the whole build follows.
   void setPreviewFrame(int frame) { previewFrame_ = frame; }
   // The last build shown (completed, remembered, or a preview of the one running), or null.
   const Build* build() const { return build_.get(); }
@@ -103,6 +105,8 @@ class Session : public QObject {
   // The last whole build shown and its scene: what a preview is made from.
   std::shared_ptr<const Build> lastFull_;
   scene::Scene lastFullScene_;
+  // The characters of recent builds: an edit of one character builds that one only.
+  std::shared_ptr<ops::CharacterCache> cache_ = std::make_shared<ops::CharacterCache>();
 
   scene::Scene scene_;
   std::shared_ptr<const Build> build_;

@@ -749,46 +749,54 @@ TEST_F(Gui, UndoAndRedoShowRememberedBuildsWithoutBuilding) {
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
-// A filter edit of a long take shows its result around the frame on screen first (a preview
-// made from those frames alone), then the whole take; the preview's frames are the whole
-// build's, to the IK's own tolerance, and frames away from it keep the last result until then.
-TEST_F(Gui, FilterAndPlacementEditsArePreviewedBeforeTheWholeBuild) {
+// An edit of a long take shows its result around the frame on screen first (a preview that
+// solves the IK there only), then the whole take: the preview's frames there are the whole
+// build's, and frames away from it keep the last result until it arrives. A filter edit, a
+// stretch and a new child alike; moving a character is previewed over the whole take.
+TEST_F(Gui, EditsOfALongTakeArePreviewedBeforeTheWholeBuild) {
   open("asf-amc/86/86_01.amc");
-  window->seek(2000);
-  settle();
-  const auto before = window->session().sharedBuild();
-  auto shown = buildsShownBy([&] { window->setExaggeration("cartoon", 0.1, 0, true); });
-  ASSERT_EQ(shown.size(), 2u);
-  ASSERT_TRUE(shown[0]->preview);
-  ASSERT_FALSE(shown[1]->preview);
-  const auto& preview = shown[0]->characters[0].positions;
-  const auto& whole = shown[1]->characters[0].positions;
-  const auto& old = before->characters[0].positions;
-  // Held feet are the preview's approximation: a foot is held over its whole contact and no
-  // faster than the take's fastest foot move, which the frames around the one shown only
-  // estimate. Every other joint is the whole build's to the IK's tolerance.
-  const auto& skeleton = shown[1]->characters[0].take.skeleton;
-  auto inLeg = [&](int j) {
-    for (int k = j; k >= 0; k = skeleton.parents()[k])
-      if (skeleton.name(k) == "lhipjoint" || skeleton.name(k) == "rhipjoint") return true;
-    return false;
+  // The largest distance between two builds' character `i` over the frames within 0.25 s of f.
+  auto gap = [](const trajex::gui::Build& a, const trajex::gui::Build& b, int i, int f) {
+    const auto& pa = a.characters[i].positions;
+    const auto& pb = b.characters[i].positions;
+    double worst = 0;
+    for (int g = f - 30; g <= f + 30; ++g)
+      for (int j = 0; j < pa.jointCount(); ++j)
+        worst = std::max(worst, (pa.position(j, g) - pb.position(j, g)).norm());
+    return worst;
   };
-  double body = 0, legs = 0, moved = 0;
-  for (int f = 1980; f <= 2020; ++f)
-    for (int j = 0; j < whole.jointCount(); ++j) {
-      const double d = (preview.position(j, f) - whole.position(j, f)).norm();
-      (inLeg(j) ? legs : body) = std::max(inLeg(j) ? legs : body, d);
-      moved = std::max(moved, (whole.position(j, f) - old.position(j, f)).norm());
+  struct Edit {
+    const char* name;
+    int frame;
+    std::function<void()> make;
+    int character;
+  };
+  const std::vector<Edit> edits{
+      {"cartoon filter", 2000, [&] { window->setExaggeration("cartoon", 0.1, 0, true); }, 0},
+      {"stretch", 1400, [&] { window->setStretch({"rwrist"}, 1000, 1400, 2); }, 0},
+      {"child", 2000, [&] { window->addChild(6, "sync"); }, 1},
+  };
+  for (const Edit& e : edits) {
+    SCOPED_TRACE(e.name);
+    window->seek(e.frame);
+    settle();
+    const auto before = window->session().sharedBuild();
+    const auto shown = buildsShownBy(e.make);
+    ASSERT_EQ(shown.size(), 2u);
+    ASSERT_TRUE(shown[0]->preview);
+    ASSERT_FALSE(shown[1]->preview);
+    EXPECT_LT(gap(*shown[0], *shown[1], e.character, e.frame), 1e-9)
+        << "the preview shows what the whole build shows";
+    if (e.character < static_cast<int>(before->characters.size())) {
+      EXPECT_GT(gap(*shown[1], *before, e.character, e.frame), 0.3) << "the edit changes them";
+      EXPECT_EQ(shown[0]->characters[0].positions.position(0, 100),
+                before->characters[0].positions.position(0, 100))
+          << "far frames wait for the build";
     }
-  std::cout << "preview against the whole build: body " << body << " u, legs " << legs
-            << " u; the edit moved joints up to " << moved << " u\n";
-  EXPECT_GT(moved, 0.3) << "the edit changes these frames";
-  EXPECT_LT(body, 0.05 * moved) << "the preview shows what the whole build shows";
-  EXPECT_LT(legs, 1.0) << "held feet within 6 cm of the whole build's";
-  EXPECT_EQ(preview.position(0, 100), old.position(0, 100)) << "far frames wait for the build";
+  }
 
   // Moving and turning a character is previewed over the whole take, exactly.
-  shown = buildsShownBy([&] { window->placeCharacter(0, 20, -10, 35, 0); });
+  const auto shown = buildsShownBy([&] { window->placeCharacter(0, 20, -10, 35, 0); });
   ASSERT_EQ(shown.size(), 2u);
   ASSERT_TRUE(shown[0]->preview);
   const auto& placedPreview = shown[0]->characters[0].positions;
@@ -799,6 +807,12 @@ TEST_F(Gui, FilterAndPlacementEditsArePreviewedBeforeTheWholeBuild) {
       placedWorst =
           std::max(placedWorst, (placedPreview.position(j, f) - placedWhole.position(j, f)).norm());
   EXPECT_LT(placedWorst, 1e-6);
+  // In time too: the characters the last build made are placed again, nothing solved.
+  const auto delayed = buildsShownBy([&] { window->placeCharacter(1, 0, -30, 20, 0.5); });
+  ASSERT_EQ(delayed.size(), 1u);
+  EXPECT_LT(delayed[0]->seconds, 0.1);
+  EXPECT_EQ(delayed[0]->characters[1].positions.frameCount(),
+            shown[1]->characters[1].positions.frameCount() + 60);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
