@@ -247,7 +247,8 @@ double runUntil(const std::function<bool()>& done, int linger = 300, int timeout
   return reached;
 }
 
-// Every edit a user makes on CMU 86_01 (4,579 frames), in the main window on screen: the
+// Every edit a user makes on CMU 86_01 (4,579 frames), in the main window on screen (the drag
+// of an end-point handle as the targets it sets when let go): the
 // longest time the UI thread was unavailable from the edit until its result was drawn (the
 // session idle and the 3D view painted since), per edit, in ms (goal: under 50), how long the
 // whole result took to arrive, and how long until the 3D view first showed a result (a filter
@@ -306,6 +307,15 @@ void BM_EditStalls86_01(benchmark::State& state) {
     window.seek(2000);
     edit("exaggerate", true, [&] { window.setExaggeration("cartoon", 0.1, 0, true); });
     edit("stretch", true, [&] { window.setStretch({"rwrist"}, 1000, 1400, 2); });
+    // A drag of the wrist's handle, let go at its end frame: the end point moved 20 cm out and
+    // up, as its targets.
+    window.seek(1400);
+    const gui::Build& stretched = *window.session().build();
+    const int wrist = *stretched.primary.skeleton.find("rwrist");
+    const Eigen::Vector3d dragged =
+        stretched.characters[0].positions.position(wrist, 1400) + Eigen::Vector3d(2.5, 2, 0);
+    edit("drag", true, [&] { window.setTargets({{"rwrist", dragged}}, 1000, 1400); });
+    window.seek(2000);
     edit("add_child", true, [&] { window.addChild(6, "sync"); });
     edit("place", true, [&] { window.placeCharacter(1, 0, -30, 20, 0.5); });
     edit("undo", true, [&] { window.undoStack().undo(); });

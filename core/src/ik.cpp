@@ -880,14 +880,14 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
   std::vector<Eigen::Vector3d> translations(rotations.size());
   std::vector<int> iterations(frames, 0);
   constexpr int kChunk = kIkChunkFrames;
-  constexpr int kRunIn = 24;  // frames a chunk solves before its first one
+  constexpr int kRunIn = kIkRunInFrames;
   const int chunks = (frames + kChunk - 1) / kChunk;
   // What becomes of each chunk: solved; taken from options.previous, which solved it for the
   // same goals and weights (its run-in frames included); or, outside options.solveOnly, kept
   // in the original pose.
   enum class Fate : char { Solve, Reuse, Keep };
   std::vector<Fate> fate(static_cast<std::size_t>(chunks), Fate::Solve);
-  if (!options.solveOnly.empty()) {
+  if (!options.solveOnly.empty() && frames > 0) {
     std::fill(fate.begin(), fate.end(), Fate::Keep);
     for (const FrameRange& r : options.solveOnly) {
       const int first = std::clamp(r.first, 0, frames - 1);
@@ -1009,6 +1009,10 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
             originalPositions.data().middleRows(first, count);
       }
     }
+    // Frames after a chunk solved now were encoded apart from it.
+    for (int c = 1; c < chunks; ++c)
+      if (fate[c - 1] == Fate::Solve && fate[c] != Fate::Solve)
+        result.motion.mendChannels(s, c * kChunk);
   }
   result.goal = std::move(goal);
   result.weight = std::move(weight);

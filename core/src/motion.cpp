@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "trajex/core/error.h"
@@ -238,6 +239,25 @@ void Motion::setFrames(const Skeleton& skeleton, int first, int count,
   }
 }
 
+void Motion::mendChannels(const Skeleton& skeleton, int frame) {
+  if (frame <= 0 || frame >= frames_) return;
+  const double halfTurn = skeleton.angleUnit() == AngleUnit::Degrees ? 180.0 : std::numbers::pi;
+  for (int j = 0; j < joints_; ++j) {
+    if (skeleton.rotationChannelCount(j) != 3) continue;
+    const int base = skeleton.channelOffset(j);
+    const auto& rc = skeleton.rotationChannels(j);
+    bool jumps = false;
+    for (int a = 0; a < 3; ++a)
+      jumps |=
+          std::abs(channels_(frame, base + rc[a]) - channels_(frame - 1, base + rc[a])) > halfTurn;
+    if (!jumps) continue;
+    const std::vector<Eigen::Quaterniond> rotations(
+        rotations_.begin() + static_cast<std::ptrdiff_t>(j) * frames_ + frame,
+        rotations_.begin() + static_cast<std::ptrdiff_t>(j + 1) * frames_);
+    encodeRotations(skeleton, j, frame, rotations);
+  }
+}
+
 Motion Motion::withTranslations(const Skeleton& skeleton,
                                 std::span<const Eigen::Vector3d> translations) const {
   if (!decoded_ || !skeleton.isBvhCompatible() || skeleton.jointCount() != joints_ ||
@@ -284,7 +304,7 @@ Motion Motion::placed(const Skeleton& skeleton, const Eigen::Isometry3d& where, 
   const bool turned = !heading.isApprox(Eigen::Quaterniond::Identity(), 1e-15);
   const bool moved = !where.translation().isZero(0);
   // A root whose channels cannot hold its new place (fewer than three rotation channels, or
-  // no translation ones) takes the general way.
+  // no translation ones) goes through fromPose, which keeps of it what its channels hold.
   for (int r : skeleton.roots())
     if ((turned && skeleton.rotationChannelCount(r) != 3) ||
         ((turned || moved) && !skeleton.hasAnimatedTranslation(r))) {

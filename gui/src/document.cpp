@@ -280,7 +280,7 @@ bool Document::exportSegmentsJson(const QString& path) {
 }
 
 bool Document::exportClips(const QString& folder) {
-  const Build* b = session_.build();
+  const Build* b = wholeBuild();
   if (!b) return false;
   try {
     fs::create_directories(folder.toStdString());
@@ -311,8 +311,14 @@ void Document::checkExport(const QString& path, core::io::OutputKind kind) const
   ops::checkOutputs({{path.toStdString(), kind, path.toStdString()}}, inputs);
 }
 
+const Build* Document::wholeBuild() {
+  // A preview's characters are solved around one frame only: a file gets the whole take.
+  if (session_.build() && session_.build()->preview) session_.waitForBuild();
+  return session_.build();
+}
+
 bool Document::exportTake(int character, const QString& path, core::OutputUnits units) {
-  const Build* b = session_.build();
+  const Build* b = wholeBuild();
   try {
     if (!b || character < 0 || character >= static_cast<int>(b->characters.size()))
       throw core::InputError(path.toStdString(), 0, "no such character to export");
@@ -330,7 +336,7 @@ bool Document::exportTake(int character, const QString& path, core::OutputUnits 
 }
 
 bool Document::exportScene(const QString& path) {
-  const Build* b = session_.build();
+  const Build* b = wholeBuild();
   try {
     if (!b || b->characters.empty())
       throw core::InputError(path.toStdString(), 0, "no characters to export");

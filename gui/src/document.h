@@ -119,6 +119,8 @@ class Document : public QObject {
   void unitsChanged();
 
  private:
+  // The build shown, after waiting for the whole one when a preview is shown.
+  const Build* wholeBuild();
   void pushScene(const std::optional<scene::Scene>& after, const QString& text);
   void pushSegments(const std::optional<edits::Segments>& after, const QString& text);
 

@@ -98,7 +98,8 @@ bool onlyPlacementChanged(const scene::Scene& last, const scene::Scene& next) {
 }
 
 // A take this long or longer is previewed: shorter ones build whole about as fast as a preview
-// (which solves the IK chunks around the frame shown and the end frames, two or three).
+// (which solves the IK chunk around the frame shown, and an end frame's when the passes that
+// meet it reach there: one or two, once per pass).
 constexpr int kPreviewedFrames = 4 * core::kIkChunkFrames;
 
 // Which preview shows the change from `last` (the scene `build` is of) to `next`, whose
@@ -141,7 +142,7 @@ std::shared_ptr<const Build> placementPreview(const Build& last, const scene::Sc
 
 // `next` built around scene frame `frame` (ops::ComposeOptions::previewFrame): the characters
 // the cache holds whole, the others solved over the IK chunks around the frame only, which are
-// the whole build's there. On CMU 86_01 under 0.2 s. A character the last build has too (the
+// the whole build's there. On CMU 86_01 0.1–0.2 s. A character the last build has too (the
 // same file, placed alike) shows its last result away from the frame until the whole build
 // arrives; a new one shows its pose before the IK there.
 std::shared_ptr<const Build> framesPreview(const Build& last, const scene::Scene& lastScene,

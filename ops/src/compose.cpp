@@ -280,23 +280,29 @@ scene::CharacterSpec CharacterCache::keyOf(const scene::CharacterSpec& spec) {
   return key;
 }
 
+std::string CharacterCache::Files::stampOf(const std::string& path) {
+  std::error_code error;
+  const auto time = std::filesystem::last_write_time(path, error);
+  if (error) return {};  // gone, or never there: never unchanged
+  const auto size = std::filesystem::file_size(path, error);
+  if (error) return {};
+  return std::to_string(time.time_since_epoch().count()) + ":" + std::to_string(size) + ";";
+}
+
 namespace {
 std::string stampsOf(const std::string& motion, const std::string& skeleton) {
-  std::string out;
-  for (const std::string* path : {&motion, &skeleton}) {
-    std::error_code error;
-    const auto time = std::filesystem::last_write_time(*path, error);
-    if (error) return {};  // gone, or never there: never unchanged
-    const auto size = std::filesystem::file_size(*path, error);
-    if (error) return {};
-    out += std::to_string(time.time_since_epoch().count()) + ":" + std::to_string(size) + ";";
-  }
-  return out;
+  const std::string a = CharacterCache::Files::stampOf(motion);
+  const std::string b = CharacterCache::Files::stampOf(skeleton);
+  return a.empty() || b.empty() ? std::string() : a + b;
 }
 }  // namespace
 
-CharacterCache::Files CharacterCache::Files::of(const core::io::Take& take) {
-  return {take.motionPath, take.skeletonPath, stampsOf(take.motionPath, take.skeletonPath)};
+CharacterCache::Files CharacterCache::Files::of(const core::io::Take& take,
+                                                const std::string& motionBefore) {
+  Files out{take.motionPath, take.skeletonPath, stampsOf(take.motionPath, take.skeletonPath)};
+  // Rewritten while it was read: what was read may be neither version.
+  if (motionBefore.empty() || out.stamps.rfind(motionBefore, 0) != 0) out.stamps.clear();
+  return out;
 }
 
 bool CharacterCache::Files::unchanged() const {
@@ -312,14 +318,13 @@ std::shared_ptr<const ComposedCharacter> CharacterCache::find(
   return nullptr;
 }
 
-void CharacterCache::keep(const scene::CharacterSpec& spec, const core::io::Take& read,
+void CharacterCache::keep(const scene::CharacterSpec& spec, const Files& files,
                           std::shared_ptr<const ComposedCharacter> built,
                           const scene::Scene& scene) {
   const scene::CharacterSpec key = keyOf(spec);
-  Files files = Files::of(read);
   const std::lock_guard lock(mutex_);
   std::erase_if(built_, [&](const Entry& e) { return e.key == key; });
-  built_.push_back({key, std::move(files), std::move(built)});
+  built_.push_back({key, files, std::move(built)});
   // The oldest go first, but not the scene's own characters.
   auto inScene = [&](const scene::CharacterSpec& k) {
     return std::any_of(scene.characters.begin(), scene.characters.end(),
@@ -330,24 +335,25 @@ void CharacterCache::keep(const scene::CharacterSpec& spec, const core::io::Take
     it = inScene(it->key) ? it + 1 : built_.erase(it);
 }
 
-std::shared_ptr<const core::io::Take> CharacterCache::findTake(
-    const scene::CharacterSpec& spec) const {
+std::shared_ptr<const core::io::Take> CharacterCache::findTake(const scene::CharacterSpec& spec,
+                                                               Files* files) const {
   const std::lock_guard lock(mutex_);
   for (const TakeEntry& e : takes_)
     if (e.file == spec.file && e.skeleton == spec.skeleton && e.fps == spec.fps &&
-        e.files.unchanged())
+        e.files.unchanged()) {
+      if (files) *files = e.files;
       return e.take;
+    }
   return nullptr;
 }
 
-void CharacterCache::keepTake(const scene::CharacterSpec& spec,
+void CharacterCache::keepTake(const scene::CharacterSpec& spec, const Files& files,
                               std::shared_ptr<const core::io::Take> take) {
-  Files files = Files::of(*take);
   const std::lock_guard lock(mutex_);
   std::erase_if(takes_, [&](const TakeEntry& e) {
     return e.file == spec.file && e.skeleton == spec.skeleton && e.fps == spec.fps;
   });
-  takes_.push_back({spec.file, spec.skeleton, spec.fps, std::move(files), std::move(take)});
+  takes_.push_back({spec.file, spec.skeleton, spec.fps, files, std::move(take)});
   if (takes_.size() > kTakes) takes_.erase(takes_.begin());
 }
 
@@ -375,7 +381,9 @@ ComposedCharacter buildCharacter(const scene::CharacterSpec& spec, core::io::Tak
     request.height = r.height;
     request.method = r.method;
     request.velocityRatio = r.velocityRatio;
-    request.previewFrames = previewFrames;
+    // An exaggeration after it reads the whole retargeted take (its filter, fit and feet), so
+    // only a child left as it is gets a partial retargeting.
+    if (!spec.exaggerate) request.previewFrames = previewFrames;
     RetargetResult result = retarget(take, request);
     take.skeleton = std::move(result.skeleton);
     take.motion = std::move(result.motion);
@@ -423,15 +431,15 @@ ComposedCharacter buildCharacter(const scene::CharacterSpec& spec, core::io::Tak
 }
 
 // A character's frames that lie within `aroundS` of scene frame `frame`, in its own frames
-// (a delayed character's frame f is its take's f − delay).
+// (a delayed character's frame f is its take's f − delay). Not clamped to the take's frames,
+// which a velocity retargeting changes: the IK clamps them.
 core::FrameRange framesAround(const scene::CharacterSpec& spec, const core::io::Take& take,
                               int frame, double aroundS) {
   const double fps = take.motion.fps();
   const int shift = static_cast<int>(std::lround(spec.timeOffsetS * fps));
   const int around = static_cast<int>(std::lround(aroundS * fps));
-  const int last = take.motion.frameCount() - 1;
-  const int first = std::clamp(frame - shift - around, 0, last);
-  return {first, std::clamp(frame - shift + around, first, last)};
+  const int first = std::max(0, frame - shift - around);
+  return {first, std::max(first, frame - shift + around)};
 }
 
 }  // namespace
@@ -451,6 +459,7 @@ ComposeResult compose(const scene::Scene& scene, const ComposeOptions& options) 
   // set is checked against the budget before any character is built.
   std::map<std::tuple<std::string, std::string, double>, std::shared_ptr<const core::io::Take>>
       takes;
+  std::map<std::tuple<std::string, std::string, double>, CharacterCache::Files> read;
   double memory = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const scene::CharacterSpec& spec = scene.characters[i];
@@ -461,12 +470,15 @@ ComposeResult compose(const scene::Scene& scene, const ComposeOptions& options) 
     auto key = std::make_tuple(spec.file, spec.skeleton, spec.fps);
     auto found = takes.find(key);
     if (found == takes.end()) {
+      CharacterCache::Files& files = read[key];
       std::shared_ptr<const core::io::Take> take =
-          caching ? options.cache->findTake(spec) : nullptr;
+          caching ? options.cache->findTake(spec, &files) : nullptr;
       if (!take) {
+        const std::string before = CharacterCache::Files::stampOf(spec.file);
         take = std::make_shared<const core::io::Take>(
             core::io::toBvh(load({spec.file, spec.skeleton, spec.fps})));
-        if (caching) options.cache->keepTake(spec, take);
+        files = CharacterCache::Files::of(*take, before);
+        if (caching) options.cache->keepTake(spec, files, take);
       }
       found = takes.emplace(key, std::move(take)).first;
     }
@@ -500,7 +512,8 @@ ComposeResult compose(const scene::Scene& scene, const ComposeOptions& options) 
         throw core::InputError(scene.path, 0, where + ": " + e.what());
       }
       if (caching && !preview)
-        options.cache->keep(spec, take, std::make_shared<const ComposedCharacter>(c), scene);
+        options.cache->keep(spec, read.at(std::make_tuple(spec.file, spec.skeleton, spec.fps)),
+                            std::make_shared<const ComposedCharacter>(c), scene);
     }
     c.name = spec.name;
     c.placement = scene::placement(spec);

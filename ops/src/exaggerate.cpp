@@ -44,7 +44,29 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   ik.jointLimits = request.jointLimits;
   ik.threads = request.threads;
   ik.progress = request.progress;
-  if (request.previewFrames) ik.solveOnly = {*request.previewFrames};
+  if (request.previewFrames) {
+    ik.solveOnly = {*request.previewFrames};
+    // The passes that meet the end points re-aim a moved joint from its range's first frame to
+    // the end of its return (or of the take, when the edit is carried on): when that reaches
+    // the chunks previewed (their run-in included), their end frames are solved too, so the
+    // passes run as in the whole solve.
+    if (t.fit) {
+      const int frames = take.motion.frameCount();
+      const int chunk = core::kIkChunkFrames;
+      const int from =
+          std::max(0, request.previewFrames->first) / chunk * chunk - core::kIkRunInFrames;
+      const int to = (std::min(frames - 1, request.previewFrames->last) / chunk + 1) * chunk - 1;
+      const core::FitOptions& o = request.fit->options;
+      for (const core::SegmentFit& seg : t.fit->segments) {
+        const int reach =
+            o.after == core::AfterEdit::Carry
+                ? frames - 1
+                : seg.range.last + static_cast<int>(std::ceil(o.blendS * take.motion.fps()));
+        if (seg.range.first <= to && reach >= from)
+          ik.solveOnly.push_back({seg.range.last, seg.range.last});
+      }
+    }
+  }
   std::vector<double> plainWeights;  // the moved joints' weight without the end frames' swell
   if (t.fit) {
     // The joints whose end points were set matter most: the rest of the body gives way. Around

@@ -46,6 +46,8 @@
 #include "test_data.h"
 #include "timeline_strip.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/reader.h"
+#include "trajex/core/kinematics.h"
 #include "trajex/vis/chart_view.h"
 #include "trajex/vis/image_compare.h"
 #include "trajex/vis/offscreen.h"
@@ -814,6 +816,37 @@ TEST_F(Gui, EditsOfALongTakeArePreviewedBeforeTheWholeBuild) {
   EXPECT_EQ(delayed[0]->characters[1].positions.frameCount(),
             shown[1]->characters[1].positions.frameCount() + 60);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
+// A take exported while a preview is on screen is the whole take the build then makes, not the
+// preview's frames around one frame.
+TEST_F(Gui, ATakeExportedDuringAPreviewIsTheWholeTake) {
+  open("asf-amc/86/86_01.amc");
+  window->seek(2000);
+  settle();
+  const QString path = tmp.filePath("during_preview.bvh");
+  bool exported = false;
+  const auto exporting = QObject::connect(&window->session(), &trajex::gui::Session::built, [&] {
+    if (!window->session().build()->preview) return;
+    // As a menu action would, on the next turn of the event loop.
+    QTimer::singleShot(0, window.get(), [&] { exported = window->exportTake(0, path); });
+  });
+  window->setExaggeration("cartoon", 0.1, 0, true);
+  QElapsedTimer clock;
+  clock.start();
+  while (!exported && clock.elapsed() < 20000) QTest::qWait(2);
+  settle();
+  QObject::disconnect(exporting);
+  ASSERT_TRUE(exported);
+  const auto written = trajex::core::io::readTake(path.toStdString());
+  const auto positions = trajex::core::jointPositions(written.skeleton, written.motion);
+  const auto& whole = window->session().build()->characters[0].positions;
+  ASSERT_EQ(positions.frameCount(), whole.frameCount());
+  double worst = 0;
+  for (int f = 0; f < whole.frameCount(); f += 11)
+    for (int j = 0; j < whole.jointCount(); ++j)
+      worst = std::max(worst, (positions.position(j, f) - whole.position(j, f)).norm());
+  EXPECT_LT(worst, 1e-3) << "the BVH's six decimals";
 }
 
 // Cancelling a build whose preview is on screen leaves the last whole result, not the preview.

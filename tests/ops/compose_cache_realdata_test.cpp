@@ -97,12 +97,15 @@ TEST(ComposeCacheRealData, ReusedCharactersAreThoseBuiltFromScratch) {
 }
 
 // A preview around a frame solves the IK chunks there only, and its frames there are the whole
-// build's: for the stretched adult (far from its edit and at its end frame) and for a new child.
+// build's: for the stretched adult (far from its edit, at its end frame, and inside its range
+// where the passes that meet the end point re-aim it) and for a new child.
 TEST(ComposeCacheRealData, APreviewsFramesAreTheWholeBuildsThere) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   const scene::Scene s = adultAndChild(dir + "/asf-amc/86/86_01.amc", dir + "/asf-amc/86/86.asf");
   const ComposeResult whole = compose(s);
-  for (int frame : {2000, 1400}) {
+  // The frame shown, and a stretched frame in a chunk its preview does not solve (or −1).
+  for (const auto& [frame, away] :
+       {std::pair{2000, 1300}, std::pair{1400, 1150}, std::pair{1100, -1}}) {
     SCOPED_TRACE(frame);
     ComposeOptions options;
     options.previewFrame = frame;
@@ -115,7 +118,9 @@ TEST(ComposeCacheRealData, APreviewsFramesAreTheWholeBuildsThere) {
           1e-9)
           << s.characters[i].name;
     // Away from it (another chunk), the input's pose: not the stretched arm.
-    EXPECT_GT(largestGap(preview.characters[0], whole.characters[0], 1150, 1150), 0.1);
+    if (away >= 0) {
+      EXPECT_GT(largestGap(preview.characters[0], whole.characters[0], away, away), 0.1);
+    }
   }
 }
 

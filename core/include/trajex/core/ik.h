@@ -51,8 +51,10 @@ FootContacts detectFootContacts(const Skeleton& skeleton, const Trajectories& po
 double footSkate(const FootContacts& contacts, const Trajectories& positions, double fps);
 
 inline constexpr int kDenseIkUnknowns = 240;
-// Frames solved in sequence from one cold start; chunks are independent of each other.
+// Frames solved in sequence from one cold start; chunks are independent of each other. Each
+// starts kIkRunInFrames early and discards those, so it joins the chunk before without a seam.
 inline constexpr int kIkChunkFrames = 240;
+inline constexpr int kIkRunInFrames = 24;
 inline constexpr double kExaggeratedFootSpeedLimit = 1.15;  // within the 1.2 the tests check
 
 enum class IkLinearSolver {

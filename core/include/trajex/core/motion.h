@@ -51,6 +51,10 @@ class Motion {
   // Frames first … first + count − 1 copied from `other`, a motion of the same skeleton and
   // frame count.
   void copyFrames(const Motion& other, int first, int count);
+  // Where a joint's rotation channels jump by more than half a turn from frame − 1 to `frame`
+  // (frames set or copied after others encoded apart), that joint's frames from `frame` on are
+  // encoded again from their rotations, continuing from frame − 1: no 360° jumps in a BVH.
+  void mendChannels(const Skeleton& skeleton, int frame);
 
   // This motion's rotations (channels and decoded) on `skeleton`, a BVH-compatible skeleton with
   // the same joints and channels (another one's proportions), with other translations (joint-

@@ -71,25 +71,31 @@ struct ComposeResult {
 // threads.
 class CharacterCache {
  public:
+  // The files a take was read from, and their modification times and sizes as it was read
+  // (none when they changed meanwhile: never unchanged).
+  struct Files {
+    std::string motion, skeleton, stamps;
+    // `motionBefore`: stampOf(the spec's file) taken before reading it.
+    static Files of(const core::io::Take& take, const std::string& motionBefore);
+    static std::string stampOf(const std::string& path);
+    bool unchanged() const;
+  };
+
   std::shared_ptr<const ComposedCharacter> find(const scene::CharacterSpec& spec) const;
-  // Keeps `built`, made from `read`, dropping the oldest beyond `scene`'s characters and kSpare
-  // more.
-  void keep(const scene::CharacterSpec& spec, const core::io::Take& read,
+  // Keeps `built`, made from a take read from `files`, dropping the oldest beyond `scene`'s
+  // characters and kSpare more.
+  void keep(const scene::CharacterSpec& spec, const Files& files,
             std::shared_ptr<const ComposedCharacter> built, const scene::Scene& scene);
   // Takes read before, in the BVH layout, by file, skeleton and frame rate: the last kTakes.
-  std::shared_ptr<const core::io::Take> findTake(const scene::CharacterSpec& spec) const;
-  void keepTake(const scene::CharacterSpec& spec, std::shared_ptr<const core::io::Take> take);
+  std::shared_ptr<const core::io::Take> findTake(const scene::CharacterSpec& spec,
+                                                 Files* files = nullptr) const;
+  void keepTake(const scene::CharacterSpec& spec, const Files& files,
+                std::shared_ptr<const core::io::Take> take);
   void clear();
 
  private:
   static constexpr std::size_t kSpare = 2;  // for an undo followed by another edit
   static scene::CharacterSpec keyOf(const scene::CharacterSpec& spec);
-  // The files a take was read from, and their modification times and sizes then.
-  struct Files {
-    std::string motion, skeleton, stamps;
-    static Files of(const core::io::Take& take);
-    bool unchanged() const;
-  };
   struct Entry {
     scene::CharacterSpec key;
     Files files;
@@ -113,8 +119,9 @@ struct ComposeOptions {
   std::function<bool(double)> progress;
   CharacterCache* cache = nullptr;  // characters reused from it, and those built kept in it
   // A preview: the characters not in the cache are solved only over the frames within
-  // previewAroundS of this scene frame (IK chunks exact there, the input's pose elsewhere;
-  // ExaggerateRequest::previewFrames) and not kept in the cache. Ignored with contacts.
+  // previewAroundS of this scene frame (the IK chunks there as the whole build solves them, the
+  // input's pose elsewhere; ExaggerateRequest::previewFrames; a child that is exaggerated too is
+  // retargeted whole) and not kept in the cache. Ignored with contacts.
   std::optional<int> previewFrame;
   double previewAroundS = 0.25;
 };

@@ -32,8 +32,9 @@ struct ExaggerateRequest {
   double movedJointWeight = kMovedJointWeight;
   // A preview: the IK solved only around these frames (core::IkOptions::solveOnly), where it is
   // the whole solve's; the result elsewhere is the input's pose and the report covers the
-  // frames solved. The passes that meet the end points run for end frames among those solved
-  // (elsewhere they change only frames near the end frame's range).
+  // frames solved. The end frames are solved too where the passes that meet the end points
+  // re-aim frames there, so those run as in the whole solve (whether held feet then take the
+  // plain weights is decided on the frames solved).
   std::optional<core::FrameRange> previewFrames;
   // Chunks of IK frames done and their total; returning false cancels (core::IkCancelled).
   std::function<bool(int done, int total)> progress;
