@@ -809,12 +809,20 @@ TEST_F(Gui, EditsOfALongTakeArePreviewedBeforeTheWholeBuild) {
       placedWorst =
           std::max(placedWorst, (placedPreview.position(j, f) - placedWhole.position(j, f)).norm());
   EXPECT_LT(placedWorst, 1e-6);
-  // In time too: the characters the last build made are placed again, nothing solved.
+  // In time too: the child the last build made, placed again (trajex_gui_bench times it) — its
+  // poses the same, 60 frames later, moved rigidly.
   const auto delayed = buildsShownBy([&] { window->placeCharacter(1, 0, -30, 20, 0.5); });
   ASSERT_EQ(delayed.size(), 1u);
-  EXPECT_LT(delayed[0]->seconds, 0.1);
-  EXPECT_EQ(delayed[0]->characters[1].positions.frameCount(),
-            shown[1]->characters[1].positions.frameCount() + 60);
+  const auto& later = delayed[0]->characters[1].positions;
+  const auto& earlier = shown[1]->characters[1].positions;
+  ASSERT_EQ(later.frameCount(), earlier.frameCount() + 60);
+  double shape = 0;
+  for (int f = 0; f < earlier.frameCount(); f += 13)
+    for (int j = 1; j < earlier.jointCount(); ++j)
+      shape =
+          std::max(shape, std::abs((later.position(j, f + 60) - later.position(0, f + 60)).norm() -
+                                   (earlier.position(j, f) - earlier.position(0, f)).norm()));
+  EXPECT_LT(shape, 1e-9);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
