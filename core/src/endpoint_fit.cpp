@@ -294,6 +294,13 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
   return result;
 }
 
+FrameRange shiftedFrames(const FitOptions& options, double fps, const FrameRange& range,
+                         int frames) {
+  const EditWindow window = editWindow(options, fps, range, frames);
+  return {range.first,
+          window.after == AfterEdit::Carry ? frames - 1 : range.last + window.blend - 1};
+}
+
 void shiftEndPoint(Trajectories& positions, double fps, int joint, const FrameRange& range,
                    const Eigen::Vector3d& shift, const FitOptions& options) {
   checkRange(positions, range);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 #include "trajex/core/error.h"
@@ -287,9 +288,7 @@ void Motion::copyFrames(const Motion& other, int first, int count) {
     const auto at = static_cast<std::ptrdiff_t>(j) * frames_ + first;
     std::copy_n(other.rotations_.begin() + at, count, rotations_.begin() + at);
   }
-  const int slots = static_cast<int>(translations_.size() /
-                                     std::max<std::size_t>(1, static_cast<std::size_t>(frames_)));
-  for (int s = 0; s < slots; ++s) {
+  for (int s = 0; s < translationSlots(); ++s) {
     const auto at = static_cast<std::ptrdiff_t>(s) * frames_ + first;
     std::copy_n(other.translations_.begin() + at, count, translations_.begin() + at);
   }
@@ -322,27 +321,9 @@ Motion Motion::placed(const Skeleton& skeleton, const Eigen::Isometry3d& where, 
         }
       return fromPose(skeleton, frameTime_, rotations, translations);
     }
-  Motion m;
-  m.frames_ = frames;
-  m.joints_ = joints_;
-  m.frameTime_ = frameTime_;
-  m.decoded_ = true;
-  m.translationSlot_ = translationSlot_;
-  m.restOffsets_ = restOffsets_;
-  m.channels_.resize(frames, channels_.cols());
-  for (int f = 0; f < frames; ++f) m.channels_.row(f) = channels_.row(source(f));
-  m.rotations_.resize(static_cast<std::size_t>(joints_) * frames);
-  for (int j = 0; j < joints_; ++j)
-    for (int f = 0; f < frames; ++f)
-      m.rotations_[static_cast<std::size_t>(j) * frames + f] = localRotation(j, source(f));
-  int slots = 0;
-  for (int s : translationSlot_) slots = std::max(slots, s + 1);
-  m.translations_.resize(static_cast<std::size_t>(slots) * frames);
-  for (int j = 0; j < joints_; ++j)
-    if (translationSlot_[j] >= 0)
-      for (int f = 0; f < frames; ++f)
-        m.translations_[static_cast<std::size_t>(translationSlot_[j]) * frames + f] =
-            localTranslation(j, source(f));
+  std::vector<int> from(static_cast<std::size_t>(frames));
+  for (int f = 0; f < frames; ++f) from[f] = source(f);
+  Motion m = remapped(from);
   if (!turned && !moved) return m;
   for (int r : skeleton.roots()) {
     std::vector<Eigen::Quaterniond> rotations(static_cast<std::size_t>(frames));
@@ -368,25 +349,32 @@ std::size_t Motion::memoryBytes() const {
 Motion Motion::slice(int first, int count) const {
   if (first < 0 || count < 0 || first + count > frames_)
     throw std::out_of_range("frame range outside the motion");
+  std::vector<int> from(static_cast<std::size_t>(count));
+  std::iota(from.begin(), from.end(), first);
+  return remapped(from);
+}
+
+Motion Motion::remapped(const std::vector<int>& from) const {
+  const int frames = static_cast<int>(from.size());
   Motion m;
-  m.frames_ = count;
+  m.frames_ = frames;
   m.joints_ = joints_;
   m.frameTime_ = frameTime_;
   m.decoded_ = decoded_;
-  m.channels_ = channels_.middleRows(first, count);
   m.translationSlot_ = translationSlot_;
   m.restOffsets_ = restOffsets_;
-  m.rotations_.resize(static_cast<std::size_t>(joints_) * count);
+  m.channels_.resize(frames, channels_.cols());
+  for (int f = 0; f < frames; ++f) m.channels_.row(f) = channels_.row(from[f]);
+  m.rotations_.resize(static_cast<std::size_t>(joints_) * frames);
   for (int j = 0; j < joints_; ++j)
-    for (int f = 0; f < count; ++f)
-      m.rotations_[static_cast<std::size_t>(j) * count + f] = localRotation(j, first + f);
-  int slots = 0;
-  for (int s : translationSlot_) slots = std::max(slots, s + 1);
-  m.translations_.resize(static_cast<std::size_t>(slots) * count);
-  for (int s = 0; s < slots; ++s)
-    for (int f = 0; f < count; ++f)
-      m.translations_[static_cast<std::size_t>(s) * count + f] =
-          translations_[static_cast<std::size_t>(s) * frames_ + first + f];
+    for (int f = 0; f < frames; ++f)
+      m.rotations_[static_cast<std::size_t>(j) * frames + f] = localRotation(j, from[f]);
+  const int slots = translationSlots();
+  m.translations_.resize(static_cast<std::size_t>(slots) * frames);
+  for (int t = 0; t < slots; ++t)
+    for (int f = 0; f < frames; ++f)
+      m.translations_[static_cast<std::size_t>(t) * frames + f] =
+          translations_[static_cast<std::size_t>(t) * frames_ + from[f]];
   return m;
 }
 

@@ -326,9 +326,10 @@ void CharacterCache::keep(const scene::CharacterSpec& spec, const Files& files,
   std::erase_if(built_, [&](const Entry& e) { return e.key == key; });
   built_.push_back({key, files, std::move(built)});
   // The oldest go first, but not the scene's own characters.
+  std::vector<scene::CharacterSpec> sceneKeys;
+  for (const scene::CharacterSpec& c : scene.characters) sceneKeys.push_back(keyOf(c));
   auto inScene = [&](const scene::CharacterSpec& k) {
-    return std::any_of(scene.characters.begin(), scene.characters.end(),
-                       [&](const scene::CharacterSpec& c) { return keyOf(c) == k; });
+    return std::find(sceneKeys.begin(), sceneKeys.end(), k) != sceneKeys.end();
   };
   for (auto it = built_.begin();
        built_.size() > scene.characters.size() + kSpare && it != built_.end();)

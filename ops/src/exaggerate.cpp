@@ -56,13 +56,10 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
       const int from =
           std::max(0, request.previewFrames->first) / chunk * chunk - core::kIkRunInFrames;
       const int to = (std::min(frames - 1, request.previewFrames->last) / chunk + 1) * chunk - 1;
-      const core::FitOptions& o = request.fit->options;
       for (const core::SegmentFit& seg : t.fit->segments) {
-        const int reach =
-            o.after == core::AfterEdit::Carry
-                ? frames - 1
-                : seg.range.last + static_cast<int>(std::ceil(o.blendS * take.motion.fps()));
-        if (seg.range.first <= to && reach >= from)
+        const core::FrameRange shifted =
+            core::shiftedFrames(request.fit->options, take.motion.fps(), seg.range, frames);
+        if (shifted.first <= to && std::max(shifted.last, seg.range.last) >= from)
           ik.solveOnly.push_back({seg.range.last, seg.range.last});
       }
     }

@@ -201,25 +201,23 @@ double largestGap(const Trajectories& a, const Trajectories& b, int first, int l
   return worst;
 }
 
-// CMU 86_01 (4,579 frames, 20 IK chunks) and its cartoon-filtered trajectories.
-struct CartoonTake86_01 {
-  explicit CartoonTake86_01(const std::string& dir)
-      : take(io::readTake(dir + "/asf-amc/86/86_01.amc")),
-        positions(jointPositions(take.skeleton, take.motion)),
-        targets(cartoonFilter(positions, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps())) {}
+// CMU 86_01 (4,579 frames, 20 IK chunks), its positions and its cartoon-filtered trajectories.
+class IkOn86_01 : public testing::Test {
+ protected:
+  void SetUp() override {
+    TRAJEX_REQUIRE_REAL_DATA(dir);
+    take = io::readTake(dir + "/asf-amc/86/86_01.amc");
+    p = jointPositions(take.skeleton, take.motion);
+    targets = cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+  }
   io::Take take;
-  Trajectories positions, targets;
+  Trajectories p, targets;
 };
 
 // A preview solves only the chunks of frames around the one on screen (IkOptions::solveOnly)
 // and gets there exactly what the whole solve gets, held feet and all (their holds are planned
 // over the whole take first); the other frames keep the input's pose and stay out of the report.
-TEST(IkRealData, SolvingSomeFramesGivesTheWholeSolvesFramesThere) {
-  TRAJEX_REQUIRE_REAL_DATA(dir);
-  const CartoonTake86_01 t(dir);
-  const io::Take& take = t.take;
-  const Trajectories& p = t.positions;
-  const Trajectories& targets = t.targets;
+TEST_F(IkOn86_01, SolvingSomeFramesGivesTheWholeSolvesFramesThere) {
   IkOptions options;
   options.keepFeet = true;
   options.footSpeedLimit = kExaggeratedFootSpeedLimit;
@@ -246,12 +244,7 @@ TEST(IkRealData, SolvingSomeFramesGivesTheWholeSolvesFramesThere) {
 
 // A second solve with some targets re-aimed (the passes that meet end points) re-solves only the
 // chunks whose goals changed, and its result is what a fresh solve gives.
-TEST(IkRealData, ASolveAfterAnotherReSolvesOnlyWhatChanged) {
-  TRAJEX_REQUIRE_REAL_DATA(dir);
-  const CartoonTake86_01 t(dir);
-  const io::Take& take = t.take;
-  const Trajectories& p = t.positions;
-  const Trajectories& targets = t.targets;
+TEST_F(IkOn86_01, ASolveAfterAnotherReSolvesOnlyWhatChanged) {
   IkOptions options;
   options.keepFeet = true;
   const IkResult first = solveIk(take.skeleton, take.motion, targets, options);

@@ -174,6 +174,27 @@ class Gui : public ::testing::Test {
     QObject::disconnect(watching);
     return shown;
   }
+  // Makes `edit` and runs `atPreview` once its first preview is on screen, on the next turn of
+  // the event loop as a menu action would, with events flowing until it has run (settle()
+  // would wait on the build and let it finish first); then settles. False when no preview came.
+  bool atFirstPreview(const std::function<void()>& edit, const std::function<void()>& atPreview) {
+    bool previewed = false, ran = false;
+    const auto watching = QObject::connect(&window->session(), &trajex::gui::Session::built, [&] {
+      if (previewed || !window->session().build()->preview) return;
+      previewed = true;
+      QTimer::singleShot(0, window.get(), [&] {
+        atPreview();
+        ran = true;
+      });
+    });
+    edit();
+    QElapsedTimer clock;
+    clock.start();
+    while (!ran && clock.elapsed() < 20000) QTest::qWait(2);
+    settle();
+    QObject::disconnect(watching);
+    return ran;
+  }
   int characters() const { return static_cast<int>(window->session().build()->characters.size()); }
 
   std::unique_ptr<MainWindow> window;
@@ -834,17 +855,8 @@ TEST_F(Gui, ATakeExportedDuringAPreviewIsTheWholeTake) {
   settle();
   const QString path = tmp.filePath("during_preview.bvh");
   bool exported = false;
-  const auto exporting = QObject::connect(&window->session(), &trajex::gui::Session::built, [&] {
-    if (!window->session().build()->preview) return;
-    // As a menu action would, on the next turn of the event loop.
-    QTimer::singleShot(0, window.get(), [&] { exported = window->exportTake(0, path); });
-  });
-  window->setExaggeration("cartoon", 0.1, 0, true);
-  QElapsedTimer clock;
-  clock.start();
-  while (!exported && clock.elapsed() < 20000) QTest::qWait(2);
-  settle();
-  QObject::disconnect(exporting);
+  ASSERT_TRUE(atFirstPreview([&] { window->setExaggeration("cartoon", 0.1, 0, true); },
+                             [&] { exported = window->exportTake(0, path); }));
   ASSERT_TRUE(exported);
   const auto written = trajex::core::io::readTake(path.toStdString());
   const auto positions = trajex::core::jointPositions(written.skeleton, written.motion);
@@ -863,20 +875,8 @@ TEST_F(Gui, CancellingAfterAPreviewShowsTheLastWholeResult) {
   window->seek(2000);
   settle();
   const auto before = window->session().sharedBuild();
-  bool previewed = false;
-  const auto cancelling = QObject::connect(&window->session(), &trajex::gui::Session::built, [&] {
-    if (!window->session().build()->preview) return;
-    previewed = true;
-    window->session().cancel();
-  });
-  window->setExaggeration("cartoon", 0.1, 0, true);
-  // Events flowing (settle() waits on the build, which would let it finish first).
-  QElapsedTimer clock;
-  clock.start();
-  while (!previewed && clock.elapsed() < 10000) QTest::qWait(2);
-  settle();
-  QObject::disconnect(cancelling);
-  ASSERT_TRUE(previewed);
+  ASSERT_TRUE(atFirstPreview([&] { window->setExaggeration("cartoon", 0.1, 0, true); },
+                             [&] { window->session().cancel(); }));
   EXPECT_FALSE(window->session().build()->preview);
   EXPECT_EQ(window->session().sharedBuild(), before);
 }

@@ -125,6 +125,10 @@ FitResult fitEndPoints(const Trajectories& positions, double fps, const FrameRan
 // handed back to a fitted curve, so the next solve lands on the end point.
 void shiftEndPoint(Trajectories& positions, double fps, int joint, const FrameRange& range,
                    const Eigen::Vector3d& shift, const FitOptions& options = {});
+// The frames shiftEndPoint changes in a take of `frames` frames: range.first to the end of the
+// return (or of the take, when the edit is carried on).
+FrameRange shiftedFrames(const FitOptions& options, double fps, const FrameRange& range,
+                         int frames);
 
 // Targets P_k = j_k(a) + K·(j_k(b) − j_k(a)) for the given joints (all joints when empty),
 // applied to each range in turn; each range starts where the previous result left the body.

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -106,6 +107,14 @@ class Motion {
   void decode(const Skeleton& skeleton);
 
  private:
+  // A copy whose frame f is this motion's frame from[f].
+  Motion remapped(const std::vector<int>& from) const;
+  // How many joints' translations are animated (their slots in translations_).
+  int translationSlots() const {
+    int count = 0;
+    for (int slot : translationSlot_) count = std::max(count, slot + 1);
+    return count;
+  }
   // Encodes frames firstFrame… of a joint's rotations (continuous Euler angles) or translations
   // into the channels and keeps them as the decoded values.
   void encodeRotations(const Skeleton& skeleton, int joint, int firstFrame,
