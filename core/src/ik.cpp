@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "trajex/core/bvh_layout.h"
@@ -837,9 +838,12 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     throw std::logic_error("IK foot hold scale: one per frame");
 
   // Work on the BVH layout of the take (identical world motion); limits come from the original.
-  const SkeletalMotion bvh = toBvhLayout(skeleton, original);
-  const Skeleton& s = bvh.skeleton;
-  const Motion& m0 = bvh.motion;
+  // A take in that layout already (every take trajex::ops reads) is used as it is: a copy of
+  // CMU 86_01 costs a few milliseconds per pass of an edit.
+  std::optional<SkeletalMotion> converted;
+  if (!skeleton.isBvhCompatible()) converted = toBvhLayout(skeleton, original);
+  const Skeleton& s = converted ? converted->skeleton : skeleton;
+  const Motion& m0 = converted ? converted->motion : original;
   const Model model = buildModel(s, options.linearSolver);
   LimitProjector limits{&skeleton, options.jointLimits};
   const int frames = original.frameCount();
@@ -858,7 +862,13 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     for (int f = 0; f < frames; ++f)
       for (int j = 0; j < n; ++j) weight[static_cast<std::size_t>(f) * n + j] = baseWeight[j];
   }
-  const Trajectories originalPositions = jointPositions(s, m0);
+  if (options.inputPositions &&
+      (options.inputPositions->frameCount() != frames || options.inputPositions->jointCount() != n))
+    throw std::logic_error("IK input positions: one trajectory per joint and one row per frame");
+  const Trajectories computedPositions =
+      options.inputPositions ? Trajectories() : jointPositions(s, m0);
+  const Trajectories& originalPositions =
+      options.inputPositions ? *options.inputPositions : computedPositions;
   const FootContacts contacts =
       options.contacts.feet.empty()
           ? detectFootContacts(skeleton, originalPositions, original.fps())

@@ -44,6 +44,10 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   ik.jointLimits = request.jointLimits;
   ik.threads = request.threads;
   ik.progress = request.progress;
+  // Each pass solves from the same input: its positions and planted feet found once.
+  ik.inputPositions = &positions;
+  if (request.keepFeet)
+    ik.contacts = core::detectFootContacts(take.skeleton, positions, take.motion.fps());
   if (request.previewFrames) {
     ik.solveOnly = {*request.previewFrames};
     // The passes that meet the end points re-aim a moved joint from its range's first frame to

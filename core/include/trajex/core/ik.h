@@ -98,6 +98,9 @@ struct IkOptions {
   // re-aims some of them): the chunks whose goals and weights equal its own are taken from it
   // instead of solved again, which gives the same result, since chunks are solved alone.
   const IkResult* previous = nullptr;
+  // The joint positions of the original motion, when the caller has them already (each pass of
+  // an edit does): not computed again. Trusted to be those positions, like `previous`.
+  const Trajectories* inputPositions = nullptr;
   IkLinearSolver linearSolver = IkLinearSolver::Auto;
   // Called after each chunk of frames with the chunks done and their total, from whichever
   // thread solved it (so it must be thread-safe); returning false stops the solve, which then
