@@ -20,7 +20,7 @@ namespace trajex::core {
 namespace {
 
 TEST(IkRealData, ReportsProgressAndCanBeCancelled) {
-  // The bundled walk: 960 frames, four chunks of 240.
+  // The bundled walk: 960 frames, eight chunks of 120.
   const io::Take take = io::readTake(test::projectDataDir() + "/demo/walk.bvh");
   const Trajectories p = jointPositions(take.skeleton, take.motion);
   std::atomic<int> calls{0}, lastTotal{0};
@@ -33,8 +33,10 @@ TEST(IkRealData, ReportsProgressAndCanBeCancelled) {
     return true;
   };
   const IkResult whole = solveIk(take.skeleton, take.motion, p, options);
-  EXPECT_EQ(calls, 4);
-  EXPECT_EQ(lastTotal, 4);
+  const int chunks = (take.motion.frameCount() + kIkChunkFrames - 1) / kIkChunkFrames;
+  EXPECT_EQ(take.motion.frameCount(), 960);
+  EXPECT_EQ(calls, chunks);
+  EXPECT_EQ(lastTotal, chunks);
   // Two threads and a progress callback change nothing in the result.
   IkOptions plain;
   plain.threads = 1;
@@ -201,7 +203,7 @@ double largestGap(const Trajectories& a, const Trajectories& b, int first, int l
   return worst;
 }
 
-// CMU 86_01 (4,579 frames, 20 IK chunks), its positions and its cartoon-filtered trajectories.
+// CMU 86_01 (4,579 frames, 39 IK chunks), its positions and its cartoon-filtered trajectories.
 class IkOn86_01 : public testing::Test {
  protected:
   void SetUp() override {
@@ -227,10 +229,11 @@ TEST_F(IkOn86_01, SolvingSomeFramesGivesTheWholeSolvesFramesThere) {
     chunks = total;
     return true;
   };
-  options.solveOnly = {{1970, 2030}};  // within chunk 8: frames 1920–2159
+  options.solveOnly = {{1970, 2030}};  // within chunk 16: frames 1920–2039
+  const int first = 1970 / kIkChunkFrames * kIkChunkFrames, last = first + kIkChunkFrames;
+  ASSERT_LT(2030, last);
   const IkResult some = solveIk(take.skeleton, take.motion, targets, options);
   EXPECT_EQ(chunks, 1);
-  const int first = 8 * kIkChunkFrames, last = 9 * kIkChunkFrames;
   EXPECT_EQ(largestGap(some.positions, whole.positions, first, last), 0.0);
   // Elsewhere the input's pose, in the same layout as the whole solve's.
   EXPECT_LT(largestGap(some.positions, p, 0, first), 1e-9);
@@ -250,7 +253,7 @@ TEST_F(IkOn86_01, ASolveAfterAnotherReSolvesOnlyWhatChanged) {
   const IkResult first = solveIk(take.skeleton, take.motion, targets, options);
   Trajectories aimed = targets;
   const int wrist = *take.skeleton.find("rwrist");
-  for (int f = 1300; f <= 1400; ++f)
+  for (int f = 1340; f <= 1400; ++f)
     aimed.setPosition(wrist, f, aimed.position(wrist, f) + Eigen::Vector3d(0.5, 0.2, 0));
   const IkResult fresh = solveIk(take.skeleton, take.motion, aimed, options);
   std::atomic<int> chunks{0};
@@ -260,13 +263,34 @@ TEST_F(IkOn86_01, ASolveAfterAnotherReSolvesOnlyWhatChanged) {
   };
   options.previous = &first;
   const IkResult again = solveIk(take.skeleton, take.motion, aimed, options);
-  EXPECT_EQ(chunks, 1) << "frames 1300–1400 lie in chunk 5 (1200–1439) alone";
+  EXPECT_EQ(chunks, 1) << "frames 1340–1400 lie in chunk 11 (1320–1439) alone, and before "
+                          "chunk 12's run-in (from 1416)";
   EXPECT_EQ(largestGap(again.positions, fresh.positions, 0, p.frameCount()), 0.0);
   for (int j = 0; j < p.jointCount(); ++j)
     for (int f = 0; f < p.frameCount(); f += 97)
       EXPECT_TRUE(
           again.motion.localRotation(j, f).isApprox(fresh.motion.localRotation(j, f), 1e-12));
   EXPECT_LT((again.motion.channels() - fresh.motion.channels()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The input's positions and planted feet handed in (as each pass of an edit hands them) give the
+// solve it makes from its own; positions of the wrong size are refused.
+TEST(IkRealData, InputPositionsAndContactsGivenAreThoseItWouldFind) {
+  TRAJEX_REQUIRE_REAL_DATA(dir);
+  const io::Take take = io::readTake(dir + "/asf-amc/02/02_01.amc");
+  const Trajectories p = jointPositions(take.skeleton, take.motion);
+  const Trajectories targets = cartoonFilter(p, {0.1, SigmaUnit::Seconds}, 0.01, take.motion.fps());
+  IkOptions options;
+  options.keepFeet = true;
+  const IkResult own = solveIk(take.skeleton, take.motion, targets, options);
+  options.inputPositions = &p;
+  options.contacts = detectFootContacts(take.skeleton, p, take.motion.fps());
+  const IkResult given = solveIk(take.skeleton, take.motion, targets, options);
+  EXPECT_EQ(given.positions.data(), own.positions.data());
+  EXPECT_EQ(given.report.footSkateResult, own.report.footSkateResult);
+  const Trajectories shorter(p.jointCount(), p.frameCount() - 1);
+  options.inputPositions = &shorter;
+  EXPECT_THROW(solveIk(take.skeleton, take.motion, targets, options), std::logic_error);
 }
 
 TEST(IkRealData, KeepingFeetPlantedReducesFootSkate) {

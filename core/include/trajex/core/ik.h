@@ -53,7 +53,7 @@ double footSkate(const FootContacts& contacts, const Trajectories& positions, do
 inline constexpr int kDenseIkUnknowns = 240;
 // Frames solved in sequence from one cold start; chunks are independent of each other. Each
 // starts kIkRunInFrames early and discards those, so it joins the chunk before without a seam.
-inline constexpr int kIkChunkFrames = 240;
+inline constexpr int kIkChunkFrames = 120;
 inline constexpr int kIkRunInFrames = 24;
 inline constexpr double kExaggeratedFootSpeedLimit = 1.15;  // within the 1.2 the tests check
 
