@@ -22,7 +22,8 @@ namespace trajex::gui {
 
 class UiSteps;
 // The keys of the UI thread's steps after an edit (UiSteps::post).
-enum UiStep { UiStepScene, UiStepPlots, UiStepWarmUp };
+// UiStepPlotWarmUp + plot for each plot.
+enum UiStep { UiStepScene, UiStepPlots, UiStepWarmUp, UiStepPlotWarmUp };
 
 class Document : public QObject {
   Q_OBJECT

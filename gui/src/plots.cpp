@@ -1,5 +1,7 @@
 #include "plots.h"
 
+#include <vtkRenderer.h>
+
 #include <QDateTime>
 #include <QEvent>
 #include <QMenu>
@@ -39,6 +41,9 @@ Plots::Plots(Document& document, Playback& playback, VtkSurface surface, QWidget
       if (std::isfinite(t) && dt > 0) document_.setFrame(static_cast<int>(std::lround(t / dt)));
     };
     VtkBridge& vtk = views_[p]->vtk();
+    connect(&vtk, &VtkBridge::painted, this, [this, p] {
+      if (!warmedUp_[p]) document_.steps().post(UiStepPlotWarmUp + p, [this, p] { warmUp(p); });
+    });
     connect(&vtk, &VtkBridge::clicked, this, seek);
     connect(&vtk, &VtkBridge::scrubbed, this, seek);
     connect(&vtk, &VtkBridge::wheeled, this,
@@ -138,6 +143,30 @@ void Plots::rebuildNext() {
   invalidate(0);  // the rest in the next steps
 }
 
+void Plots::warmUp(int plot) {
+  // A chart's first paint with lines, bands and text compiles the GL programs they are drawn
+  // with (Mesa's software rasterizer): on CMU 86_01 the first trajectory chart of an opened take
+  // took 50 ms to paint, later ones 20-40 ms. They are compiled here, in a paint of the empty
+  // view before any take is opened, and erased in the same paint.
+  if (warmedUp_[plot]) return;
+  warmedUp_[plot] = true;
+  // Not while a take is on its way (one opened at launch): its own first chart compiles them,
+  // and drawing another first would only hold its build up.
+  if (document_.session().busy() || document_.build()) return;
+  auto chart = std::make_unique<vis::ChartView>(views_[plot]->devicePixelRatioF());
+  const std::vector<double> x = {0, 1, 2}, y = {0, 1, 0};
+  chart->addLine("solid", x, y, {0.2, 0.4, 0.8}, 2.5);
+  chart->addLine("dashed", x, y, {0.8, 0.4, 0.2}, 1.5, true);
+  chart->addBand(0.5, 1, {0.9, 0.9, 0.5}, "band");
+  chart->addVerticalLine(1.5, {0, 0, 0});
+  chart->setTitle("trajex");
+  chart->setAxisTitles("time (s)", "position (cm)");
+  chart->finish();
+  views_[plot]->vtk().warmUp(chart->renderer(), true);
+  warmCharts_[plot] = std::move(chart);
+  document_.steps().awaitPaint(*views_[plot]);
+}
+
 void Plots::requestResponse() {
   auto build = document_.session().sharedBuild();
   if (!build || document_.scene().characters.empty()) return;
@@ -174,6 +203,9 @@ void Plots::install(int plot, std::unique_ptr<vis::ChartView> chart) {
   }
   views_[plot]->setRenderer(chart->renderer());
   charts_[plot] = std::move(chart);
+  // A chart of a take compiles what the warm-up would have (a take opened at launch).
+  warmedUp_[plot] = true;
+  warmCharts_[plot].reset();
 }
 
 void Plots::showRange(int plot, vis::ChartView::Range range) {

@@ -52,6 +52,8 @@ class Plots : public QObject {
  private:
   void invalidate(unsigned plots);  // bits 1 << Plot
   void rebuildNext();
+  // Once the empty view is on screen: a small chart drawn there once (see plots.cpp).
+  void warmUp(int plot);
   void rebuild(int plot);
   void requestResponse();
   void install(int plot, std::unique_ptr<vis::ChartView> chart);
@@ -69,6 +71,8 @@ class Plots : public QObject {
   Playback& playback_;
   VtkViewWidget* views_[Count] = {};
   std::unique_ptr<vis::ChartView> charts_[Count];
+  bool warmedUp_[Count] = {};
+  std::unique_ptr<vis::ChartView> warmCharts_[Count];  // until the view's first chart
   int decimatedFor_[Count] = {};  // the line samples (pixels) each chart was fitted to
   // Zoomed or panned by the user: the times shown, and the values (dropped when what the plot
   // shows changes: its unit, joint or σ).

@@ -88,8 +88,9 @@ void VtkBridge::requestPlayhead() {
   surface_.schedulePaint();
 }
 
-void VtkBridge::warmUp(vtkSmartPointer<vtkRenderer> renderer) {
+void VtkBridge::warmUp(vtkSmartPointer<vtkRenderer> renderer, bool drawsPixels) {
   warmUp_ = std::move(renderer);
+  warmUpDrawsPixels_ = drawsPixels;
   surface_.schedulePaint();
 }
 
@@ -175,6 +176,18 @@ void VtkBridge::paint() {
     window_->AddRenderer(warmUp_);
     window_->Render();
     window_->RemoveRenderer(warmUp_);
+    if (warmUpDrawsPixels_) {
+      // What it drew is drawn over: by the view's own scene, or in an empty view by a renderer
+      // that only erases.
+      if (kept.empty()) {
+        auto blank = vtkSmartPointer<vtkRenderer>::New();
+        window_->AddRenderer(blank);
+        window_->Render();
+        window_->RemoveRenderer(blank);
+      } else {
+        needsRender_ = true;
+      }
+    }
     for (auto& r : kept) window_->AddRenderer(r);
     warmUp_ = nullptr;
   }

@@ -65,10 +65,11 @@ class VtkBridge : public QObject {
   void requestRender();
   // Only the playhead moved: the next paint shows the last frame again with the playhead.
   void requestPlayhead();
-  // The next paint also renders `renderer` (whose props must draw nothing visible) over the
-  // last frame, in a paint of its own: the GL programs its props need are compiled then,
-  // before a scene that needs them arrives, instead of in that scene's first paint.
-  void warmUp(vtkSmartPointer<vtkRenderer> renderer);
+  // The next paint also renders `renderer` over the last frame, in a paint of its own: the GL
+  // programs its props need are compiled then, before a scene that needs them arrives, instead
+  // of in that scene's first paint. Its props must draw nothing visible, unless `drawsPixels`:
+  // then the view's own scene is rendered again over it in the same paint.
+  void warmUp(vtkSmartPointer<vtkRenderer> renderer, bool drawsPixels = false);
 
   // The surface's context must be current for these three, and for paint() the framebuffer the
   // frame goes to must be bound. paint() renders if the scene changed since the last render,
@@ -120,6 +121,7 @@ class VtkBridge : public QObject {
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkRenderer> warmUp_;
+  bool warmUpDrawsPixels_ = false;
   QPoint pressedAt_;
   QPointF lastAt_;      // the last press or move, in logical pixels
   bool moved_ = false;  // beyond a click's few pixels since the press

@@ -297,6 +297,21 @@ TEST_F(GuiWidgetViews, PlotPlayheadFollowsWithoutRenderingTheChart) {
   playheadFollowsWithoutRendering(*window);
 }
 
+// Before any take, each plot shown draws a chart of its own once (its GL programs compiled
+// before a take's first chart needs them), and shows nothing of it: the view stays blank.
+TEST_F(Gui, PlotsShowNothingBeforeATake) {
+  QTest::qWait(300);
+  settle();
+  auto& view = window->plotView(MainWindow::TrajectoryPlot);
+  ASSERT_GT(view.vtk().framesPainted(), 1) << "painted empty, then once with the warm-up";
+  const QImage image = view.grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  ASSERT_FALSE(image.isNull());
+  int other = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) other += image.pixel(x, y) != image.pixel(0, 0);
+  EXPECT_EQ(other, 0) << "of " << image.width() * image.height() << " pixels";
+}
+
 TEST_F(Gui, BadFilesAreReportedWithFileAndLine) {
   const QString bad = tmp.filePath("bad.bvh");
   std::ofstream(bad.toStdString()) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
