@@ -59,6 +59,7 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
   form->addRow(buttons);
   // End points instead of the whole-take filter (the exaggeration paper's stretch).
   stretchJoints_ = new QLineEdit(this);
+  stretchJoints_->setObjectName("stretchJoints");
   stretchJoints_->setPlaceholderText("joints, e.g. rwrist,lwrist (default: the selected joint)");
   form->addRow("End points of", stretchJoints_);
   auto* frames = new QHBoxLayout();
@@ -217,6 +218,18 @@ void ExaggerationPanel::showInEffect() {
     }
   }
   inEffect_->setText(text);
+  fitInEffect();
+}
+
+void ExaggerationPanel::fitInEffect() {
+  // A wrapped label's height for its width is no minimum to the dock's layout: in a window 720
+  // pixels tall, three lines of it were cut at the top and bottom.
+  inEffect_->setMinimumHeight(inEffect_->heightForWidth(inEffect_->width()));
+}
+
+void ExaggerationPanel::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  fitInEffect();
 }
 
 void ExaggerationPanel::showScene() {
@@ -234,6 +247,11 @@ void ExaggerationPanel::showScene() {
   if (now->movesEndPoints()) {
     QStringList joints;
     for (const auto& j : now->joints) joints << QString::fromStdString(j);
+    // Dragged end points name their joints with their targets.
+    if (now->joints.empty())
+      for (const auto& [joint, target] : now->targets)
+        if (!joints.contains(QString::fromStdString(joint)))
+          joints << QString::fromStdString(joint);
     stretchJoints_->setText(joints.join(","));
     stretchFirst_->setValue(now->first);
     stretchLast_->setValue(now->last < 0 ? stretchLast_->maximum() : now->last);

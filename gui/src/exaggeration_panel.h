@@ -31,10 +31,15 @@ class ExaggerationPanel : public QWidget {
   // How end points are moved, as set here (for a stretch, and for handles dragged in 3D).
   edits::EndPointOptions endPointOptions() const;
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
  private:
   void onBuilt();
   void showUnits();
   void showInEffect();
+  // The in-effect label as tall as its wrapped text needs at its width.
+  void fitInEffect();
   void showScene();
   double sigmaSeconds() const;
   // A scene's σ string ("0.1s", "12f") as the σ boxes show it; 0 for none.

@@ -20,6 +20,7 @@
 #include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QStatusBar>
@@ -130,7 +131,13 @@ void MainWindow::buildDocks() {
   auto dock = [&](const char* title, const char* name, QWidget* panel) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
-    d->setWidget(panel);
+    // A panel taller than its dock scrolls, instead of squeezing its rows (a wrapped label cut
+    // at the top and bottom) or making the window taller.
+    auto* scroll = new QScrollArea(d);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setWidget(panel);
+    d->setWidget(scroll);
     return d;
   };
   QDockWidget* exaggerate = dock("Exaggerate", "exaggerate", exaggeration_);

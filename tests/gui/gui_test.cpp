@@ -961,6 +961,14 @@ TEST_F(Gui, StretchesEndPointsAndDragsAHandle) {
   window->seek(420);
   settle();
   window->screenshot().save(QString(TRAJEX_TEST_OUTPUT_DIR) + "/stretched_end_point.png");
+  // The panel says in full what is in effect: its label is as tall as its three lines need.
+  const auto* inEffect = window->findChild<QLabel*>("inEffect");
+  ASSERT_NE(inEffect, nullptr);
+  EXPECT_GE(inEffect->height(), inEffect->heightForWidth(inEffect->width()));
+  // And which joints the dragged end points are of.
+  const auto* joints = window->findChild<QLineEdit*>("stretchJoints");
+  ASSERT_NE(joints, nullptr);
+  EXPECT_EQ(joints->text().toStdString(), "rwrist");
   window->undoStack().undo();
   settle();
   EXPECT_EQ(window->session().scene().characters[0].exaggerate->stretch, 3);
