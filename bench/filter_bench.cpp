@@ -8,6 +8,7 @@
 
 #include "trajex/core/convolution.h"
 #include "trajex/core/endpoint_fit.h"
+#include "trajex/core/huge_pages.h"
 #include "trajex/core/trajectory_filter.h"
 
 using namespace trajex::core;
@@ -85,4 +86,12 @@ BENCHMARK(BM_EndPointFit5Joints10s)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Set up as the trajex command sets itself up: its large buffers on huge pages.
+int main(int argc, char** argv) {
+  restartWithHugePages(argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

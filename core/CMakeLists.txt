@@ -2,6 +2,7 @@
 add_library(trajex_core
   src/error.cpp
   src/limits.cpp
+  src/huge_pages.cpp
   src/rotation.cpp
   src/skeleton.cpp
   src/motion.cpp

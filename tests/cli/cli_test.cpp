@@ -1,8 +1,11 @@
 // End-to-end tests of the trajex command line: exit codes, outputs and error messages.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +14,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "process.h"
 #include "test_data.h"
@@ -65,6 +70,57 @@ TEST_F(Cli, InfoPrintsTextAndJson) {
   EXPECT_EQ(j["channels"], 9);
   EXPECT_EQ(j["joint_names"], (nlohmann::json{"Hips", "Spine"}));
   EXPECT_TRUE(j.contains("units"));
+}
+
+// The minor page faults of one run of trajex with `args`, GLIBC_TUNABLES set to `tunables` (or
+// unset for nullptr); 0 when the run failed.
+long pageFaultsOf(const std::vector<std::string>& args, const char* tunables) {
+  std::vector<char*> argv{const_cast<char*>(TRAJEX_CLI)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t child = fork();
+  if (child == 0) {
+    if (tunables)
+      setenv("GLIBC_TUNABLES", tunables, 1);
+    else
+      unsetenv("GLIBC_TUNABLES");
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execv(TRAJEX_CLI, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  if (child < 0 || wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) ||
+      WEXITSTATUS(status) != 0)
+    return 0;
+  return usage.ru_minflt;
+}
+
+// trajex starts itself again with glibc's malloc asking for huge pages for its large blocks
+// (trajex/core/huge_pages.h): a long take's buffers then cost a fraction of the page faults, with
+// the same output. A user's own setting of the tunable is kept.
+TEST_F(Cli, LongTakesAreReadOntoHugePages) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer has its own allocator";
+#endif
+  if (slurp("/sys/kernel/mm/transparent_hugepage/enabled").find("[never]") != std::string::npos)
+    GTEST_SKIP() << "transparent huge pages are off on this machine";
+  // The small take's three frames repeated: 150,000 frames of 9 channels, 6 MB of text.
+  std::string bvh = smallBvh();
+  const std::string rows = bvh.substr(bvh.find("0 90 0"));
+  bvh = bvh.substr(0, bvh.find("Frames: 3")) + "Frames: 150000\nFrame Time: 0.04\n";
+  for (int i = 0; i < 50000; ++i) bvh += rows;
+  const fs::path take = write("long.bvh", bvh);
+  const long huge =
+      pageFaultsOf({"positions", take.string(), "-o", (dir / "a.npy").string()}, nullptr);
+  const long small = pageFaultsOf({"positions", take.string(), "-o", (dir / "b.npy").string()},
+                                  "glibc.malloc.hugetlb=0");
+  ASSERT_GT(huge, 0);
+  ASSERT_GT(small, 0);
+  EXPECT_LT(huge, small / 2) << huge << " page faults with huge pages, " << small << " without";
+  EXPECT_EQ(slurp(dir / "a.npy"), slurp(dir / "b.npy"));
 }
 
 TEST_F(Cli, PositionsWritesTheDocumentedCsv) {
