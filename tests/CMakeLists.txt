@@ -79,7 +79,8 @@ if(TARGET trajex_gui)
     TRAJEX_DEFAULT_DATA_DIR="${TRAJEX_DEFAULT_DATA_DIR}"
     TRAJEX_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     TRAJEX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    TRAJEX_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/gui_output")
+    TRAJEX_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/gui_output"
+    TRAJEX_FFMPEG="${TRAJEX_FFMPEG}")
   trajex_set_warnings(gui_tests)
   # One main window at a time on the test display: two would take the keyboard focus from each
   # other, and the tests check shortcuts and activation.

@@ -79,6 +79,8 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
   auto* widths = new QHBoxLayout();
   sigma1_ = new QDoubleSpinBox(this);
   sigma2_ = new QDoubleSpinBox(this);
+  sigma1_->setObjectName("sigma1");
+  sigma2_->setObjectName("sigma2");
   for (QDoubleSpinBox* b : {sigma1_, sigma2_}) {
     // The lowest value reads "auto": two widths chosen per joint to bracket its target.
     b->setSpecialValueText("auto");

@@ -347,6 +347,21 @@ TEST_F(Gui, ClickingTheTimelineJumpsThere) {
   settle();
   // 343 frames: about frame 256 (the handle's width makes it a few frames off the exact share).
   EXPECT_NEAR(window->frame(), 0.75 * (window->frameCount() - 1), 0.05 * window->frameCount());
+  // A drag scrubs: pressed a quarter of the way along and let go half way, the frame is there.
+  const QPointF quarter(slider->width() / 4.0, slider->height() / 2.0);
+  const QPointF half(slider->width() / 2.0, slider->height() / 2.0);
+  auto send = [&](QEvent::Type type, QPointF where, Qt::MouseButtons buttons) {
+    QMouseEvent e(type, where, slider->mapToGlobal(where), Qt::LeftButton, buttons, {});
+    QApplication::sendEvent(slider, &e);
+  };
+  send(QEvent::MouseButtonPress, quarter, Qt::LeftButton);
+  settle();
+  EXPECT_NEAR(window->frame(), 0.25 * (window->frameCount() - 1), 0.05 * window->frameCount());
+  for (int i = 1; i <= 5; ++i)
+    send(QEvent::MouseMove, quarter + (half - quarter) * i / 5, Qt::LeftButton);
+  send(QEvent::MouseButtonRelease, half, Qt::NoButton);
+  settle();
+  EXPECT_NEAR(window->frame(), 0.5 * (window->frameCount() - 1), 0.05 * window->frameCount());
 }
 
 QAction* menuAction(MainWindow& window, const QString& text) {
@@ -382,6 +397,16 @@ TEST_F(Gui, HomeFramesTheTakeFFramesTheSelectionAndTheViewFollows) {
   settle();
   EXPECT_GT((pixelOf(head) - middle).norm(), 20) << "the head is already in the middle";
   keyView3d(Qt::Key_F);
+  settle();
+  EXPECT_LT((pixelOf(head) - middle).norm(), 2.0);
+  // The numeric keypad's . does the same (Blender's other key for it).
+  window->seek(100);  // the head walks out of the middle
+  settle();
+  EXPECT_GT((pixelOf(head) - middle).norm(), 20);
+  if (QWindow* w = window->view3d().nativeWindow())
+    QTest::keyClick(w, Qt::Key_Period, Qt::KeypadModifier);
+  else
+    QTest::keyClick(window->view3d().glWidget(), Qt::Key_Period, Qt::KeypadModifier);
   settle();
   EXPECT_LT((pixelOf(head) - middle).norm(), 2.0);
 
@@ -434,6 +459,23 @@ TEST_F(Gui, ViewMenuRestoresClosedDocksAndHelpListsShortcuts) {
        {"Play / pause", "View all", "Frame selected", "Undo", "Step forward", "Home, R", "F, "})
     EXPECT_TRUE(shortcuts.contains(entry)) << entry;
   EXPECT_TRUE(shortcuts.contains("Space"));
+  // Help ▸ Keyboard shortcuts shows them (the box closed as soon as it is up).
+  QAction* help = menuAction(*window, "&Keyboard shortcuts");
+  ASSERT_NE(help, nullptr);
+  QString shown;
+  QTimer closer;
+  closer.setInterval(20);
+  QObject::connect(&closer, &QTimer::timeout, [&] {
+    for (QWidget* w : QApplication::topLevelWidgets())
+      if (auto* box = qobject_cast<QMessageBox*>(w); box && box->isVisible()) {
+        shown = box->text();
+        box->done(0);
+      }
+  });
+  closer.start();
+  help->trigger();
+  closer.stop();
+  EXPECT_EQ(shown, shortcuts);
 }
 
 // A build that fails on its worker says what failed, with the file, not the wrapper's
@@ -580,6 +622,34 @@ TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
                std::abs(c.blue() - 158) < 14;
     }
   EXPECT_GT(floor, 200);
+
+  // The video too: the view's camera at 1280 × 720 (the same vertical angle, so a point lies as
+  // far from the middle in heights of the picture), floor in, handle out. Its first frame,
+  // decoded by ffmpeg.
+  const QString video = tmp.filePath("view.mp4");
+  ASSERT_TRUE(window->exportVideo(420, 424, video)) << window->lastError().toStdString();
+  const QString still = tmp.filePath("video_frame.png");
+  ASSERT_EQ(std::system((std::string(TRAJEX_FFMPEG) + " -v error -y -i '" + video.toStdString() +
+                         "' -frames:v 1 '" + still.toStdString() + "'")
+                            .c_str()),
+            0);
+  const QImage frame = QImage(still).convertToFormat(QImage::Format_RGB32);
+  ASSERT_EQ(frame.size(), QSize(1280, 720));
+  auto inFrame = [&](QPoint p) {
+    const double s = 720.0 / exported.height();
+    return QPoint(static_cast<int>(640 + s * (p.x() - exported.width() / 2.0)),
+                  static_cast<int>(360 + s * (p.y() - exported.height() / 2.0)));
+  };
+  EXPECT_GT(count(frame, inFrame(headAt), 3, orange), 12) << "the head where the view shows it";
+  EXPECT_EQ(count(frame, inFrame(handle), 8, red), 0) << "no handle";
+  int videoFloor = 0;
+  for (int y = 0; y < frame.height(); y += 2)
+    for (int x = 0; x < frame.width(); x += 2) {
+      const QColor c = frame.pixelColor(x, y);
+      videoFloor += std::abs(c.red() - 140) < 20 && std::abs(c.green() - 148) < 20 &&
+                    std::abs(c.blue() - 158) < 20;
+    }
+  EXPECT_GT(videoFloor, 200);
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
@@ -623,9 +693,18 @@ TEST_F(Gui, UnitsAreShownAsChosenAndThePanelShowsWhatIsInEffect) {
   ASSERT_TRUE(sigma && strength && inEffect);
   EXPECT_EQ(sigma->suffix(), " s");
   EXPECT_NEAR(sigma->value(), 0.1, 1e-9);
+  // The amount says what it means: its tooltip gives the formula.
+  EXPECT_TRUE(strength->toolTip().contains("A = this × σ²")) << strength->toolTip().toStdString();
+  // The end-point fit's σ range is in the same unit as σ, shown with it.
+  auto* sigma1 = window->findChild<QDoubleSpinBox*>("sigma1");
+  auto* sigma2 = window->findChild<QDoubleSpinBox*>("sigma2");
+  ASSERT_TRUE(sigma1 && sigma2);
+  EXPECT_EQ(sigma1->suffix(), " s");
   choose("σ in &frames");
   EXPECT_EQ(sigma->suffix(), " frames");
   EXPECT_NEAR(sigma->value(), 12, 1e-9) << "0.1 s at 120 frames per second";
+  EXPECT_EQ(sigma1->suffix(), " frames");
+  EXPECT_EQ(sigma2->suffix(), " frames");
   EXPECT_TRUE(inEffect->text().contains("as recorded")) << inEffect->text().toStdString();
   // One step up from the default exaggerates more.
   EXPECT_DOUBLE_EQ(strength->value(), 1);
