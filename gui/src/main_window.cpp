@@ -486,10 +486,14 @@ bool MainWindow::saveSceneOrAsk() {
 
 bool MainWindow::confirmDiscard() {
   if (document_.undoStack().isClean() || quiet_) return true;
-  // Save (to the scene's file, or one asked for), don't save, or stay.
-  const auto answer = QMessageBox::question(
-      this, "Unsaved changes", "The scene has changes that are not saved. Save them first?",
-      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  // Save (to the scene's file, or one asked for), don't save, or stay; the middle button says
+  // "Don't save", as desktop applications name it ("Discard" is Qt's own name on Linux).
+  QMessageBox box(QMessageBox::Question, "Unsaved changes",
+                  "The scene has changes that are not saved. Save them first?",
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setDefaultButton(QMessageBox::Save);
+  box.button(QMessageBox::Discard)->setText("Don't save");
+  const int answer = box.exec();
   if (answer == QMessageBox::Save) return saveSceneOrAsk();
   return answer == QMessageBox::Discard;
 }

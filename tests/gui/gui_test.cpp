@@ -556,10 +556,14 @@ TEST_F(Gui, ClosingWithChangesOffersToSaveThem) {
   ASSERT_FALSE(window->undoStack().isClean());
   window->setQuiet(false);
   QList<QMessageBox::StandardButton> offered;
+  QStringList labels;
   QTimer::singleShot(200, [&] {
     auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
     if (!box) return;
-    for (QAbstractButton* b : box->buttons()) offered << box->standardButton(b);
+    for (QAbstractButton* b : box->buttons()) {
+      offered << box->standardButton(b);
+      labels << b->text().remove('&');
+    }
     if (QAbstractButton* save = box->button(QMessageBox::Save))
       save->click();
     else
@@ -570,6 +574,8 @@ TEST_F(Gui, ClosingWithChangesOffersToSaveThem) {
   EXPECT_TRUE(offered.contains(QMessageBox::Save));
   EXPECT_TRUE(offered.contains(QMessageBox::Discard));
   EXPECT_TRUE(offered.contains(QMessageBox::Cancel));
+  EXPECT_TRUE(labels.contains("Don't save")) << labels.join(", ").toStdString();
+  EXPECT_TRUE(labels.contains("Save")) << labels.join(", ").toStdString();
   EXPECT_TRUE(window->undoStack().isClean());
   QFile saved(path);
   ASSERT_TRUE(saved.open(QIODevice::ReadOnly));
