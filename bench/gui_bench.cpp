@@ -320,6 +320,16 @@ void BM_EditStalls86_01(benchmark::State& state) {
     edit("place", true, [&] { window.placeCharacter(1, 0, -30, 20, 0.5); });
     edit("undo", true, [&] { window.undoStack().undo(); });
     edit("redo", true, [&] { window.undoStack().redo(); });
+    // Undo of an edit that solved IK: the placement and then the child's retargeting undone,
+    // back to the dragged end point's result.
+    edit("undo_ik", true, [&] {
+      window.undoStack().undo();
+      window.undoStack().undo();
+    });
+    edit("redo_ik", true, [&] {
+      window.undoStack().redo();
+      window.undoStack().redo();
+    });
     state.counters["stall_ms_max"] = worst;
     window.undoStack().setClean();
   }
