@@ -101,8 +101,15 @@ long pageFaultsOf(const std::vector<std::string>& args, const char* tunables) {
 // trajex starts itself again with glibc's malloc asking for huge pages for its large blocks
 // (trajex/core/huge_pages.h): a long take's buffers then cost a fraction of the page faults, with
 // the same output. A user's own setting of the tunable is kept.
-TEST_F(Cli, LongTakesAreReadOntoHugePages) {
 #if defined(__SANITIZE_ADDRESS__)
+#define TRAJEX_CLI_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TRAJEX_CLI_TEST_ASAN 1
+#endif
+#endif
+TEST_F(Cli, LongTakesAreReadOntoHugePages) {
+#ifdef TRAJEX_CLI_TEST_ASAN
   GTEST_SKIP() << "AddressSanitizer has its own allocator";
 #endif
   if (slurp("/sys/kernel/mm/transparent_hugepage/enabled").find("[never]") != std::string::npos)
