@@ -656,6 +656,36 @@ double footSkateOver(const FootContacts& contacts, const Trajectories& positions
 // largest factor that keeps it within the limit; the factor changes only while the foot is held.
 constexpr double kHoldBlendS = 0.1;
 constexpr double kHoldSpeedShare = 0.25;
+
+// How much of the feet's hold applies on each frame when the caller gives none: all of it where
+// the targets move the body, none where they are the input's own positions (beyond `same`), so
+// an edit of some frames leaves every other frame as recorded, planted feet included (a hold
+// there would pin each contact to its mean and change the frames). Inside the edited frames the
+// hold eases in over kHoldBlendS from each unedited neighbour (not from the take's ends), as the
+// edit itself does. Empty when every frame is edited (a whole-take filter): all of it.
+std::vector<double> holdScaleOfEdit(const Trajectories& targets, const Trajectories& input,
+                                    double fps, double same) {
+  const int frames = targets.frameCount(), n = targets.jointCount();
+  std::vector<char> edited(static_cast<std::size_t>(frames), 0);
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < n && !edited[f]; ++j)
+      edited[f] = (targets.position(j, f) - input.position(j, f)).norm() > same;
+  if (std::all_of(edited.begin(), edited.end(), [](char e) { return e != 0; })) return {};
+  // Frames to the nearest unedited frame before and after (frames + 1: none on that side).
+  std::vector<int> before(static_cast<std::size_t>(frames)), after(before.size());
+  for (int f = 0; f < frames; ++f)
+    before[f] = !edited[f] ? 0 : f == 0 ? frames + 1 : std::min(frames + 1, before[f - 1] + 1);
+  for (int f = frames - 1; f >= 0; --f)
+    after[f] = !edited[f]        ? 0
+               : f == frames - 1 ? frames + 1
+                                 : std::min(frames + 1, after[f + 1] + 1);
+  const double ease = std::max(1.0, kHoldBlendS * fps);
+  std::vector<double> scale(static_cast<std::size_t>(frames));
+  for (int f = 0; f < frames; ++f)
+    scale[f] = smoothstep(std::min(1.0, std::min(before[f], after[f]) / (ease + 1)));
+  return scale;
+}
+
 void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
                      const Trajectories& input, double fps, double contactWeight, double speedLimit,
                      const std::vector<double>& holdScale, Trajectories& goal,
@@ -873,15 +903,19 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
       options.contacts.feet.empty()
           ? detectFootContacts(skeleton, originalPositions, original.fps())
           : options.contacts;
+  const double same = 1e-12 * std::max(1.0, originalPositions.data().cwiseAbs().maxCoeff());
   if (options.keepFeet)
     holdPlantedFeet(contacts, targets, originalPositions, original.fps(), options.contactWeight,
-                    options.footSpeedLimit, options.footHoldScale, goal, weight);
+                    options.footSpeedLimit,
+                    options.footHoldScale.empty()
+                        ? holdScaleOfEdit(targets, originalPositions, original.fps(), same)
+                        : options.footHoldScale,
+                    goal, weight);
 
   // Frames whose goals are the input's own positions keep the input pose exactly (it is the
   // solution: no residual, no pull): an edit confined to a few frames leaves every other frame
   // as it was, instead of carrying the solver's corrections on.
   std::vector<char> untouched(frames, 1);
-  const double same = 1e-12 * std::max(1.0, originalPositions.data().cwiseAbs().maxCoeff());
   for (int f = 0; f < frames; ++f)
     for (int j = 0; j < n && untouched[f]; ++j)
       untouched[f] = (goal.position(j, f) - originalPositions.position(j, f)).norm() <= same;

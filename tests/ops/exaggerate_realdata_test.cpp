@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "motion_checks.h"
@@ -22,7 +23,9 @@ using test::velocityChange;
 // input's to 1e-6, and at the seams (300, 420, 456) no joint's velocity jumps by more than the
 // input's own change there plus 1.5 × max(1, K) × the input's 99th-percentile change. Measured:
 // at most 0.11, 0.81 and 0.49 of that bound for K = 0.5, 2 and 3. (K = 5 reaches 6.5 × at the
-// end frame, where the end point pulls the body after an arm that cannot reach it.)
+// end frame, where the end point pulls the body after an arm that cannot reach it.) With planted
+// feet held the same holds: the feet are held only over the frames the edit moves, so a contact
+// elsewhere is left as recorded, not pinned to its mean.
 TEST(ExaggerateRealData, StretchedPunchAfterIkIsLocalSmoothAndMeetsItsEndPoint) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   LoadRequest punch;
@@ -31,9 +34,12 @@ TEST(ExaggerateRealData, StretchedPunchAfterIkIsLocalSmoothAndMeetsItsEndPoint) 
   const core::Trajectories input = positions(take);
   const core::FrameRange range{300, 420};
   const int blendEnd = range.last + 36;
-  for (const double k : {0.5, 2.0, 3.0}) {
-    SCOPED_TRACE(k);
+  for (const auto& [k, keepFeet] :
+       {std::pair{0.5, false}, std::pair{2.0, false}, std::pair{3.0, false}, std::pair{2.0, true},
+        std::pair{3.0, true}}) {
+    SCOPED_TRACE(testing::Message() << "K " << k << (keepFeet ? ", feet held" : ""));
     ExaggerateRequest request;
+    request.keepFeet = keepFeet;
     FitRequest fit;
     fit.stretch = k;
     fit.joints = {"rwrist"};

@@ -84,8 +84,11 @@ struct IkOptions {
   // Exaggerations use kExaggeratedFootSpeedLimit; a retargeting that speeds the steps up on
   // purpose uses none.
   double footSpeedLimit = 0;
-  // Per frame, 0 to 1: how much of the feet's hold applies there (empty: all of it). Frames at 0
-  // keep the targets' own foot motion, so a hold confined to some frames eases in with them.
+  // Per frame, 0 to 1: how much of the feet's hold applies there. Frames at 0 keep the targets'
+  // own foot motion, so a hold confined to some frames eases in with them. Empty: all of it
+  // where the targets differ from the input's positions, none where they equal them (easing in
+  // over 0.1 s inside the frames edited), so an edit of some frames leaves the others as they
+  // were recorded, planted feet included.
   std::vector<double> footHoldScale;
   FootContacts contacts;  // used with keepFeet; detected from the original when empty
   int threads = 0;        // 0 = TBB's default
