@@ -619,15 +619,19 @@ TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
   const QPoint headAt = inImage(window->sceneView()->jointPosition(0, head));
   auto orange = [](QColor c) { return c.red() > c.blue() + 60; };
   EXPECT_GT(count(exported, headAt, 2, orange), 12);
-  // The floor's grid lines.
-  int floor = 0;
-  for (int y = 0; y < exported.height(); y += 2)
-    for (int x = 0; x < exported.width(); x += 2) {
-      const QColor c = exported.pixelColor(x, y);
-      floor += std::abs(c.red() - 140) < 14 && std::abs(c.green() - 148) < 14 &&
-               std::abs(c.blue() - 158) < 14;
-    }
-  EXPECT_GT(floor, 200);
+  // The floor's grid lines: pixels of their grey, within `tolerance`, on every other row and
+  // column.
+  auto floorPixels = [](const QImage& image, int tolerance) {
+    int n = 0;
+    for (int y = 0; y < image.height(); y += 2)
+      for (int x = 0; x < image.width(); x += 2) {
+        const QColor c = image.pixelColor(x, y);
+        n += std::abs(c.red() - 140) < tolerance && std::abs(c.green() - 148) < tolerance &&
+             std::abs(c.blue() - 158) < tolerance;
+      }
+    return n;
+  };
+  EXPECT_GT(floorPixels(exported, 14), 200);
 
   // The video too: the view's camera at 1280 × 720 (the same vertical angle, so a point lies as
   // far from the middle in heights of the picture), floor in, handle out. Its first frame,
@@ -640,6 +644,10 @@ TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
                             .c_str()),
             0);
   const QImage frame = QImage(still).convertToFormat(QImage::Format_RGB32);
+  // For a look: the exported image and the video's first frame.
+  fs::create_directories(TRAJEX_TEST_OUTPUT_DIR);
+  exported.save(QString(TRAJEX_TEST_OUTPUT_DIR) + "/exported_view.png");
+  frame.save(QString(TRAJEX_TEST_OUTPUT_DIR) + "/exported_video_frame.png");
   ASSERT_EQ(frame.size(), QSize(1280, 720));
   auto inFrame = [&](QPoint p) {
     const double s = 720.0 / exported.height();
@@ -648,14 +656,7 @@ TEST_F(Gui, TheExportedImageHasTheViewsCameraAndFloorButNoHandles) {
   };
   EXPECT_GT(count(frame, inFrame(headAt), 3, orange), 12) << "the head where the view shows it";
   EXPECT_EQ(count(frame, inFrame(handle), 8, red), 0) << "no handle";
-  int videoFloor = 0;
-  for (int y = 0; y < frame.height(); y += 2)
-    for (int x = 0; x < frame.width(); x += 2) {
-      const QColor c = frame.pixelColor(x, y);
-      videoFloor += std::abs(c.red() - 140) < 20 && std::abs(c.green() - 148) < 20 &&
-                    std::abs(c.blue() - 158) < 20;
-    }
-  EXPECT_GT(videoFloor, 200);
+  EXPECT_GT(floorPixels(frame, 20), 200);  // H.264's colours are a little off
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
