@@ -277,12 +277,14 @@ class FrameSolver {
   // Solves in place from pose() as the start; returns the iterations used. The pull towards
   // the reference first settles the directions positions leave free (twists, near-straight
   // limbs).
+  // `budgetScale` multiplies the iteration budget (frames solved again because a foot moved too
+  // fast there: a leg pulled past its reach converges slowly, and stopping early makes it jitter).
   int solve(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
-            bool coldStart) {
+            bool coldStart, int budgetScale = 1) {
     const double poseWeight = options_.poseWeight * m_.scale * m_.scale;
     // A cold start (the first frame of a chunk) is far from the solution; later frames start
     // next to it. A larger budget for the first frame keeps the next ones from jumping.
-    const int budget = coldStart ? 25 * options_.maxIterations : options_.maxIterations;
+    const int budget = budgetScale * (coldStart ? 25 : 1) * options_.maxIterations;
     // Targets that bones of fixed length cannot meet leave a residual that Gauss–Newton
     // approaches only linearly; once a step turns no joint by more than options_.settledStep,
     // what is left moves joints by millimetres at most, and the polish follows.
@@ -688,11 +690,16 @@ std::vector<double> holdScaleOfEdit(const Trajectories& targets, const Trajector
 
 void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
                      const Trajectories& input, double fps, double contactWeight, double speedLimit,
-                     const std::vector<double>& holdScale, Trajectories& goal,
-                     std::vector<double>& weight) {
+                     const std::vector<double>& holdScale, const std::vector<double>& limitScale,
+                     Trajectories& goal, std::vector<double>& weight) {
   const int frames = targets.frameCount();
   auto scaleAt = [&](int f) { return holdScale.empty() ? 1.0 : holdScale[f]; };
   const int n = targets.jointCount();
+  // The speed limit of joint j at frame f (the move from f − 1 to f), in file units per frame.
+  auto limitAt = [&](int j, int f, double fastest) {
+    return speedLimit * fastest *
+           (limitScale.empty() ? 1.0 : limitScale[static_cast<std::size_t>(f) * n + j]);
+  };
   for (std::size_t i = 0; i < contacts.feet.size(); ++i) {
     std::vector<int> ends;
     std::vector<int> starts = contiguousRuns(contacts.contact[i], ends);
@@ -755,25 +762,24 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
         const int first = next == 0 ? 0 : ends[next - 1] + 1;
         const int last = next == runs ? frames - 1 : starts[next] - 1;
         if (first > last) continue;
-        // Its fastest step, the steps into and out of the holds included.
+        // Its fastest step over the limit there, the steps into and out of the holds included.
         auto fastestStep = [&](double scale) {
           double held = 0, worst = 0;
           const int from = std::max(0, first - 1), to = std::min(frames - 1, last + 1);
           Eigen::Vector3d previous = goalAt(from, from < first ? next - 1 : next, scale, held);
           for (int f = from + 1; f <= to; ++f) {
             const Eigen::Vector3d p = goalAt(f, next, scale, held);
-            worst = std::max(worst, (p - previous).norm());
+            worst = std::max(worst, (p - previous).norm() / limitAt(j, f, fastest));
             previous = p;
           }
           return worst;
         };
         double scale = 1;
-        const double limit = speedLimit * fastest;
-        if (speedLimit > 0 && fastestStep(1) > limit) {
+        if (speedLimit > 0 && fastestStep(1) > 1) {
           double lo = 0, hi = 1;
           for (int k = 0; k < 20; ++k) {
             const double mid = 0.5 * (lo + hi);
-            (fastestStep(mid) > limit ? hi : lo) = mid;
+            (fastestStep(mid) > 1 ? hi : lo) = mid;
           }
           scale = lo;
         }
@@ -794,11 +800,10 @@ void holdPlantedFeet(const FootContacts& contacts, const Trajectories& targets,
       // limit: where it would, it follows at the limit and catches up. (Its weight stays: a
       // goal that lags in a jump, held hard, would wrench the leg.)
       if (speedLimit > 0) {
-        const double limit = speedLimit * fastest;
         Eigen::Vector3d previous = goal.position(j, 0);
         for (int f = 1; f < frames; ++f) {
           Eigen::Vector3d step = goal.position(j, f) - previous;
-          const double length = step.norm();
+          const double length = step.norm(), limit = limitAt(j, f, fastest);
           if (length > limit) step *= limit / length;
           previous += step;
           goal.setPosition(j, f, previous);
@@ -854,8 +859,27 @@ double footSkate(const FootContacts& contacts, const Trajectories& positions, do
                        std::vector<char>(static_cast<std::size_t>(positions.frameCount()), 1));
 }
 
-IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,
-                 const IkOptions& options) {
+namespace {
+
+// A foot that the solve moved faster than its limit allows (the body pulled it, or a leg pulled
+// past its reach stopped converging): the frames around it are solved again, with a lower speed
+// limit for that foot's goals and a larger iteration budget.
+struct FootRework {
+  std::vector<double> limitScale;  // frame-major, per joint: × the speed limit (1: as asked)
+  std::vector<char>
+      thorough;             // per chunk: solved with kReworkBudgetScale (from its first rework on)
+  std::vector<char> again;  // per chunk: solve it again in this round, whatever its goals
+};
+// Measured on CMU 02_04 (a jump) and 05_06 (a dance's kick): a leg the body drags at take-off
+// moves its foot up to ~10 % faster than the foot's slowed goal; a leg stretched past its reach
+// needs about four times the usual iterations before its foot stops jittering.
+constexpr double kFootPullAllowance = 0.05;  // × the input's fastest, over the speed limit
+constexpr int kReworkBudgetScale = 4;
+constexpr int kFootReworkRounds = 3;
+constexpr double kFootReworkWindowS = 0.25;  // the frames around a fast step whose limit drops
+
+IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,
+                     const IkOptions& options, const FootRework* rework) {
   if (targets.jointCount() != skeleton.jointCount() ||
       targets.frameCount() != original.frameCount())
     throw std::logic_error("IK targets must have one trajectory per joint and one row per frame");
@@ -910,7 +934,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
                     options.footHoldScale.empty()
                         ? holdScaleOfEdit(targets, originalPositions, original.fps(), same)
                         : options.footHoldScale,
-                    goal, weight);
+                    rework ? rework->limitScale : std::vector<double>{}, goal, weight);
 
   // Frames whose goals are the input's own positions keep the input pose exactly (it is the
   // solution: no residual, no pull): an edit confined to a few frames leaves every other frame
@@ -946,6 +970,7 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     earlier = nullptr;
   if (earlier)
     for (int c = 0; c < chunks; ++c) {
+      if (rework && rework->again[c]) continue;
       const int first = c * kChunk, last = std::min(frames, first + kChunk);
       const int start = std::max(0, first - kRunIn);
       const auto rows = [&](const Trajectories& t) {
@@ -1014,7 +1039,11 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
                 for (int r : model.roots) pose.translation[r] = m0.localTranslation(r, f);
               }
               const int used =
-                  untouched[f] ? 0 : solver.solve({point.data(), w.data()}, reference, f == start);
+                  untouched[f]
+                      ? 0
+                      : solver.solve(
+                            {point.data(), w.data()}, reference, f == start,
+                            rework && rework->thorough[solving[k]] ? kReworkBudgetScale : 1);
               for (int j = 0; j < n; ++j) {
                 Eigen::Quaterniond q = pose.local[j];
                 // Keep the sign continuous over time: q and −q are the same rotation.
@@ -1106,6 +1135,84 @@ IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Traject
     }
   report.meanIterations = solvedNow ? sum / solvedNow : 0;
   result.solved = std::move(solved);
+  return result;
+}
+
+// Where the result moves a foot joint faster than (limit + kFootPullAllowance) × the input's
+// fastest move of it, lowers that foot's limit around the step by the excess and marks the chunk
+// for a thorough solve. False when no foot is too fast.
+bool reworkFastFeet(const IkResult& result, const Trajectories& input, const FootContacts& contacts,
+                    double speedLimit, double fps, FootRework& rework) {
+  const int frames = input.frameCount(), n = input.jointCount();
+  const int window = static_cast<int>(std::ceil(kFootReworkWindowS * fps));
+  std::fill(rework.again.begin(), rework.again.end(), 0);
+  const std::vector<double> before = rework.limitScale;
+  bool any = false;
+  for (const auto& foot : contacts.feet) {
+    // The largest excess of the foot's joints at each frame (1: within the bound).
+    std::vector<double> excess(static_cast<std::size_t>(frames), 1.0);
+    for (int j : foot) {
+      const double fastest = largestFrameMove(input, j);
+      if (fastest <= 0) continue;
+      for (int f = 1; f < frames; ++f) {
+        if (!result.solved[f] || !result.solved[f - 1]) continue;
+        const double step =
+            (result.positions.position(j, f) - result.positions.position(j, f - 1)).norm();
+        if (step > (speedLimit + kFootPullAllowance) * fastest)
+          excess[f] = std::max(excess[f], step / (speedLimit * fastest));
+      }
+    }
+    for (int f = 1; f < frames; ++f) {
+      if (excess[f] <= 1) continue;
+      any = true;
+      for (int c : {(f - 1) / kIkChunkFrames, f / kIkChunkFrames})
+        rework.thorough[c] = rework.again[c] = 1;
+      // Each fast step lowers the limit around it by its own excess, from the limit its frame
+      // had in this round (the lowest where windows overlap).
+      for (int j : foot) {
+        const double lowered = before[static_cast<std::size_t>(f) * n + j] / excess[f];
+        for (int g = std::max(0, f - window); g <= std::min(frames - 1, f + window); ++g) {
+          double& scale = rework.limitScale[static_cast<std::size_t>(g) * n + j];
+          scale = std::min(scale, lowered);
+        }
+      }
+    }
+  }
+  return any;
+}
+
+}  // namespace
+
+IkResult solveIk(const Skeleton& skeleton, const Motion& original, const Trajectories& targets,
+                 const IkOptions& options) {
+  if (!options.keepFeet || options.footSpeedLimit <= 0)
+    return solveIkPass(skeleton, original, targets, options, nullptr);
+  // The input's positions and contacts once, for every round.
+  IkOptions o = options;
+  Trajectories input;
+  if (!o.inputPositions) {
+    input = jointPositions(skeleton, original);
+    o.inputPositions = &input;
+  }
+  if (o.contacts.feet.empty())
+    o.contacts = detectFootContacts(skeleton, *o.inputPositions, original.fps());
+  IkResult result = solveIkPass(skeleton, original, targets, o, nullptr);
+  const int frames = original.frameCount(), n = skeleton.jointCount();
+  const auto chunks = static_cast<std::size_t>((frames + kIkChunkFrames - 1) / kIkChunkFrames);
+  FootRework rework{std::vector<double>(static_cast<std::size_t>(frames) * n, 1.0),
+                    std::vector<char>(chunks), std::vector<char>(chunks)};
+  for (int round = 0; round < kFootReworkRounds; ++round) {
+    if (!reworkFastFeet(result, *o.inputPositions, o.contacts, o.footSpeedLimit, original.fps(),
+                        rework))
+      break;
+    // Only the chunks whose goals or budget changed are solved again.
+    o.previous = &result;
+    IkResult next = solveIkPass(skeleton, original, targets, o, &rework);
+    next.report.meanIterations = result.report.meanIterations;  // of the whole solve
+    next.report.maxIterationsUsed =
+        std::max(next.report.maxIterationsUsed, result.report.maxIterationsUsed);
+    result = std::move(next);
+  }
   return result;
 }
 

@@ -327,11 +327,14 @@ double largestStep(const Trajectories& p, int joint) {
 // frame to the next than 1.2 × the input's fastest move of that joint (before the blended hold, a
 // released toe jumped 2.1 units in one frame on 02_01 against the input's 0.64), and the skate
 // over the stance frames, release steps included, stays below the input's. Measured: 1.14–1.17 ×,
-// skate 0.002–0.012 m/s against the input's 0.041–0.088.
+// skate 0.002–0.012 m/s against the input's 0.041–0.088. The jump (02_04) and the dance's kick
+// (05_06) need the solve's second look at fast feet: without it 1.25 × and 2.48 ×; with it
+// 1.19 × and 1.18 ×.
 TEST(IkRealData, HeldFeetAreReleasedWithoutAPop) {
   TRAJEX_REQUIRE_REAL_DATA(dir);
   for (const char* path : {"asf-amc/02/02_01.amc", "bvh/cmu-cgspeed/131_01.bvh",
-                           "bvh/bandai-namco/dataset-1_walk_normal_001.bvh"}) {
+                           "bvh/bandai-namco/dataset-1_walk_normal_001.bvh", "asf-amc/02/02_04.amc",
+                           "bvh/cmu-other/05_06.bvh"}) {
     SCOPED_TRACE(path);
     const io::Take take = io::readTake(dir + "/" + path);
     const Trajectories p = jointPositions(take.skeleton, take.motion);

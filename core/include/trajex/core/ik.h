@@ -82,7 +82,9 @@ struct IkOptions {
   // With keepFeet and above 0: no foot joint's target moves faster from frame to frame than this
   // × the input's fastest move of that joint (a swing's edit is scaled down where it would).
   // Exaggerations use kExaggeratedFootSpeedLimit; a retargeting that speeds the steps up on
-  // purpose uses none.
+  // purpose uses none. Where the result still moves a foot more than 0.05 × faster than that
+  // (the body drags the leg, or a leg pulled past its reach has not converged), the frames around
+  // are solved again with a lower limit for that foot and more iterations, up to three times.
   double footSpeedLimit = 0;
   // Per frame, 0 to 1: how much of the feet's hold applies there. Frames at 0 keep the targets'
   // own foot motion, so a hold confined to some frames eases in with them. Empty: all of it
