@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "trajex/core/easing.h"
 #include "trajex/core/error.h"
@@ -71,13 +72,12 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
   std::vector<double> plainWeights;  // the moved joints' weight without the end frames' swell
   if (t.fit) {
     // The joints whose end points were set matter most: the rest of the body gives way. Around
-    // each end frame their weight swells smoothly by up to kEndPointWeightGain, so the end point
-    // itself is all but a constraint while the frames around it stay smooth.
+    // each end frame their weight swells smoothly (by kEndPointFirstWeightGain, then more while
+    // the end point is missed), so the end point itself is all but a constraint while the
+    // frames around it stay smooth.
     const int n = take.skeleton.jointCount();
     const int frames = take.motion.frameCount();
     ik.frameWeights.assign(static_cast<std::size_t>(n) * frames, 1.0);
-    const int reach = std::max(
-        1, static_cast<int>(std::lround(request.fit->options.easeInS * take.motion.fps())));
     for (const core::SegmentFit& seg : t.fit->segments)
       for (const core::JointFit& j : seg.joints)
         for (int f = 0; f < frames; ++f) {
@@ -91,18 +91,28 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
       for (int f = 0; f < frames; ++f)
         ik.frameWeights[static_cast<std::size_t>(f) * n + d] = kCarriedJointWeight;
     plainWeights = ik.frameWeights;
+  }
+  // The moved joints' weights with a swell of `gain` around each end frame.
+  auto swellWeights = [&](double gain) {
+    const int n = take.skeleton.jointCount();
+    const int frames = take.motion.frameCount();
+    const int reach = std::max(
+        1, static_cast<int>(std::lround(request.fit->options.easeInS * take.motion.fps())));
+    ik.frameWeights = plainWeights;
     for (const core::SegmentFit& seg : t.fit->segments)
       for (const core::JointFit& j : seg.joints)
-        for (int f = 0; f < frames; ++f) {
+        for (int f = std::max(0, seg.range.last - reach);
+             f <= std::min(frames - 1, seg.range.last + reach); ++f) {
           double& w = ik.frameWeights[static_cast<std::size_t>(f) * n + j.joint];
           const double u = 1 - std::abs(f - seg.range.last) / static_cast<double>(reach);
           // Geometric, so the weight grows by the same ratio each frame: a jump from 2 to 40
           // in one frame would make the IK's solution jump too.
           if (u > 0)
-            w = std::max(
-                w, request.movedJointWeight * std::pow(kEndPointWeightGain, core::smoothstep(u)));
+            w = std::max(w, request.movedJointWeight * std::pow(gain, core::smoothstep(u)));
         }
-  }
+  };
+  double gain = kEndPointFirstWeightGain;
+  if (t.fit) swellWeights(gain);
   const double metresPerUnit = take.skeleton.lengthUnit().metresPerUnit;
   // A pass after the first re-solves only the chunks of frames whose goals it changed.
   auto solve = [&](const core::Trajectories& targets, const core::IkResult* previous = nullptr) {
@@ -133,22 +143,80 @@ ExaggerateResult exaggerate(const core::io::Take& take, const core::Trajectories
     const double tolerance = kEndPointToleranceMetres / metresPerUnit;
     const core::FitOptions& fitOptions = request.fit->options;
     core::Trajectories aimed = t.targets;
-    double worst = worstMiss(solved);
-    for (int pass = 1; pass < kEndPointPasses && worst > tolerance; ++pass) {
-      core::Trajectories next = aimed;
-      for (const core::SegmentFit& seg : t.fit->segments)
-        for (const core::JointFit& j : seg.joints)
-          core::shiftEndPoint(next, take.motion.fps(), j.joint, seg.range,
-                              j.target - solved.positions.position(j.joint, seg.range.last),
-                              fitOptions);
-      core::IkResult again = solve(next, &solved);
-      const double missed = worstMiss(again);
-      if (!(missed < 0.9 * worst)) break;  // no longer closing in: the rest is out of reach
-      solved = std::move(again);
-      aimed = std::move(next);
-      worst = missed;
-      passes = pass + 1;
+    // The rest of the body leans into the end pose over the whole edit: every joint without an
+    // end point gets the place the first solve gave it on the end frame, eased in like the edit.
+    // Otherwise the body bends only while the end frame's weight swells, and a point at the
+    // limit of reach is met with a dart in the last frames (CMU 86_01's wrist ×2 over
+    // 1000–1400: 1.8 units in a frame against 0.3 around it).
+    for (const core::SegmentFit& seg : t.fit->segments) {
+      std::vector<char> moved(static_cast<std::size_t>(take.skeleton.jointCount()), 0);
+      for (const core::JointFit& j : seg.joints) moved[j.joint] = 1;
+      for (int j = 0; j < take.skeleton.jointCount(); ++j)
+        if (!moved[j])
+          core::shiftEndPoint(
+              aimed, take.motion.fps(), j, seg.range,
+              solved.positions.position(j, seg.range.last) - aimed.position(j, seg.range.last),
+              fitOptions);
     }
+    const core::Trajectories leaned = aimed;
+    solved = solve(aimed, &solved);
+    ++passes;
+    double worst = worstMiss(solved);
+    // The best result so far, when the passes went on from another (a heavier end frame).
+    std::optional<core::IkResult> best;
+    double bestMiss = worst;
+    // Each miss is handed back to the joint's curve, divided by how much of the last shift the
+    // IK followed (a secant step: a joint at the edge of reach follows a fraction of it).
+    std::vector<Eigen::Vector3d> lastShift, lastReached;
+    while (passes < kEndPointPasses && worst > tolerance) {
+      core::Trajectories next = aimed;
+      std::vector<Eigen::Vector3d> shifts, reached;
+      for (const core::SegmentFit& seg : t.fit->segments)
+        for (const core::JointFit& j : seg.joints) {
+          const Eigen::Vector3d at = solved.positions.position(j.joint, seg.range.last);
+          Eigen::Vector3d shift = j.target - at;
+          const std::size_t k = shifts.size();
+          if (k < lastShift.size() && lastShift[k].squaredNorm() > 0)
+            shift /=
+                std::clamp((at - lastReached[k]).dot(lastShift[k]) / lastShift[k].squaredNorm(),
+                           kEndPointLeastFollowed, 1.0);
+          shifts.push_back(shift);
+          reached.push_back(at);
+          core::shiftEndPoint(next, take.motion.fps(), j.joint, seg.range, shift, fitOptions);
+        }
+      core::IkResult again = solve(next, &solved);
+      ++passes;
+      const double missed = worstMiss(again);
+      const bool closing = missed < 0.9 * worst;
+      const bool slow = !(missed < kEndPointSlowClosing * worst);
+      if (closing) {
+        solved = std::move(again);
+        aimed = std::move(next);
+        lastShift = std::move(shifts);
+        lastReached = std::move(reached);
+        worst = missed;
+      }
+      if (!slow) continue;
+      if (gain >= kEndPointWeightGain) {
+        if (!closing) break;  // the rest is out of reach
+        continue;
+      }
+      // Closing in slowly or not at all: the end frames weigh ten times more, from the leaned
+      // targets again (the shifts handed back so far were sized for the lighter end frames).
+      if (!best || worst < bestMiss) {
+        best = solved;
+        bestMiss = worst;
+      }
+      gain = std::min(kEndPointWeightGain, gain * 10);
+      swellWeights(gain);
+      lastShift.clear();
+      lastReached.clear();
+      aimed = leaned;
+      solved = solve(aimed, &solved);
+      ++passes;
+      worst = worstMiss(solved);
+    }
+    if (best && bestMiss < worst) solved = std::move(*best);
     // Held feet come first: an end point the body can meet only by dragging its planted feet
     // is out of reach. Then the moved joints keep their plain weight and the shortfall is
     // reported.

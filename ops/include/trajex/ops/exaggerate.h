@@ -47,8 +47,17 @@ inline constexpr int kEndPointPasses = 6;
 // With held feet, no foot joint may move faster than this × the input's fastest move of it; an
 // end point that would need more is left short (see exaggerate).
 inline constexpr double kHeldFootMoveLimit = 1.2;
-// How much more an end point weighs on its own frame than the moved joint elsewhere.
+// How much more an end point weighs on its own frame than the moved joint elsewhere: at first,
+// and at most. A lighter swell keeps the frames around the end frame smooth (CMU 02_05's punch
+// ×5: the body jolted at 2 × the seam bound with 1000, 0.9 × with 100, once it leans into the
+// end pose); a pass that closes in on the end point by less than kEndPointSlowClosing of its
+// miss raises it tenfold.
+inline constexpr double kEndPointFirstWeightGain = 100;
 inline constexpr double kEndPointWeightGain = 1000;
+inline constexpr double kEndPointSlowClosing = 0.5;
+// The least share of a shift of its curve that a moved joint is taken to follow (the secant step
+// of the passes that meet end points divides the miss by the share it followed last).
+inline constexpr double kEndPointLeastFollowed = 0.2;
 
 struct EndPointAfterIk {
   std::string joint;
