@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
 #include "test_data.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
@@ -179,6 +182,75 @@ TEST(Bvh, AReadOfTheChannelsAloneHasTheFullReadsChannels) {
     for (int f = 0; f < full.motion.frameCount(); f += 37)
       EXPECT_EQ(channels.motion.localRotation(j, f).coeffs(),
                 full.motion.localRotation(j, f).coeffs());
+}
+
+}  // namespace
+}  // namespace trajex::core::io
+
+namespace trajex::core::io {
+namespace {
+
+// A file whose frame lines pass the 1 MiB chunk readBvh reads at a time: blank lines, CRLF, a
+// line longer than a chunk (a run of blanks between two values) and no newline at the end.
+std::string longBvhText() {
+  std::string text =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n  JOINT Chest\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 "
+      "Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 5 0\n    }\n  }\n}\n"
+      "MOTION\nFrames: 60000\nFrame Time: 0.0083333\n";
+  for (int f = 0; f < 60000; ++f) {
+    text += std::to_string(f * 0.01) + " 90.5 -3 " + std::to_string(f % 360) + " 0.25 -1.5e1 7 8 ";
+    if (f == 30000) text += std::string(std::size_t{3} << 20, ' ');
+    text += std::to_string(f % 17);
+    text += f % 3 == 0 ? "\r\n" : f % 1000 == 5 ? "\n\n" : "\n";
+  }
+  text.pop_back();  // no newline after the last frame
+  return text;
+}
+
+std::string writeTemporary(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// Reading a file in chunks gives what parsing its whole text gives, channel for channel, and
+// the same errors at the same lines.
+TEST(Bvh, AFileReadInChunksIsTheWholeTextParsed) {
+  const std::string text = longBvhText();
+  ASSERT_GT(text.size(), std::size_t{5} << 20);
+  const std::string path = writeTemporary("chunked.bvh", text);
+  const Take whole = parseBvh(text, path);
+  const Take chunked = readBvh(path);
+  EXPECT_EQ(chunked.skeleton.jointCount(), whole.skeleton.jointCount());
+  ASSERT_EQ(chunked.motion.frameCount(), 60000);
+  EXPECT_EQ(chunked.motion.frameTime(), whole.motion.frameTime());
+  EXPECT_EQ(chunked.motion.channels(), whole.motion.channels());
+
+  // A bad number, a NUL byte, a missing value and missing frames deep in the file.
+  const auto errorOf = [&](const std::string& broken) {
+    std::string messages[2];
+    try {
+      parseBvh(broken, path);
+    } catch (const InputError& e) {
+      messages[0] = e.what();
+    }
+    try {
+      readBvh(writeTemporary("chunked.bvh", broken));
+    } catch (const InputError& e) {
+      messages[1] = e.what();
+    }
+    EXPECT_FALSE(messages[0].empty());
+    EXPECT_EQ(messages[1], messages[0]);
+  };
+  const std::size_t deep = text.find("\n", text.size() * 3 / 4) + 1;
+  for (const std::string& insert : {std::string("x"), std::string(1, '\0'), std::string("\n")}) {
+    SCOPED_TRACE(insert == "x" ? "bad number" : insert == "\n" ? "short line" : "NUL");
+    std::string broken = text;
+    broken.insert(deep + 2, insert);
+    errorOf(broken);
+  }
+  errorOf(text.substr(0, deep));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "text.h"
 #include "trajex/core/error.h"
 #include "trajex/core/io/bvh.h"
+#include "trajex/core/io/text_file.h"
 #include "trajex/core/limits.h"
 
 namespace trajex::core::io {
@@ -223,68 +224,71 @@ MotionHeader parseMotionHeader(Lexer& lex) {
   return h;
 }
 
-// The frame lines: one frame per line, `columns` numbers each. Blank lines are skipped.
-ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, long long frames,
-                          int columns, const std::string& name) {
-  // Each value needs at least two bytes ("0 "), which bounds what a short file can hold and
+// The frame lines: one frame per line, `columns` numbers each, given one line at a time (from a
+// text in memory or from a file read in chunks). Blank lines are skipped.
+class FrameLines {
+ public:
+  // `line` is the header's last line (the frame time's); `bytes` what is left of the file after
+  // it. Each value needs at least two bytes ("0 "), which bounds what a short file can hold and
   // keeps a huge 'Frames:' header from allocating before the lines are read.
-  const std::size_t remaining = text.size() - pos;
-  const long long possible =
-      static_cast<long long>(remaining / (2 * static_cast<std::size_t>(columns))) + 1;
-  const long long rows = std::min(frames, possible);
-  checkMemory(static_cast<double>(rows) * columns * sizeof(double), name);
-  ChannelMatrix values(rows, columns);
-  long long frame = 0;
-  const char* p = text.data() + pos;
-  const char* const end = text.data() + text.size();
-  // The header's last value ends its line; frame lines start on the next one.
-  while (p < end && *p != '\n') {
-    if (!detail::isBlank(*p)) {
-      const char* e = p;
-      while (e < end && *e != '\n' && *e != '\r') ++e;
-      throw InputError(
-          name, line, "unexpected text after the frame time: " + quote(std::string_view(p, e - p)));
-    }
-    ++p;
+  FrameLines(long line, long long frames, int columns, std::size_t bytes, const std::string& name)
+      : name_(name), line_(line), lastContentLine_(line), frames_(frames), columns_(columns) {
+    const long long possible =
+        static_cast<long long>(bytes / (2 * static_cast<std::size_t>(columns))) + 1;
+    const long long rows = std::min(frames, possible);
+    checkMemory(static_cast<double>(rows) * columns * sizeof(double), name);
+    values_ = ChannelMatrix(rows, columns);
   }
-  long lastContentLine = line;
-  while (p < end) {
-    ++p;  // the '\n'
-    if (p == end) break;
-    ++line;
-    const char* eol = static_cast<const char*>(std::memchr(p, '\n', end - p));
-    if (!eol) eol = end;
-    const char* q = p;
+
+  // The rest of the frame time's line: nothing but blanks.
+  void restOfHeaderLine(std::string_view rest) const {
+    const char* p = rest.data();
+    const char* const end = p + rest.size();
+    for (; p < end; ++p)
+      if (!detail::isBlank(*p)) {
+        const char* e = p;
+        while (e < end && *e != '\r') ++e;
+        throw InputError(name_, line_,
+                         "unexpected text after the frame time: " +
+                             quote(std::string_view(p, static_cast<std::size_t>(e - p))));
+      }
+  }
+
+  // One line of the file after the header's, without its '\n'.
+  void add(std::string_view text) {
+    ++line_;
+    const char* q = text.data();
+    const char* const eol = q + text.size();
     while (q < eol && detail::isBlank(*q)) ++q;
-    if (q == eol) {
-      p = eol;
-      continue;
-    }
-    lastContentLine = line;
-    if (frame >= frames)
-      throw InputError(name, line,
-                       "more frame lines than 'Frames: " + std::to_string(frames) + "'");
-    double* row = values.row(frame).data();
+    if (q == eol) return;
+    lastContentLine_ = line_;
+    if (frame_ >= frames_)
+      throw InputError(name_, line_,
+                       "more frame lines than 'Frames: " + std::to_string(frames_) + "'");
+    // More lines than the file's size could hold when it was opened: it grew while read.
+    if (frame_ >= values_.rows()) throw InputError(name_, line_, "the file grew while it was read");
+    double* row = values_.row(frame_).data();
     int c = 0;
     while (q < eol) {
-      if (c == columns) {
-        throw InputError(name, line,
-                         "expected " + std::to_string(columns) + " channel values on frame " +
-                             std::to_string(frame) + ", found more");
+      if (c == columns_) {
+        throw InputError(name_, line_,
+                         "expected " + std::to_string(columns_) + " channel values on frame " +
+                             std::to_string(frame_) + ", found more");
       }
       const char* start = q;
       const char* ptr = detail::parseNumber(q, eol, row[c]);
       if (!ptr || (ptr < eol && !detail::isBlank(*ptr))) {
         const char* tokenEnd = start;
         while (tokenEnd < eol && !detail::isBlank(*tokenEnd)) ++tokenEnd;
-        throw InputError(name, line,
+        throw InputError(name_, line_,
                          "expected a number (channel " + std::to_string(c + 1) + " of frame " +
-                             std::to_string(frame) + "), found " +
+                             std::to_string(frame_) + "), found " +
                              quote(std::string_view(start, tokenEnd - start)));
       }
       if (!(std::abs(row[c]) <= kMaxFileValue))
-        throw InputError(name, line,
-                         "channel " + std::to_string(c + 1) + " of frame " + std::to_string(frame) +
+        throw InputError(name_, line_,
+                         "channel " + std::to_string(c + 1) + " of frame " +
+                             std::to_string(frame_) +
                              (std::isfinite(row[c])
                                   ? " is over " + std::string(kMaxFileValueText) + " in magnitude: "
                                   : std::string(" is not finite: ")) +
@@ -293,18 +297,110 @@ ChannelMatrix parseFrames(std::string_view text, std::size_t pos, long line, lon
       q = ptr;
       while (q < eol && detail::isBlank(*q)) ++q;
     }
-    if (c != columns)
-      throw InputError(name, line,
-                       "expected " + std::to_string(columns) + " channel values on frame " +
-                           std::to_string(frame) + ", found " + std::to_string(c));
-    ++frame;
-    p = eol;
+    if (c != columns_)
+      throw InputError(name_, line_,
+                       "expected " + std::to_string(columns_) + " channel values on frame " +
+                           std::to_string(frame_) + ", found " + std::to_string(c));
+    ++frame_;
   }
-  if (frame < frames)
-    throw InputError(name, lastContentLine,
-                     "the file ends after " + std::to_string(frame) + " frames; 'Frames:' says " +
-                         std::to_string(frames));
-  return values;
+
+  ChannelMatrix finish() {
+    if (frame_ < frames_)
+      throw InputError(name_, lastContentLine_,
+                       "the file ends after " + std::to_string(frame_) +
+                           " frames; 'Frames:' says " + std::to_string(frames_));
+    return std::move(values_);
+  }
+
+ private:
+  const std::string& name_;
+  long line_, lastContentLine_;
+  long long frames_, frame_ = 0;
+  int columns_;
+  ChannelMatrix values_;
+};
+
+// Calls `add` with each line of `text`, split at every '\n' (k of them make k + 1 lines).
+template <class Add>
+void forEachLine(std::string_view text, Add&& add) {
+  for (;;) {
+    const std::size_t eol = text.find('\n');
+    add(text.substr(0, eol));
+    if (eol == std::string_view::npos) return;
+    text.remove_prefix(eol + 1);
+  }
+}
+
+// The lines of what follows a line's '\n' to the end of the file: none when nothing does, and
+// a last '\n' ends the last line rather than starting an empty one.
+template <class Add>
+void forEachLastLine(std::string_view rest, Add&& add) {
+  if (rest.empty()) return;
+  if (rest.back() == '\n') rest.remove_suffix(1);
+  forEachLine(rest, add);
+}
+
+struct Header {
+  std::vector<Joint> joints;
+  MotionHeader motion;
+  int columns = 0;
+  std::size_t end = 0;  // the text's position after the frame time
+  long line = 0;        // the frame time's line
+};
+
+Header parseHeader(std::string_view text, const std::string& name) {
+  Lexer lex(text, name);
+  Header h;
+  h.joints = HierarchyParser(lex).parse();
+  h.motion = parseMotionHeader(lex);
+  for (const Joint& j : h.joints) h.columns += static_cast<int>(j.channels.size());
+  if (h.columns == 0) throw InputError(name, 0, "the skeleton has no channels to animate");
+  h.end = lex.position();
+  h.line = lex.line();
+  return h;
+}
+
+std::string_view skipByteOrderMark(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
+}
+
+void rejectNul(std::string_view text, long linesBefore, const std::string& name) {
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw InputError(name, linesBefore + detail::lineOf(text, nul),
+                     "binary data (a NUL byte) in a BVH text file");
+}
+
+Take makeTake(Header header, ChannelMatrix values, const std::string& name, Decoding decoding) {
+  Take take;
+  try {
+    Skeleton probe(header.joints, LengthUnit{}, AngleUnit::Degrees);
+    LengthUnit unit = guessLengthUnit(probe.restHeight());
+    take.skeleton = Skeleton(std::move(header.joints), unit, AngleUnit::Degrees);
+    take.motion =
+        Motion::fromChannels(take.skeleton, header.motion.frameTime, std::move(values), decoding);
+  } catch (const InputError& e) {
+    throw InputError(name, 0, e.what());
+  }
+  take.format = Format::Bvh;
+  take.motionPath = name;
+  take.skeletonPath = name;
+  return take;
+}
+
+// Where the header of a BVH text ends, as far as a plain scan can tell: after the line that
+// holds "Time" and a digit after the MOTION keyword (npos while the text does not reach it).
+// readBvh checks it by parsing the header there.
+std::size_t headerEnd(std::string_view text) {
+  const std::size_t motion = text.find("MOTION");
+  if (motion == std::string_view::npos) return std::string_view::npos;
+  const std::size_t time = text.find("Time", motion);
+  if (time == std::string_view::npos) return std::string_view::npos;
+  const std::size_t eol = text.find('\n', time);
+  if (eol == std::string_view::npos) return std::string_view::npos;
+  const std::string_view rest = text.substr(time, eol - time);
+  return rest.find_first_of("0123456789") == std::string_view::npos ? std::string_view::npos
+                                                                    : eol + 1;
 }
 
 }  // namespace
@@ -318,40 +414,69 @@ bool looksLikeBvh(std::string_view head) {
 
 Take parseBvh(std::string_view text, const std::string& name, Decoding decoding) {
   if (text.empty()) throw InputError(name, 0, "the file is empty; expected a BVH HIERARCHY");
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
-    throw InputError(name, detail::lineOf(text, nul),
-                     "binary data (a NUL byte) in a BVH text file");
-  Lexer lex(text, name);
-  std::vector<Joint> joints = HierarchyParser(lex).parse();
-  const MotionHeader header = parseMotionHeader(lex);
-
-  int columns = 0;
-  for (const Joint& j : joints) columns += static_cast<int>(j.channels.size());
-  if (columns == 0) throw InputError(name, 0, "the skeleton has no channels to animate");
-
-  ChannelMatrix values =
-      parseFrames(text, lex.position(), lex.line(), header.frames, columns, name);
-
-  Take take;
-  try {
-    Skeleton probe(joints, LengthUnit{}, AngleUnit::Degrees);
-    LengthUnit unit = guessLengthUnit(probe.restHeight());
-    take.skeleton = Skeleton(std::move(joints), unit, AngleUnit::Degrees);
-    take.motion =
-        Motion::fromChannels(take.skeleton, header.frameTime, std::move(values), decoding);
-  } catch (const InputError& e) {
-    throw InputError(name, 0, e.what());
-  }
-  take.format = Format::Bvh;
-  take.motionPath = name;
-  take.skeletonPath = name;
-  return take;
+  text = skipByteOrderMark(text);
+  rejectNul(text, 0, name);
+  Header header = parseHeader(text, name);
+  FrameLines frames(header.line, header.motion.frames, header.columns, text.size() - header.end,
+                    name);
+  const std::string_view after = text.substr(header.end);
+  const std::size_t eol = after.find('\n');
+  frames.restOfHeaderLine(after.substr(0, eol));
+  if (eol != std::string_view::npos)
+    forEachLastLine(after.substr(eol + 1), [&](std::string_view line) { frames.add(line); });
+  return makeTake(std::move(header), frames.finish(), name, decoding);
 }
 
+// A file is read a chunk at a time once its header is: the text is never held whole, so the
+// memory a take needs is its channels' (a 31.6 MB BVH through `trajex info`: 72 MB at its peak
+// when the text was held, 45 MB now) and no buffer is allocated, zeroed and copied at its size.
 Take readBvh(const std::string& path, Decoding decoding) {
-  const std::string text = detail::readWholeFile(path);
-  return parseBvh(text, path, decoding);
+  detail::TextFile file(path, kMaxTakeBytes, "a take");
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  std::string text;
+  std::size_t end = std::string::npos;
+  while (end == std::string::npos && !file.atEnd()) {
+    file.append(text, std::max(kChunk, text.size()));
+    end = headerEnd(skipByteOrderMark(text));
+  }
+  if (end == std::string::npos || file.atEnd()) return parseBvh(text, path, decoding);
+
+  const std::string_view whole = skipByteOrderMark(text);
+  const std::string_view head = whole.substr(0, end);
+  rejectNul(head, 0, path);
+  Header header;
+  try {
+    header = parseHeader(head, path);
+  } catch (const InputError&) {
+    // Not a header that ends there after all (a joint named "MOTION…", a frame time on a line
+    // of its own): the whole text is read and parsed, which says what is wrong, if anything.
+    while (!file.atEnd()) file.append(text, std::max(kChunk, text.size()));
+    return parseBvh(text, path, decoding);
+  }
+  const std::size_t offset = text.size() - whole.size();  // the byte order mark's
+  const std::size_t before = offset + header.end;         // a file that shrank since it was opened
+  FrameLines frames(header.line, header.motion.frames, header.columns,
+                    file.size() > before ? file.size() - before : 0, path);
+  // `head` ends with the frame time's line; the frame lines follow, read a chunk at a time and
+  // handed on a whole line at a time.
+  frames.restOfHeaderLine(whole.substr(header.end, end - 1 - header.end));
+  std::string pending(whole.substr(end));
+  long linesBefore = header.line;  // the lines before `pending`'s first, for a NUL's line
+  auto add = [&](std::string_view line) { frames.add(line); };
+  while (!file.atEnd()) {
+    file.append(pending, kChunk);
+    if (file.atEnd()) break;
+    const std::size_t cut = pending.rfind('\n');
+    if (cut == std::string::npos) continue;  // a line longer than the chunk: read on
+    const std::string_view lines = std::string_view(pending).substr(0, cut);
+    rejectNul(lines, linesBefore, path);
+    forEachLine(lines, add);
+    linesBefore += static_cast<long>(std::count(lines.begin(), lines.end(), '\n')) + 1;
+    pending.erase(0, cut + 1);
+  }
+  rejectNul(pending, linesBefore, path);
+  forEachLastLine(pending, add);
+  return makeTake(std::move(header), frames.finish(), path, decoding);
 }
 
 }  // namespace trajex::core::io

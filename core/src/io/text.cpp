@@ -1,6 +1,8 @@
 #include "text.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -12,7 +14,10 @@
 
 namespace trajex::core::io {
 
-std::string readTextFile(const std::string& path, std::size_t limit, const std::string& what) {
+namespace {
+
+// The file's size, after checking it is a regular file of at most `limit` bytes.
+std::size_t checkedSize(const std::string& path, std::size_t limit, const std::string& what) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
@@ -28,9 +33,16 @@ std::string readTextFile(const std::string& path, std::size_t limit, const std::
     throw InputError(path, 0,
                      "is " + std::to_string(st.st_size >> 20) + " MiB; trajex reads " + what +
                          " of at most " + std::to_string(limit >> 20) + " MiB");
+  return static_cast<std::size_t>(st.st_size);
+}
+
+}  // namespace
+
+std::string readTextFile(const std::string& path, std::size_t limit, const std::string& what) {
+  const std::size_t size = checkedSize(path, limit, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
-  std::string data(static_cast<std::size_t>(st.st_size), '\0');
+  std::string data(size, '\0');
   in.read(data.data(), static_cast<std::streamsize>(data.size()));
   if (in.gcount() != static_cast<std::streamsize>(data.size()))
     throw InputError(path, 0, "cannot read the file");
@@ -43,6 +55,42 @@ namespace trajex::core::io::detail {
 
 std::string readWholeFile(const std::string& path) {
   return readTextFile(path, kMaxTakeBytes, "a take");
+}
+
+TextFile::TextFile(const std::string& path, std::size_t limit, const std::string& what)
+    : path_(path), limit_(limit), size_(checkedSize(path, limit, what)) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0)
+    throw InputError(path, 0, std::string("cannot open the file: ") + std::strerror(errno));
+}
+
+TextFile::~TextFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void TextFile::append(std::string& out, std::size_t bytes) {
+  const std::size_t start = out.size();
+  out.resize(start + bytes);
+  std::size_t got = 0;
+  while (got < bytes) {
+    const ssize_t n = ::read(fd_, out.data() + start + got, bytes - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      out.resize(start + got);
+      throw InputError(path_, 0, std::string("cannot read the file: ") + std::strerror(errno));
+    }
+    if (n == 0) {
+      atEnd_ = true;
+      break;
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  out.resize(start + got);
+  read_ += got;
+  // A file that grows while it is read is held to the same limit.
+  if (read_ > limit_)
+    throw InputError(path_, 0,
+                     "grew past " + std::to_string(limit_ >> 20) + " MiB while it was read");
 }
 
 long lineOf(std::string_view text, std::size_t pos) {

@@ -15,6 +15,27 @@ namespace trajex::core::io::detail {
 
 std::string readWholeFile(const std::string& path);
 
+// A take's file opened for reading a chunk at a time, after the same checks readTextFile makes
+// (a regular file of at most `limit` bytes).
+class TextFile {
+ public:
+  TextFile(const std::string& path, std::size_t limit, const std::string& what);
+  ~TextFile();
+  TextFile(const TextFile&) = delete;
+  TextFile& operator=(const TextFile&) = delete;
+
+  // Appends up to `bytes` more of the file to `out` (fewer at its end).
+  void append(std::string& out, std::size_t bytes);
+  bool atEnd() const { return atEnd_; }
+  std::size_t size() const { return size_; }  // when it was opened
+
+ private:
+  std::string path_;
+  std::size_t limit_, size_, read_ = 0;
+  int fd_ = -1;
+  bool atEnd_ = false;
+};
+
 inline bool isSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
 }
