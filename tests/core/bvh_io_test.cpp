@@ -251,6 +251,17 @@ TEST(Bvh, AFileReadInChunksIsTheWholeTextParsed) {
     errorOf(broken);
   }
   errorOf(text.substr(0, deep));
+
+  // A header a plain scan cannot place (the frame time on a line of its own, a joint named
+  // after the MOTION keyword) is read with the rest of the text: the same take.
+  std::string odd = text;
+  odd.replace(odd.find("Frame Time: "), 12, "Frame Time:\n");
+  odd.replace(odd.find("JOINT Chest"), 11, "JOINT MOTION_Time_1");
+  const Take oddWhole = parseBvh(odd, path);
+  const Take oddChunked = readBvh(writeTemporary("chunked.bvh", odd));
+  EXPECT_EQ(oddChunked.skeleton.name(1), "MOTION_Time_1");
+  EXPECT_EQ(oddChunked.motion.channels(), oddWhole.motion.channels());
+  EXPECT_EQ(oddChunked.motion.channels(), whole.motion.channels());
 }
 
 }  // namespace

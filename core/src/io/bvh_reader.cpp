@@ -428,8 +428,8 @@ Take parseBvh(std::string_view text, const std::string& name, Decoding decoding)
 }
 
 // A file is read a chunk at a time once its header is: the text is never held whole, so the
-// memory a take needs is its channels' (a 31.6 MB BVH through `trajex info`: 72 MB at its peak
-// when the text was held, 45 MB now) and no buffer is allocated, zeroed and copied at its size.
+// memory a take needs is its channels' (a 31.6 MB BVH through `trajex info`: 76 MB at its peak
+// when the text was held, 44 MB now) and no buffer is allocated, zeroed and copied at its size.
 Take readBvh(const std::string& path, Decoding decoding) {
   detail::TextFile file(path, kMaxTakeBytes, "a take");
   constexpr std::size_t kChunk = std::size_t{1} << 20;
@@ -445,9 +445,14 @@ Take readBvh(const std::string& path, Decoding decoding) {
   const std::string_view head = whole.substr(0, end);
   rejectNul(head, 0, path);
   Header header;
+  bool headerThere = true;
   try {
     header = parseHeader(head, path);
+    headerThere = header.end < end;
   } catch (const InputError&) {
+    headerThere = false;
+  }
+  if (!headerThere) {
     // Not a header that ends there after all (a joint named "MOTION…", a frame time on a line
     // of its own): the whole text is read and parsed, which says what is wrong, if anything.
     while (!file.atEnd()) file.append(text, std::max(kChunk, text.size()));
