@@ -866,9 +866,9 @@ namespace {
 // limit for that foot's goals and a larger iteration budget.
 struct FootRework {
   std::vector<double> limitScale;  // frame-major, per joint: × the speed limit (1: as asked)
-  std::vector<char>
-      thorough;             // per chunk: solved with kReworkBudgetScale (from its first rework on)
-  std::vector<char> again;  // per chunk: solve it again in this round, whatever its goals
+  // Per chunk: solved with kReworkBudgetScale from its first rework on; solved again in this
+  // round, whatever its goals.
+  std::vector<char> thorough, again;
 };
 // Measured on CMU 02_04 (a jump) and 05_06 (a dance's kick): a leg the body drags at take-off
 // moves its foot up to ~10 % faster than the foot's slowed goal; a leg stretched past its reach
@@ -1146,7 +1146,6 @@ bool reworkFastFeet(const IkResult& result, const Trajectories& input, const Foo
   const int frames = input.frameCount(), n = input.jointCount();
   const int window = static_cast<int>(std::ceil(kFootReworkWindowS * fps));
   std::fill(rework.again.begin(), rework.again.end(), 0);
-  const std::vector<double> before = rework.limitScale;
   bool any = false;
   for (const auto& foot : contacts.feet) {
     // The largest excess of the foot's joints at each frame (1: within the bound).
@@ -1162,21 +1161,25 @@ bool reworkFastFeet(const IkResult& result, const Trajectories& input, const Foo
           excess[f] = std::max(excess[f], step / (speedLimit * fastest));
       }
     }
+    // Each fast step lowers the limit around it by its own excess, from the limit its frame
+    // had before this round (the lowest where windows overlap): all are found first.
+    std::vector<std::pair<int, std::vector<double>>> lowered;
     for (int f = 1; f < frames; ++f) {
       if (excess[f] <= 1) continue;
       any = true;
       for (int c : {(f - 1) / kIkChunkFrames, f / kIkChunkFrames})
         rework.thorough[c] = rework.again[c] = 1;
-      // Each fast step lowers the limit around it by its own excess, from the limit its frame
-      // had in this round (the lowest where windows overlap).
-      for (int j : foot) {
-        const double lowered = before[static_cast<std::size_t>(f) * n + j] / excess[f];
-        for (int g = std::max(0, f - window); g <= std::min(frames - 1, f + window); ++g) {
-          double& scale = rework.limitScale[static_cast<std::size_t>(g) * n + j];
-          scale = std::min(scale, lowered);
-        }
-      }
+      std::vector<double> scales;
+      for (int j : foot)
+        scales.push_back(rework.limitScale[static_cast<std::size_t>(f) * n + j] / excess[f]);
+      lowered.emplace_back(f, std::move(scales));
     }
+    for (const auto& [f, scales] : lowered)
+      for (std::size_t k = 0; k < foot.size(); ++k)
+        for (int g = std::max(0, f - window); g <= std::min(frames - 1, f + window); ++g) {
+          double& scale = rework.limitScale[static_cast<std::size_t>(g) * n + foot[k]];
+          scale = std::min(scale, scales[k]);
+        }
   }
   return any;
 }

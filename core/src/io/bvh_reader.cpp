@@ -304,6 +304,8 @@ class FrameLines {
     ++frame_;
   }
 
+  long line() const { return line_; }  // of the last line added (the header's, before any)
+
   ChannelMatrix finish() {
     if (frame_ < frames_)
       throw InputError(name_, lastContentLine_,
@@ -466,7 +468,6 @@ Take readBvh(const std::string& path, Decoding decoding) {
   // handed on a whole line at a time.
   frames.restOfHeaderLine(whole.substr(header.end, end - 1 - header.end));
   std::string pending(whole.substr(end));
-  long linesBefore = header.line;  // the lines before `pending`'s first, for a NUL's line
   auto add = [&](std::string_view line) { frames.add(line); };
   while (!file.atEnd()) {
     file.append(pending, kChunk);
@@ -474,12 +475,11 @@ Take readBvh(const std::string& path, Decoding decoding) {
     const std::size_t cut = pending.rfind('\n');
     if (cut == std::string::npos) continue;  // a line longer than the chunk: read on
     const std::string_view lines = std::string_view(pending).substr(0, cut);
-    rejectNul(lines, linesBefore, path);
+    rejectNul(lines, frames.line(), path);
     forEachLine(lines, add);
-    linesBefore += static_cast<long>(std::count(lines.begin(), lines.end(), '\n')) + 1;
     pending.erase(0, cut + 1);
   }
-  rejectNul(pending, linesBefore, path);
+  rejectNul(pending, frames.line(), path);
   forEachLastLine(pending, add);
   return makeTake(std::move(header), frames.finish(), path, decoding);
 }
