@@ -29,9 +29,10 @@ if(TARGET trajex_vis)
   trajex_set_warnings(trajex_render_bench)
 
   add_executable(trajex_body_bench body_bench.cpp)
-  target_link_libraries(trajex_body_bench PRIVATE trajex::body benchmark::benchmark)
+  target_link_libraries(trajex_body_bench PRIVATE trajex::body benchmark::benchmark TBB::tbb)
   target_compile_definitions(trajex_body_bench PRIVATE
-    TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh")
+    TRAJEX_DEMO_CLIP="${PROJECT_SOURCE_DIR}/data/demo/walk.bvh"
+    TRAJEX_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/mocap")
   trajex_set_warnings(trajex_body_bench)
 endif()
 

@@ -1,11 +1,17 @@
 // Bodies: building one from a skeleton (goal ≤ 0.2 s) and skinning two 10,000-vertex bodies per
-// frame (goal ≤ 1 ms on one core), on the bundled walk's skeleton.
+// frame (goal ≤ 1 ms on one core), on the bundled walk's skeleton; surface exaggeration of a
+// 10,000-vertex body over CMU 86_01, 4,579 frames (goal ≤ 2 s), on one and two threads.
 
 #include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
+
+#include <cstdlib>
 
 #include "trajex/body/body_builder.h"
+#include "trajex/core/huge_pages.h"
 #include "trajex/core/io/reader.h"
 #include "trajex/core/kinematics.h"
+#include "trajex/core/surface_filter.h"
 
 namespace {
 
@@ -59,6 +65,69 @@ BENCHMARK(BM_SkinTwoBodies)
     ->Arg(static_cast<int>(core::Skinning::Linear))
     ->Unit(benchmark::kMicrosecond);
 
+// The body skinned on every frame of 86_01 and its vertex trajectories filtered (cartoon, σ 0.1 s,
+// A = σ²), each frame's volume and facing checked: `trajex exaggerate --surface` less the files.
+void BM_SurfaceExaggeration(benchmark::State& state) {
+  const char* env = std::getenv("TRAJEX_DATA_DIR");
+  const std::string dir = env ? env : TRAJEX_DEFAULT_DATA_DIR;
+  core::io::Take take;
+  try {
+    take = core::io::readTake(dir + "/asf-amc/86/86_01.amc");
+  } catch (const std::exception& e) {
+    state.SkipWithError("CMU 86_01 not found (set TRAJEX_DATA_DIR)");
+    return;
+  }
+  // The body at the contouring's full resolution (about 8,400 vertices), and a copy of its first
+  // vertices with the triangles among them up to 10,000 vertices: the same work per vertex and
+  // per triangle as a body of that size.
+  body::BodyShape shape;
+  shape.targetTriangles = 1 << 20;
+  core::BodyMesh mesh = body::buildBody(take.skeleton, shape);
+  const core::BodyMesh built = mesh;
+  const int extra = 10000 - built.vertexCount();
+  for (int v = 0; v < extra; ++v) {
+    mesh.vertices.push_back(built.vertices[v]);
+    mesh.normals.push_back(built.normals[v]);
+    mesh.joints.push_back(built.joints[v]);
+    mesh.weights.push_back(built.weights[v]);
+  }
+  for (const auto& t : built.triangles)
+    if (t[0] < extra && t[1] < extra && t[2] < extra)
+      mesh.triangles.push_back(
+          {t[0] + built.vertexCount(), t[1] + built.vertexCount(), t[2] + built.vertexCount()});
+  const core::Trajectories positions = core::jointPositions(take.skeleton, take.motion);
+  core::SurfaceFilterOptions options;
+  options.params.fps = take.motion.fps();
+  options.keepVolume = state.range(1) != 0;
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+    arena.execute([&] {
+      const core::SurfaceSequence out =
+          core::filterSurface(mesh, core::skinSequence(mesh, positions), options);
+      benchmark::DoNotOptimize(out.positions.data());
+    });
+  state.counters["vertices"] = mesh.vertexCount();
+  state.counters["triangles"] = mesh.triangleCount();
+  state.counters["frames"] = positions.frameCount();
+  state.counters["threads"] = static_cast<double>(state.range(0));
+  state.SetLabel(options.keepVolume ? "keep volume" : "");
+}
+BENCHMARK(BM_SurfaceExaggeration)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+
 }  // namespace
 
-BENCHMARK_MAIN();
+// As trajex itself runs: large buffers on huge pages (trajex/core/huge_pages.h).
+int main(int argc, char** argv) {
+  core::restartWithHugePages(argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -19,6 +19,7 @@ add_library(trajex_core
   src/ik.cpp
   src/retarget.cpp
   src/body.cpp
+  src/surface_filter.cpp
   src/motion_join.cpp
   src/io/text.cpp
   src/io/atomic_file.cpp
@@ -26,6 +27,7 @@ add_library(trajex_core
   src/io/bvh_writer.cpp
   src/io/gltf_writer.cpp
   src/io/take_writer.cpp
+  src/io/surface_files.cpp
   src/io/asf_reader.cpp
   src/io/amc_reader.cpp
   src/io/reader.cpp

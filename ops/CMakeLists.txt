@@ -9,6 +9,7 @@ add_library(trajex_ops
   src/filter.cpp
   src/fit.cpp
   src/exaggerate.cpp
+  src/surface.cpp
   src/retarget.cpp
   src/compose.cpp
   src/segment.cpp

@@ -165,6 +165,14 @@ if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
   # An adult and a 6-year-old with bodies (CDC 2000 build for each age, dual-quaternion skinning).
   trajex_render_test(bodies_adult_child render ${SCENES}/walk_with_child.json --frame 60
     --size 640x360 --show body)
+  # The punch of CMU 02_05 with its body's surface exaggerated (cartoon filter, A = 3 σ²): the
+  # fist swells and smears along the punch. Real data: disabled where it is absent, except in CI.
+  set(PUNCH ${TRAJEX_DEFAULT_DATA_DIR}/asf-amc/02/02_05.amc)
+  trajex_render_test(surface_punch render ${PUNCH} --show body --surface --mode cartoon
+    --amount 0.03 --frame 310 --size 640x360)
+  if(NOT EXISTS ${PUNCH} AND NOT DEFINED ENV{CI})
+    set_tests_properties(render.surface_punch PROPERTIES DISABLED TRUE)
+  endif()
   trajex_render_test(trajectories_ghosts render ${DEMO} --stretch 2 --stretch-frames 60:150
     --joints LeftWrist,RightAnkle --ik --show trajectories,ghosts --frame 120 --size 640x360)
   trajex_render_test(plot_trajectory plot ${DEMO} --kind trajectory --joints LeftWrist
@@ -183,6 +191,9 @@ endif()
 if(TRAJEX_BUILD_VIS)
   # Bodies: the mesh (trajex::body, VTK) and its skinning (core), on the bundled walk and CMU 02_05.
   trajex_add_test(body_tests LABEL unit SOURCES body/body_test.cpp LIBS trajex::body trajex::ops)
+  # Surface exaggeration: filtered vertex trajectories, volumes, flipped triangles.
+  trajex_add_test(surface_tests LABEL unit SOURCES body/surface_test.cpp
+    LIBS trajex::body trajex::ops)
 endif()
 
 if(TRAJEX_BUILD_PYTHON)
@@ -204,6 +215,12 @@ if(TRAJEX_BUILD_CLI)
 endif()
 
 if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
+  # exaggerate --surface (bodies need trajex-full): its .npy, .pc2 and .obj read with NumPy.
+  add_test(NAME cli.surface_read_by_numpy
+    COMMAND ${TRAJEX_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli/surface_test.py)
+  set_tests_properties(cli.surface_read_by_numpy PROPERTIES LABELS cli
+    ENVIRONMENT "TRAJEX_CLI=$<TARGET_FILE:trajex>;TRAJEX_PROJECT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
   # MP4 and WebM through FFmpeg, checked with ffprobe and decoded with ffmpeg (Debian's ffmpeg).
   trajex_add_test(vis_video_tests LABEL render SOURCES vis/video_test.cpp
     LIBS trajex::vis VTK::CommonCore VTK::CommonDataModel)

@@ -18,9 +18,9 @@ void setBodyBuilder(BodyBuilder builder) {
 }
 
 core::BodyMesh buildBody(const core::Skeleton& skeleton, const core::Motion& motion,
-                         double ageYears) {
+                         double ageYears, const std::string& option) {
   if (!registered())
-    throw core::InputError("--body", 0,
+    throw core::InputError(option, 0,
                            "bodies are built by trajex-full (trajex with rendering), which is not "
                            "part of this build");
   return registered()(skeleton, motion, ageYears);

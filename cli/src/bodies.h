@@ -1,10 +1,11 @@
 #pragma once
 
-// Bodies for glTF outputs (`--body`). They are built by trajex::body, which links VTK and so is
-// part of trajex-full only: trajex hands a command with --body to it (full_program.h), and
-// trajex-full's app registers the builder here.
+// Bodies for glTF outputs (`--body`) and surface exaggeration (`exaggerate --surface`). They are
+// built by trajex::body, which links VTK and so is part of trajex-full only: trajex hands a command
+// with --body to it (full_program.h), and trajex-full's app registers the builder here.
 
 #include <functional>
+#include <string>
 
 #include "trajex/core/body.h"
 #include "trajex/core/motion.h"
@@ -17,8 +18,9 @@ using BodyBuilder =
 void setBodyBuilder(BodyBuilder builder);
 
 // The body of a take's skeleton (ageYears 0: an adult), posed as its first frame places the
-// joints. InputError naming --body when this program cannot build bodies.
+// joints. InputError naming `option` (the one that asked for a body) when this program cannot
+// build bodies.
 core::BodyMesh buildBody(const core::Skeleton& skeleton, const core::Motion& motion,
-                         double ageYears);
+                         double ageYears, const std::string& option = "--body");
 
 }  // namespace trajex::cli

@@ -32,6 +32,9 @@ const char* needsFullProgram(int argc, char** argv) {
     for (int i = command + 1; i < argc; ++i)
       if (std::string_view(argv[i]) == "--body")
         return name == "convert" ? "convert --body" : "compose --body";
+  if (name == "exaggerate")
+    for (int i = command + 1; i < argc; ++i)
+      if (std::string_view(argv[i]) == "--surface") return "exaggerate --surface";
 #endif
   if (name != "batch") return nullptr;
   if (batch::launchedWithSeveralRanks()) return "batch under MPI";

@@ -52,6 +52,12 @@ Action addRenderCommand(CLI::App& app) {
   addChoiceOption<core::Skinning>(*cmd, "--skinning", a->skinning,
                                   "How a body follows its joints (--show body)")
       ->capture_default_str();
+  cmd->add_flag("--surface", a->input.surface,
+                "With --show body and --mode: filter the body's surface instead of the joints "
+                "(the body itself squashes and stretches; as exaggerate --surface)");
+  cmd->add_flag("--keep-volume", a->input.keepVolume,
+                "With --surface: restore every frame's volume (moving the surface along its "
+                "normals)");
   addImageOutputOptions(*cmd, a->output, a->compare,
                         "PNG for one frame; a video (.mp4 H.264, .webm VP9, .ogv Theora) or a "
                         "folder of PNGs for --frames");
@@ -59,6 +65,8 @@ Action addRenderCommand(CLI::App& app) {
     const auto [width, height] = parseSizeOption(a->size);
     ShowOptions show = parseShowOption(a->show);
     show.skinning = core::parseChoice<core::Skinning>(a->skinning, "--skinning");
+    if (a->input.surface && !show.body)
+      throw core::InputError("--surface", 0, "draws the body's surface: add --show body");
     const bool range = !a->frames.empty();
     // A range goes to a video when the output's extension names a video format.
     bool video = false;

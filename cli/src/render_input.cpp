@@ -33,6 +33,10 @@ ops::ShowRequest showRequest(const RenderInputArgs& a) {
   if (!a.stretchFrames.empty())
     r.stretchRanges = ops::parseFrameRanges(a.stretchFrames, "--stretch-frames");
   r.ik = a.ik;
+  r.surface = a.surface;
+  r.keepVolume = a.keepVolume;
+  if (a.keepVolume && !a.surface)
+    throw core::InputError("--keep-volume", 0, "applies to a surface exaggeration (--surface)");
   return r;
 }
 
@@ -75,8 +79,12 @@ void buildRenderScene(vis::SceneView& view, const ops::ShowInput& input, const S
       shape.ageYears = c.ageYears;
       shape.frame = c.firstFrame;
       auto mesh = std::make_shared<const core::BodyMesh>(body::buildBody(c.skeleton, shape));
-      view.addBody(index, std::move(mesh), c.skeleton.lengthUnit().metresPerUnit / c.metresPerUnit,
-                   show.skinning);
+      const double scale = c.skeleton.lengthUnit().metresPerUnit / c.metresPerUnit;
+      std::shared_ptr<const core::SurfaceSequence> surface;
+      if (c.surfaceFilter)
+        surface = std::make_shared<const core::SurfaceSequence>(core::filterSurface(
+            *mesh, core::skinSequence(*mesh, c.shown, show.skinning, scale), *c.surfaceFilter));
+      view.addBody(index, std::move(mesh), scale, show.skinning, std::move(surface));
     }
     view.setSkeletonVisible(index, show.skeleton);
     if (show.trajectories)

@@ -27,6 +27,8 @@ struct RenderInputArgs {
   double stretch = std::numeric_limits<double>::quiet_NaN();  // end-point stretch K
   std::string stretchFrames;                                  // over frames a:b
   bool ik = false;
+  bool surface = false;     // render --surface: the filter exaggerates the body's surface
+  bool keepVolume = false;  // render --keep-volume
 };
 void addRenderInputOptions(CLI::App& command, RenderInputArgs& args);
 ops::ShowRequest showRequest(const RenderInputArgs& args);

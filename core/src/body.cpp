@@ -111,7 +111,8 @@ void skin(const BodyMesh& body, std::span<const JointPose> poses, Skinning metho
           std::span<Eigen::Vector3f> positions, std::span<Eigen::Vector3f> normals) {
   const int vertices = body.vertexCount();
   assert(static_cast<int>(positions.size()) >= vertices);
-  assert(static_cast<int>(normals.size()) >= vertices);
+  const bool withNormals = !normals.empty();
+  assert(!withNormals || static_cast<int>(normals.size()) >= vertices);
   if (method == Skinning::DualQuaternion) {
     std::vector<DualQuaternion> dq(poses.size());
     for (std::size_t j = 0; j < poses.size(); ++j) dq[j] = toDual(poses[j]);
@@ -135,7 +136,7 @@ void skin(const BodyMesh& body, std::span<const JointPose> poses, Skinning metho
       const Eigen::Vector3f t = 2.0f * (real.w() * dual.head<3>() - dual.w() * real.head<3>() +
                                         real.head<3>().cross(dual.head<3>()));
       positions[v] = rotate(real, body.vertices[v]) + t;
-      normals[v] = rotate(real, body.normals[v]);
+      if (withNormals) normals[v] = rotate(real, body.normals[v]);
     }
     return;
   }
@@ -151,6 +152,7 @@ void skin(const BodyMesh& body, std::span<const JointPose> poses, Skinning metho
       t += weight[k] * poses[joint[k]].translation;
     }
     positions[v] = r * body.vertices[v] + t;
+    if (!withNormals) continue;
     const Eigen::Vector3f n = r * body.normals[v];
     const float length = n.norm();
     normals[v] = length > 0 ? Eigen::Vector3f(n / length) : body.normals[v];

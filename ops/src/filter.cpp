@@ -9,6 +9,47 @@
 
 namespace trajex::ops {
 
+core::FilterParams filterParams(const core::io::Take& take, int frames,
+                                const FilterRequest& request) {
+  core::FilterParams params = request.params;
+  params.fps = take.motion.fps();
+  try {
+    core::checkFilterWidth(params.sigma, params.fps, frames);
+  } catch (const core::InputError& e) {
+    throw e.within("--sigma");
+  }
+  if (!std::isnan(params.amount)) {
+    if (!core::choiceRow(request.mode).takesAmount)
+      throw core::InputError("--amount", 0,
+                             fmt::format("the {} filter has no amount; choose the cartoon filter "
+                                         "for one",
+                                         core::choiceRow(request.mode).name));
+    // The cartoon filter's peak gain is 1 + 0.74·A/σ²: a hundred σ² is a 75-fold boost, far
+    // beyond any stylisation and still finite for every take trajex reads.
+    const double limit = kMaxAmountOverSigmaSquared * std::pow(params.sigma.seconds(params.fps), 2);
+    if (!(std::abs(params.amount) <= limit))
+      throw core::InputError("--amount", 0,
+                             fmt::format("expected a number from -{0:.3g} to {0:.3g} s² ({1}·σ² "
+                                         "for σ = {2:.3g} s), found {3}",
+                                         limit, kMaxAmountOverSigmaSquared,
+                                         params.sigma.seconds(params.fps), params.amount));
+  }
+  return params;
+}
+
+FilterReport describeFilter(const FilterRequest& request, const core::FilterParams& params) {
+  FilterReport r;
+  r.mode = request.mode;
+  r.sigma = params.sigma;
+  r.sigmaFrames = params.sigma.frames(params.fps);
+  r.amount = core::choiceRow(request.mode).takesAmount
+                 ? (std::isnan(params.amount) ? std::pow(params.sigma.seconds(params.fps), 2)
+                                              : params.amount)
+                 : std::nan("");
+  r.boundary = params.boundary;
+  return r;
+}
+
 FilterResult filter(const core::io::Take& take, const core::Trajectories& positions,
                     const FilterRequest& request) {
   if (request.range) {
@@ -24,48 +65,16 @@ FilterResult filter(const core::io::Take& take, const core::Trajectories& positi
     out.firstFrame = r.first;
     return out;
   }
-  core::FilterParams params = request.params;
-  params.fps = take.motion.fps();
+  const core::FilterParams params = filterParams(take, take.motion.frameCount(), request);
   FilterResult out;
-  try {
-    core::checkFilterWidth(params.sigma, params.fps, take.motion.frameCount());
-  } catch (const core::InputError& e) {
-    throw e.within("--sigma");
-  }
-  if (!std::isnan(params.amount)) {
-    // The cartoon filter's peak gain is 1 + 0.74·A/σ²: a hundred σ² is a 75-fold boost, far
-    // beyond any stylisation and still finite for every take trajex reads.
-    const double limit = kMaxAmountOverSigmaSquared * std::pow(params.sigma.seconds(params.fps), 2);
-    if (!(std::abs(params.amount) <= limit))
-      throw core::InputError("--amount", 0,
-                             fmt::format("expected a number from -{0:.3g} to {0:.3g} s² ({1}·σ² "
-                                         "for σ = {2:.3g} s), found {3}",
-                                         limit, kMaxAmountOverSigmaSquared,
-                                         params.sigma.seconds(params.fps), params.amount));
-  }
-  try {
-    out.filtered = core::filterTrajectories(positions, request.mode, params);
-  } catch (const core::InputError& e) {
-    // The filter refuses an amount its mode does not take; anything else is the width.
-    const bool amountRefused =
-        !std::isnan(params.amount) && !core::choiceRow(request.mode).takesAmount;
-    throw e.within(amountRefused ? "--amount" : "--sigma");
-  }
+  out.filtered = core::filterTrajectories(positions, request.mode, params);
   if (!out.filtered.data().allFinite())
     throw core::InputError(take.motionPath, 0, "the filtered trajectories are not finite");
   if (request.response)
     out.response = core::logResponse(positions, params.sigma, params.fps, params.boundary);
   const core::BoneLengthSignals bones = core::boneLengths(take.skeleton, positions, out.filtered);
-  FilterReport& r = out.report;
-  r.mode = request.mode;
-  r.sigma = params.sigma;
-  r.sigmaFrames = params.sigma.frames(params.fps);
-  r.amount = core::choiceRow(request.mode).takesAmount
-                 ? (std::isnan(params.amount) ? std::pow(params.sigma.seconds(params.fps), 2)
-                                              : params.amount)
-                 : std::nan("");
-  r.boundary = params.boundary;
-  r.maxBoneChange = bones.maxRelative();
+  out.report = describeFilter(request, params);
+  out.report.maxBoneChange = bones.maxRelative();
   if (request.boneLengths) out.bones = bones;
   return out;
 }

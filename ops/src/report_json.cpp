@@ -1,5 +1,6 @@
 #include "trajex/ops/report_json.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace trajex::ops {
@@ -24,6 +25,40 @@ json toJson(const FilterReport& r) {
             {"bone_length_change_max_relative", r.maxBoneChange}};
   if (!std::isnan(r.amount)) j["amount_s2"] = r.amount;
   return j;
+}
+
+json toJson(const SurfaceReport& r) {
+  const core::SurfaceFilterReport& f = r.perFrame;
+  const double m3 = std::pow(r.metresPerUnit, 3);
+  auto scaled = [](const std::vector<double>& v, double by) {
+    json a = json::array();
+    for (const double x : v) a.push_back(x * by);
+    return a;
+  };
+  double largestOffset = 0;
+  for (const double d : f.offset) largestOffset = std::max(largestOffset, std::abs(d));
+  json filter = toJson(r.filter);
+  filter.erase("bone_length_change_max_relative");  // no joint is filtered
+  return {{"file", r.file},
+          {"metres_per_unit", r.metresPerUnit},
+          {"first_frame", r.firstFrame},
+          {"frame_count", r.frames},
+          {"vertices", r.vertices},
+          {"triangles", r.triangles},
+          {"filter", filter},
+          {"skinning", core::choiceName(r.skinning)},
+          {"keep_volume", r.keepVolume},
+          {"volume_change_filtered_max_relative", f.maxFilteredVolumeChange()},
+          {"volume_change_max_relative", f.maxVolumeChange()},
+          {"offset_max_m", largestOffset * r.metresPerUnit},
+          {"flipped_triangle_frames", f.flippedTriangleFrames()},
+          {"frames_with_flips", f.framesWithFlips()},
+          {"frames",
+           {{"volume_skinned_m3", scaled(f.skinnedVolume, m3)},
+            {"volume_filtered_m3", scaled(f.filteredVolume, m3)},
+            {"volume_m3", scaled(f.volume, m3)},
+            {"offset_m", scaled(f.offset, r.metresPerUnit)},
+            {"flipped_triangles", f.flipped}}}};
 }
 
 json toJson(const FitReport& r) {

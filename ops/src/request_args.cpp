@@ -83,6 +83,29 @@ ExaggerateRequest exaggerateRequest(const ExaggerateArgs& a) {
   return request;
 }
 
+SurfaceRequest surfaceRequest(const ExaggerateArgs& a) {
+  const FitArgs& fit = a.fit;
+  if (!fit.targets.empty() || !fit.targetsJson.empty() || !fit.targetPoints.empty() ||
+      !std::isnan(fit.factor))
+    throw core::InputError("--surface", 0,
+                           "the surface is exaggerated by a whole-take filter (--amount A "
+                           "[--mode cartoon] or --mode seed, with --sigma); end points "
+                           "(--target, --targets-json, --stretch) move joints");
+  if (std::isnan(a.filter.amount) && a.filter.mode.empty())
+    throw core::InputError("--surface", 0,
+                           "expected a filter: --amount A [--mode cartoon] or --mode seed, with "
+                           "--sigma");
+  if (a.keepFeet || a.jointLimits)
+    throw core::InputError(a.keepFeet ? "--keep-feet" : "--joint-limits", 0,
+                           "a surface exaggeration runs no IK; the skeleton moves as captured");
+  SurfaceRequest r;
+  r.filter = filterRequest(a.filter);
+  if (!fit.frames.empty()) r.filter.range = parseFrameRange(fit.frames, "--frames");
+  r.keepVolume = a.surface.keepVolume;
+  r.skinning = core::parseChoice<core::Skinning>(a.surface.skinning, "--skinning");
+  return r;
+}
+
 RetargetRequest retargetRequest(const RetargetArgs& a) {
   RetargetRequest r;
   if (a.to.empty())

@@ -48,6 +48,18 @@ ShownCharacter fromTake(const core::io::Take& take, const ShowRequest& r,
   for (const std::string& name : c.trajectoryJoints) findJoint(take.skeleton, name, "--joints");
   if (!modify) return c;
   const bool stretching = !std::isnan(r.stretch);
+  if (r.surface) {
+    if (!r.filter || stretching || r.ik)
+      throw core::InputError("--surface", 0,
+                             "the body's surface is exaggerated by a whole-take filter: give "
+                             "--mode (with --sigma, --amount), without --stretch or --ik");
+    core::SurfaceFilterOptions surface;
+    surface.mode = r.filter->mode;
+    surface.params = filterParams(take, p.frameCount(), *r.filter);
+    surface.keepVolume = r.keepVolume;
+    c.surfaceFilter = surface;
+    return c;
+  }
   if (r.filter && stretching)
     throw core::InputError("--stretch", 0, "choose a whole-take --mode filter or --stretch");
   if (!r.filter && !stretching) {

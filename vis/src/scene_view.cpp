@@ -142,11 +142,13 @@ struct SkeletonActors {
   }
 };
 
-// A skinned body: its surface re-posed from the character's joint positions on every frame.
+// A skinned body: its surface re-posed from the character's joint positions on every frame, or
+// a frame of its surface exaggeration.
 struct BodyActors {
   std::shared_ptr<const core::BodyMesh> body;
   double scale = 1;
   core::Skinning skinning = core::Skinning::DualQuaternion;
+  std::shared_ptr<const core::SurfaceSequence> exaggerated;
   std::vector<Eigen::Vector3f> positions, normals;
   vtkNew<vtkPoints> points;
   vtkNew<vtkFloatArray> pointNormals;
@@ -177,9 +179,15 @@ struct BodyActors {
     actor->GetProperty()->SetSpecularPower(25);
   }
   void pose(const core::Trajectories& source, int frame) {
-    const std::vector<core::JointPose> poses =
-        core::posesFromPositions(*body, source, frame, scale);
-    core::skin(*body, poses, skinning, positions, normals);
+    if (exaggerated && exaggerated->frameCount > 0) {
+      const auto shown = exaggerated->frame(std::clamp(frame, 0, exaggerated->frameCount - 1));
+      positions.assign(shown.begin(), shown.end());
+      surfaceNormals();
+    } else {
+      const std::vector<core::JointPose> poses =
+          core::posesFromPositions(*body, source, frame, scale);
+      core::skin(*body, poses, skinning, positions, normals);
+    }
     auto* p = static_cast<float*>(points->GetVoidPointer(0));
     auto* d = pointNormals->GetPointer(0);
     const float s = static_cast<float>(scale);
@@ -190,6 +198,16 @@ struct BodyActors {
       }
     points->Modified();
     pointNormals->Modified();
+  }
+  // Area-weighted vertex normals of `positions` (a filtered surface has no skinned normals).
+  void surfaceNormals() {
+    std::fill(normals.begin(), normals.end(), Eigen::Vector3f::Zero());
+    for (const auto& t : body->triangles) {
+      const Eigen::Vector3f n =
+          (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+      for (const int v : t) normals[v] += n;
+    }
+    for (Eigen::Vector3f& n : normals) n.normalize();
   }
 };
 
@@ -442,15 +460,19 @@ void SceneView::setJointLabels(bool shown) {
 }
 
 void SceneView::addBody(int character, std::shared_ptr<const core::BodyMesh> body, double scale,
-                        core::Skinning skinning) {
+                        core::Skinning skinning,
+                        std::shared_ptr<const core::SurfaceSequence> surface) {
   Character& c = impl_->characters.at(character);
   if (!body || body->parents.size() != c.input.parents.size())
     throw core::InputError("a body needs the joints of its character's skeleton");
+  if (surface && surface->vertexCount != body->vertexCount())
+    throw core::InputError("a body's surface sequence needs the body's vertices");
   if (c.body) impl_->renderer->RemoveActor(c.body->actor);
   c.body = std::make_unique<BodyActors>();
   c.body->body = std::move(body);
   c.body->scale = scale;
   c.body->skinning = skinning;
+  c.body->exaggerated = std::move(surface);
   c.body->build(c.color);
   impl_->renderer->AddActor(c.body->actor);
   setFrame(impl_->frame);

@@ -16,9 +16,9 @@ constexpr std::size_t kAlign = 64;        // NumPy aligns the data to 64 bytes
 constexpr std::size_t kPrefixBytes = 10;  // magic (6), version (2), header length (2)
 }  // namespace
 
-std::string npyHeader(const std::vector<long long>& shape) {
+std::string npyHeader(const std::vector<long long>& shape, const std::string& descr) {
   // The dict exactly as numpy.save writes it (keys sorted, repr of the shape tuple).
-  std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (";
+  std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (";
   for (std::size_t i = 0; i < shape.size(); ++i) {
     if (i) dict += ", ";
     dict += std::to_string(shape[i]);

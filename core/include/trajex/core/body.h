@@ -74,7 +74,8 @@ struct Choices<Skinning> {
   static std::span<const SkinningRow> rows() { return kSkinnings; }
 };
 
-// The skinned surface for the joints' poses: positions and normals (unit) of every vertex.
+// The skinned surface for the joints' poses: positions and normals (unit) of every vertex;
+// positions only when `normals` is empty.
 void skin(const BodyMesh& body, std::span<const JointPose> poses, Skinning method,
           std::span<Eigen::Vector3f> positions, std::span<Eigen::Vector3f> normals);
 

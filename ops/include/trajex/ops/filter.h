@@ -43,6 +43,14 @@ struct FilterResult {
   FilterReport report;
 };
 
+// The filter's parameters for `take` (its frame rate) over `frames` frames, after the checks
+// every filter of a take makes: σ against the frames (--sigma), the amount's bound and a mode
+// that takes none (--amount).
+core::FilterParams filterParams(const core::io::Take& take, int frames,
+                                const FilterRequest& request);
+// The report of a filter run with `params` (without the bone-length change).
+FilterReport describeFilter(const FilterRequest& request, const core::FilterParams& params);
+
 FilterResult filter(const core::io::Take& take, const core::Trajectories& positions,
                     const FilterRequest& request);
 

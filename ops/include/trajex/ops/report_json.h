@@ -14,6 +14,7 @@
 #include "trajex/ops/retarget.h"
 #include "trajex/ops/segment.h"
 #include "trajex/ops/segment_benchmark.h"
+#include "trajex/ops/surface.h"
 
 namespace trajex::ops {
 
@@ -21,6 +22,9 @@ nlohmann::json toJson(const FilterReport& report);
 nlohmann::json toJson(const FitReport& report);
 nlohmann::json toJson(const ExaggerateReport& report, const core::Skeleton& skeleton);
 nlohmann::json toJson(const RetargetReport& report);
+// Volumes in cubic metres, offsets in metres; per frame: "frames" {"volume_skinned_m3",
+// "volume_filtered_m3", "volume_m3", "offset_m", "flipped_triangles"}, arrays over the frames.
+nlohmann::json toJson(const SurfaceReport& report);
 nlohmann::json toJson(const EvaluateReport& report);
 nlohmann::json toJson(const ContactReport& report);
 nlohmann::json toJson(const BenchmarkReport& report);

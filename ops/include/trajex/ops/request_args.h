@@ -16,6 +16,7 @@
 #include "trajex/ops/filter.h"
 #include "trajex/ops/fit.h"
 #include "trajex/ops/retarget.h"
+#include "trajex/ops/surface.h"
 #include "trajex/segmentation/segment_take.h"
 
 namespace trajex::ops {
@@ -81,15 +82,29 @@ struct FilterArgs {
 FilterRequest filterRequest(const FilterArgs& args,
                             core::FilterMode defaultMode = core::FilterMode::Cartoon);
 
-// `exaggerate`: end points or a whole-take filter (exactly one), then IK.
+// `exaggerate --surface`: the body's surface filtered instead of the joints.
+struct SurfaceArgs {
+  bool surface = false;
+  bool keepVolume = false;
+  std::string skinning{core::choiceRow(core::Skinning::DualQuaternion).name};
+  std::string mesh;  // --mesh: the body's triangles as OBJ
+  double age = 0;    // --age: a child's body; 0: an adult's
+};
+
+// `exaggerate`: end points or a whole-take filter (exactly one), then IK; or, with --surface,
+// the whole-take filter on the body's surface.
 struct ExaggerateArgs {
   FitArgs fit;
   FilterArgs filter;
   bool keepFeet = false;
   bool jointLimits = false;
   int threads = 0;  // 0: all cores
+  SurfaceArgs surface;
 };
 ExaggerateRequest exaggerateRequest(const ExaggerateArgs& args);
+// The filter (--mode, --sigma, --amount, --boundary; required) over --frames a:b or the whole
+// take; an InputError naming an option that has no meaning for a surface (end points, IK).
+SurfaceRequest surfaceRequest(const ExaggerateArgs& args);
 
 // `retarget`: --to child (with --age or --height) or --to a skeleton file (with --map).
 struct RetargetArgs {

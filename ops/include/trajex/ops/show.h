@@ -14,6 +14,7 @@
 
 #include "trajex/core/choices.h"
 #include "trajex/core/endpoint_fit.h"
+#include "trajex/core/surface_filter.h"
 #include "trajex/core/trajectory_filter.h"
 #include "trajex/ops/filter.h"
 #include "trajex/ops/load.h"
@@ -29,6 +30,10 @@ struct ShowRequest {
   double stretch = std::numeric_limits<double>::quiet_NaN();  // end-point stretch K of joints
   std::vector<core::FrameRange> stretchRanges;
   bool ik = false;  // put the skeleton back together after filtering or stretching
+  // The filter is for the body's surface (core/surface_filter.h), not the joints: the joints
+  // are shown as captured and each character carries the filter in `surfaceFilter`.
+  bool surface = false;
+  bool keepVolume = false;  // with surface: each frame's volume restored
 };
 
 struct ShownCharacter {
@@ -45,6 +50,9 @@ struct ShownCharacter {
   double ageYears = 0;       // a child retargeted by its scene; 0: an adult
   // The first frame of `skeleton`'s motion, as raw channels (a body keeps its translations).
   std::vector<double> firstFrame;
+  // The surface exaggeration its body is drawn with (ShowRequest::surface), checked against
+  // the take.
+  std::optional<core::SurfaceFilterOptions> surfaceFilter;
 };
 
 struct ShowInput {

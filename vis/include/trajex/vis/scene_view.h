@@ -16,6 +16,7 @@
 
 #include "trajex/core/body.h"
 #include "trajex/core/skeleton.h"
+#include "trajex/core/surface_filter.h"
 #include "trajex/core/trajectories.h"
 #include "trajex/vis/palette.h"
 
@@ -74,9 +75,11 @@ class SceneView {
   void setJointLabels(bool shown);
   // A body around a character (trajex::body builds it on the character's skeleton; `scale`
   // takes its length unit to the character's positions'), posed from the character's joint
-  // positions on every frame with `skinning`.
+  // positions on every frame with `skinning` — or, given `surface` (a surface exaggeration of
+  // the body, core/surface_filter.h, frame f of it at the character's frame f), drawn as that.
   void addBody(int character, std::shared_ptr<const core::BodyMesh> body, double scale = 1,
-               core::Skinning skinning = core::Skinning::DualQuaternion);
+               core::Skinning skinning = core::Skinning::DualQuaternion,
+               std::shared_ptr<const core::SurfaceSequence> surface = nullptr);
   // Whether a character's stick figure is drawn (it is, unless hidden; inside a body it does not
   // show).
   void setSkeletonVisible(int character, bool shown);

@@ -59,8 +59,20 @@ struct Choices<io::Format> {
 namespace trajex::core::io {
 
 // What an output holds; each writer writes one kind.
-// JointNames: the names beside a NumPy array of trajectories.
-enum class OutputKind { Take, Trajectories, Table, Report, Scene, Image, Video, JointNames };
+// JointNames: the names beside a NumPy array of trajectories. Surface: a body's surface over
+// time (its vertices on every frame); Mesh: its triangles.
+enum class OutputKind {
+  Take,
+  Trajectories,
+  Table,
+  Report,
+  Scene,
+  Image,
+  Video,
+  JointNames,
+  Surface,
+  Mesh
+};
 
 enum class WriterFormat {
   Bvh,
@@ -75,7 +87,10 @@ enum class WriterFormat {
   PositionsNpy,
   JointNames,
   Mp4,
-  Webm
+  Webm,
+  PointCache,
+  SurfaceNpy,
+  Obj
 };
 
 struct WriterRow {
@@ -111,6 +126,15 @@ inline constexpr WriterRow kWriters[] = {
      OutputKind::JointNames},
     {WriterFormat::Mp4, "mp4", "a video, H.264 in MP4 (FFmpeg)", ".mp4", OutputKind::Video},
     {WriterFormat::Webm, "webm", "a video, VP9 in WebM (FFmpeg)", ".webm", OutputKind::Video},
+    {WriterFormat::PointCache, "pc2",
+     "a body's surface over time as a Point Cache 2 (Blender's Mesh Cache modifier): float32, "
+     "metres, Y up",
+     ".pc2", OutputKind::Surface},
+    {WriterFormat::SurfaceNpy, "surface-npy",
+     "a body's surface over time as a NumPy array: frames x vertices x 3 float32, metres", ".npy",
+     OutputKind::Surface},
+    {WriterFormat::Obj, "obj", "a body's triangles (Wavefront OBJ, metres), its vertices in order",
+     ".obj", OutputKind::Mesh},
 };
 
 }  // namespace trajex::core::io

@@ -18,8 +18,9 @@ struct PositionsNpyOptions {
   double scale = 1.0;  // multiplies x, y, z (e.g. metres per file unit)
 };
 
-// The header (magic to newline) of a little-endian float64 array of `shape` in C order.
-std::string npyHeader(const std::vector<long long>& shape);
+// The header (magic to newline) of a little-endian array of `shape` in C order: float64 ("<f8"),
+// or the NumPy type `descr` names ("<f4": float32).
+std::string npyHeader(const std::vector<long long>& shape, const std::string& descr = "<f8");
 
 // The whole file: header and data in one buffer.
 std::string formatPositionsNpy(const Trajectories& positions,
