@@ -117,6 +117,11 @@ void Document::setShowBodies(bool on) {
   emit viewOptionsChanged();
 }
 
+void Document::setExaggerateSurface(bool on) {
+  exaggerateSurface_ = on;
+  emit viewOptionsChanged();
+}
+
 void Document::pushScene(const std::optional<scene::Scene>& after, const QString& text) {
   if (!after) return;
   session_.setPreviewFrame(frame_);

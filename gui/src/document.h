@@ -60,6 +60,10 @@ class Document : public QObject {
   // Bodies around the characters (trajex::body), skinned to their joints.
   bool showBodies() const { return showBodies_; }
   void setShowBodies(bool on);
+  // The Exaggerate panel's "Body surface": with bodies shown, the first character's filter
+  // squashes and stretches its body (core/surface_filter.h) and its skeleton moves as captured.
+  bool exaggerateSurface() const { return exaggerateSurface_; }
+  void setExaggerateSurface(bool on);
   // Lengths in m or cm, σ in s or frames (remembered in the settings).
   const DisplayUnits& units() const { return units_; }
   void setUnits(const DisplayUnits& units);
@@ -137,6 +141,7 @@ class Document : public QObject {
   bool showTrajectories_ = true;
   bool showOriginal_ = true;
   bool showBodies_ = false;
+  bool exaggerateSurface_ = false;
   DisplayUnits units_;
   std::vector<int> labelCuts_;
   QString labelScore_;

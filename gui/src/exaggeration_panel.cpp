@@ -51,6 +51,13 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
   keepFeet_ = new QCheckBox("Keep planted feet", this);
   keepFeet_->setChecked(true);
   form->addRow(keepFeet_);
+  surface_ = new QCheckBox("Body surface", this);
+  surface_->setObjectName("surface");
+  surface_->setToolTip(
+      "With bodies shown (View ▸ Show bodies): the filter squashes and stretches the first "
+      "character's body itself, filtering its skinned vertices' paths, while its skeleton moves "
+      "as captured (no IK). The status bar gives the volume change and any flipped triangles.");
+  form->addRow(surface_);
   auto* buttons = new QHBoxLayout();
   auto* apply = new QPushButton("Apply", this);
   auto* remove = new QPushButton("Remove", this);
@@ -113,6 +120,7 @@ ExaggerationPanel::ExaggerationPanel(Document& document, QWidget* parent)
                               strength_->value() * sigma * sigma, keepFeet_->isChecked());
   });
   connect(remove, &QPushButton::clicked, &document_, &Document::removeExaggeration);
+  connect(surface_, &QCheckBox::toggled, &document_, &Document::setExaggerateSurface);
   connect(sigma_, &QDoubleSpinBox::valueChanged, this, [this] {
     if (!showing_) document_.setResponseSigmaS(sigmaSeconds());
   });

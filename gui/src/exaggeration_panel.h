@@ -50,6 +50,7 @@ class ExaggerationPanel : public QWidget {
   QDoubleSpinBox* sigma_;
   QDoubleSpinBox* strength_;  // A / σ²
   QCheckBox* keepFeet_;
+  QCheckBox* surface_;
   QLineEdit* stretchJoints_;
   QSpinBox* stretchFirst_;
   QSpinBox* stretchLast_;

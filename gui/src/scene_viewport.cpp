@@ -14,6 +14,7 @@
 #include "trajex/core/error.h"
 #include "trajex/core/retarget.h"
 #include "trajex/ops/compose.h"
+#include "trajex/ops/filter.h"
 #include "trajex/vis/scene_view.h"
 #include "ui_steps.h"
 
@@ -192,34 +193,72 @@ void SceneViewport::follow() {
   followedAt_ = root;
 }
 
-std::shared_ptr<const core::BodyMesh> SceneViewport::bodyOf(int i, const BuiltCharacter& c) {
+std::shared_ptr<const core::BodyMesh> SceneViewport::bodyOf(int i, const std::string& name,
+                                                            const core::io::Take& take) {
   const auto& characters = document_.scene().characters;
   const double age = i < static_cast<int>(characters.size()) ? ops::bodyAge(characters[i]) : 0;
   body::BodyShape shape;
   shape.ageYears = age;
-  if (c.take.motion.frameCount() > 0) shape.frame = c.take.motion.frameChannels(0);
+  if (take.motion.frameCount() > 0) shape.frame = take.motion.frameChannels(0);
   // A body depends on the skeleton, the age and, where translation channels place the joints
   // (Bandai Namco), the first frame: those make its key.
   std::ostringstream key;
   key.precision(17);
-  key << c.name << '|' << c.take.skeleton.jointCount() << '|'
-      << core::standingStature(c.take.skeleton) << '|' << age;
+  key << name << '|' << take.skeleton.jointCount() << '|' << core::standingStature(take.skeleton)
+      << '|' << age;
   bool placedByTranslations = false;
-  for (int j = 0; j < c.take.skeleton.jointCount(); ++j)
-    placedByTranslations = placedByTranslations || (c.take.skeleton.hasAnimatedTranslation(j) &&
-                                                    c.take.skeleton.parent(j) >= 0);
+  for (int j = 0; j < take.skeleton.jointCount(); ++j)
+    placedByTranslations = placedByTranslations || (take.skeleton.hasAnimatedTranslation(j) &&
+                                                    take.skeleton.parent(j) >= 0);
   if (placedByTranslations)
     for (double v : shape.frame) key << '|' << v;
   auto& cached = bodyCache_[key.str()];
   if (!cached) {
     try {
-      cached = std::make_shared<const core::BodyMesh>(body::buildBody(c.take.skeleton, shape));
+      cached = std::make_shared<const core::BodyMesh>(body::buildBody(take.skeleton, shape));
     } catch (const core::InputError&) {
       // A skeleton without arms, legs or head gets no body: its stick figure stays.
       return nullptr;
     }
   }
   return cached;
+}
+
+SceneViewport::ShownSurface SceneViewport::surfaceOf(const std::shared_ptr<const Build>& b) {
+  const auto& characters = document_.scene().characters;
+  if (!document_.showBodies() || !document_.exaggerateSurface() || !b->primaryPlaced ||
+      characters.empty() || !characters[0].exaggerate ||
+      characters[0].exaggerate->movesEndPoints()) {
+    surface_ = {};
+    surfaceBuild_ = nullptr;
+    return {};
+  }
+  if (surfaceBuild_ == b.get()) return surface_;
+  surface_ = {};
+  surfaceBuild_ = b.get();  // one attempt per build, whatever its outcome
+  ShownSurface shown;
+  const std::shared_ptr<const core::BodyMesh> body = bodyOf(0, b->characters[0].name, b->primary);
+  if (!body) return {};
+  const ops::FilterRequest filter = *ops::exaggerateRequest(*characters[0].exaggerate, "").filter;
+  core::SurfaceFilterOptions options;
+  options.mode = filter.mode;
+  try {
+    options.params = ops::filterParams(b->primary, b->primaryPlaced->frameCount(), filter);
+  } catch (const core::InputError& e) {
+    emit document_.message(QString("No body surface: %1").arg(e.what()));
+    return {};
+  }
+  core::SurfaceFilterReport report;
+  shown.surface = std::make_shared<const core::SurfaceSequence>(
+      core::filterSurface(*body, core::skinSequence(*body, *b->primaryPlaced), options, &report));
+  shown.positions = std::shared_ptr<const core::Trajectories>(b, &*b->primaryPlaced);
+  shown.parents.assign(b->primary.skeleton.parents().begin(), b->primary.skeleton.parents().end());
+  emit document_.message(
+      QString("Body surface: volume change up to %1 %, %2 flipped triangle-frames")
+          .arg(100 * report.maxFilteredVolumeChange(), 0, 'f', 1)
+          .arg(report.flippedTriangleFrames()));
+  surface_ = shown;
+  return shown;
 }
 
 void SceneViewport::rebuild() {
@@ -235,18 +274,32 @@ void SceneViewport::rebuild() {
   const std::string joint = document_.selectedJoint().toStdString();
   auto next = std::make_unique<vis::SceneView>();
   bodies_.clear();
+  const ShownSurface surface = surfaceOf(shared);
   for (const BuiltCharacter& c : b->characters) {
+    const bool surfaced = surface.surface && bodies_.empty();
     vis::CharacterInput ci;
     ci.name = c.name;
-    ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
+    if (surfaced)
+      ci.parents = surface.parents;
+    else
+      ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
     // No joint names: the view shows no labels, and a label actor per joint per character
     // made a rebuild several milliseconds longer.
-    const int index = next->addCharacter(std::move(ci), sharedPositions(c.positions));
-    bodies_.push_back(document_.showBodies() ? bodyOf(index, c) : nullptr);
-    if (bodies_.back()) next->addBody(index, bodies_.back());
+    const int index = next->addCharacter(
+        std::move(ci), surfaced ? surface.positions : sharedPositions(c.positions));
+    if (surfaced) {
+      bodies_.push_back(bodyOf(index, c.name, b->primary));
+      next->addBody(index, bodies_.back(), 1, core::Skinning::DualQuaternion, surface.surface);
+    } else {
+      bodies_.push_back(document_.showBodies() ? bodyOf(index, c.name, c.take) : nullptr);
+      if (bodies_.back()) next->addBody(index, bodies_.back());
+    }
+    // The path of what is drawn: with a filtered surface, the joints as captured.
+    const core::Skeleton& skeleton = surfaced ? b->primary.skeleton : c.take.skeleton;
+    const core::Trajectories& positions = surfaced ? *surface.positions : c.positions;
     if (trajectories)
-      if (const auto j = c.take.skeleton.find(joint))
-        next->addTrajectory(index, *j, c.positions, 0, c.positions.frameCount() - 1,
+      if (const auto j = skeleton.find(joint))
+        next->addTrajectory(index, *j, positions, 0, positions.frameCount() - 1,
                             vis::TrajectoryStyle::Modified);
   }
   // The exaggerated character's take before exaggeration, placed as the scene places the
@@ -297,14 +350,21 @@ ExportedView::ExportedView(const SceneViewport& viewport, int width, int height)
       followed_(viewport.followed()) {
   if (!build_ || build_->characters.empty())
     throw core::InputError("nothing to export: no take is open");
+  const SceneViewport::ShownSurface& surface = viewport.surface();
   for (const BuiltCharacter& c : build_->characters) {
+    const bool surfaced = surface.surface && scene_.characterCount() == 0;
     vis::CharacterInput ci;
     ci.name = c.name;
-    ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
+    if (surfaced)
+      ci.parents = surface.parents;
+    else
+      ci.parents.assign(c.take.skeleton.parents().begin(), c.take.skeleton.parents().end());
     const int index = scene_.addCharacter(
-        std::move(ci), std::shared_ptr<const core::Trajectories>(build_, &c.positions));
+        std::move(ci), surfaced ? surface.positions
+                                : std::shared_ptr<const core::Trajectories>(build_, &c.positions));
     if (index < static_cast<int>(viewport.bodies().size()) && viewport.bodies()[index])
-      scene_.addBody(index, viewport.bodies()[index]);
+      scene_.addBody(index, viewport.bodies()[index], 1, core::Skinning::DualQuaternion,
+                     surfaced ? surface.surface : nullptr);
   }
   window_.show(scene_.renderer());
   scene_.placeGround(0, scene_.frameCount() - 1);

@@ -66,6 +66,14 @@ class SceneViewport : public QObject {
   double measuredFps() const { return measuredFps_; }
   // The body drawn around each character of the last rebuild (null: none).
   const std::vector<std::shared_ptr<const core::BodyMesh>>& bodies() const { return bodies_; }
+  // The first character's body surface exaggerated (the Exaggerate panel's "Body surface"), and
+  // the positions it is drawn over (the take as captured, placed); null when not shown.
+  struct ShownSurface {
+    std::shared_ptr<const core::SurfaceSequence> surface;
+    std::shared_ptr<const core::Trajectories> positions;
+    std::vector<int> parents;
+  };
+  const ShownSurface& surface() const { return surface_; }
 
  signals:
   void jointPicked(const QString& joint, const QString& character);
@@ -78,7 +86,11 @@ class SceneViewport : public QObject {
   void rebuild();
   void warmUp();
   // Character i's body, built once per skeleton, age and first frame and kept.
-  std::shared_ptr<const core::BodyMesh> bodyOf(int i, const BuiltCharacter& c);
+  std::shared_ptr<const core::BodyMesh> bodyOf(int i, const std::string& name,
+                                               const core::io::Take& take);
+  // The surface exaggeration of the first character's body for build `b` (worked out once per
+  // build), or nothing when it is not asked for or the scene has no whole-take filter.
+  ShownSurface surfaceOf(const std::shared_ptr<const Build>& b);
   void pick(double x, double y);
   void follow();
   void showHandles();
@@ -87,6 +99,8 @@ class SceneViewport : public QObject {
   Document& document_;
   std::vector<std::shared_ptr<const core::BodyMesh>> bodies_;
   std::map<std::string, std::shared_ptr<const core::BodyMesh>> bodyCache_;
+  ShownSurface surface_;
+  const Build* surfaceBuild_ = nullptr;  // the build surface_ was worked out for
   VtkViewWidget* view_;
   std::unique_ptr<vis::SceneView> scene_;
   std::vector<edits::Handle> handles_;

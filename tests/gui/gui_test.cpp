@@ -12,6 +12,7 @@
 
 #include <QAbstractButton>
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -27,6 +28,7 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QSlider>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
@@ -368,6 +370,48 @@ TEST_F(Gui, ShowBodiesDrawsTheCharactersWithBodies) {
   window->setShowBodies(false);
   settle();
   EXPECT_FALSE(window->sceneView()->hasBody(0));
+  EXPECT_TRUE(warnings().empty()) << warnings().front();
+}
+
+// The Exaggerate panel's "Body surface": the filter squashes and stretches the first
+// character's body itself (its skeleton as captured); the status bar reports the volume change.
+TEST_F(Gui, TheBodySurfaceOptionExaggeratesTheBodyItself) {
+  open("asf-amc/02/02_05.amc");
+  window->setShowTrajectories(false);
+  window->setExaggeration("cartoon", 0.1, 0.03, true);
+  window->seek(310);
+  window->setShowBodies(true);
+  settle();
+  auto* surface = window->findChild<QCheckBox*>("surface");
+  ASSERT_NE(surface, nullptr);
+  const QImage rigid = window->view3d().grabFramebuffer();
+  surface->setChecked(true);
+  settle();
+  ASSERT_TRUE(window->sceneView()->hasBody(0));
+  const QImage squashed = window->view3d().grabFramebuffer();
+  EXPECT_TRUE(window->statusBar()->currentMessage().startsWith("Body surface: volume change"))
+      << window->statusBar()->currentMessage().toStdString();
+  // Exported as shown.
+  const QString path = tmp.filePath("surface.png");
+  ASSERT_TRUE(window->exportViewPng(path)) << window->lastError().toStdString();
+  surface->setChecked(false);
+  settle();
+  const QImage again = window->view3d().grabFramebuffer();
+  auto differing = [](const QImage& a, const QImage& b) {
+    int n = 0;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x) {
+        const QColor p = a.pixelColor(x, y), q = b.pixelColor(x, y);
+        n += std::abs(p.red() - q.red()) + std::abs(p.green() - q.green()) +
+                 std::abs(p.blue() - q.blue()) >
+             60;
+      }
+    return n;
+  };
+  const int changed = differing(rigid, squashed);
+  EXPECT_GT(changed, 500) << "the surface-exaggerated body must look different";
+  EXPECT_LT(differing(rigid, again), changed / 20)
+      << "and turning it off brings the rigid one back";
   EXPECT_TRUE(warnings().empty()) << warnings().front();
 }
 
