@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -40,10 +41,9 @@ void vertexNormals(std::span<const std::array<int, 3>> triangles,
   }
 }
 
-// Moves `vertices` along their normals so that they enclose `target`. With
-// every vertex p at p + δ·n, the enclosed volume Σ a·(b×c)/6 is a cubic in δ whose coefficients
-// one pass over the triangles gives; Newton's method solves it from δ = ΔV / V'(0) (V'(0) is
-// about the area).
+// Moves `vertices` along their normals so that they enclose `target`. With every vertex p at
+// p + δ·n, the enclosed volume Σ a·(b×c)/6 is a cubic in δ whose coefficients one pass over the
+// triangles gives; Newton's method solves it from δ = ΔV / V'(0) (V'(0) is about the area).
 struct VolumeKept {
   double before = 0;  // the volume the vertices enclosed
   double offset = 0;  // how far they were moved along their normals
@@ -108,8 +108,11 @@ FrameCheck checkFrame(std::span<const std::array<int, 3>> triangles,
 
 }  // namespace
 
-double surfaceSequenceBytes(int vertices, int frames) {
-  return static_cast<double>(vertices) * frames * sizeof(Eigen::Vector3f);
+double surfaceFilterBytes(int vertices, int frames) {
+  const double sequence = static_cast<double>(vertices) * frames * sizeof(Eigen::Vector3f);
+  // A chunk's trajectories, the filtered ones and the filter's response: three in doubles.
+  const double chunk = 3.0 * 3 * kChunkVertices * frames * sizeof(double);
+  return 2 * sequence + tbb::this_task_arena::max_concurrency() * chunk;
 }
 
 SurfaceSequence skinSequence(const BodyMesh& body, const Trajectories& positions, Skinning skinning,
@@ -156,16 +159,6 @@ double enclosedVolume(std::span<const std::array<int, 3>> triangles,
     sixTimes += (corner(vertices, t[0]) - o)
                     .dot((corner(vertices, t[1]) - o).cross(corner(vertices, t[2]) - o));
   return sixTimes / 6;
-}
-
-double surfaceArea(std::span<const std::array<int, 3>> triangles,
-                   std::span<const Eigen::Vector3f> vertices) {
-  double twice = 0;
-  for (const auto& t : triangles) {
-    const Eigen::Vector3d a = corner(vertices, t[0]);
-    twice += (corner(vertices, t[1]) - a).cross(corner(vertices, t[2]) - a).norm();
-  }
-  return twice / 2;
 }
 
 double SurfaceFilterReport::maxFilteredVolumeChange() const {

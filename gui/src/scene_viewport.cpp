@@ -12,6 +12,7 @@
 #include "document.h"
 #include "trajex/body/body_builder.h"
 #include "trajex/core/error.h"
+#include "trajex/core/limits.h"
 #include "trajex/core/retarget.h"
 #include "trajex/ops/compose.h"
 #include "trajex/ops/filter.h"
@@ -244,6 +245,8 @@ SceneViewport::ShownSurface SceneViewport::surfaceOf(const std::shared_ptr<const
   options.mode = filter.mode;
   try {
     options.params = ops::filterParams(b->primary, b->primaryPlaced->frameCount(), filter);
+    core::checkMemory(core::surfaceFilterBytes(body->vertexCount(), b->primaryPlaced->frameCount()),
+                      "the body's surface over the take");
   } catch (const core::InputError& e) {
     emit document_.message(QString("No body surface: %1").arg(e.what()));
     return {};

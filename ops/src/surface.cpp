@@ -20,10 +20,8 @@ SurfaceResult exaggerateSurface(const core::io::Take& take, const core::Trajecto
   options.mode = request.filter.mode;
   options.params = filterParams(take, count, request.filter);
   options.keepVolume = request.keepVolume;
-  // The skinned and the filtered surface, and a chunk of vertices in doubles per core.
   core::checkMemory(
-      2 * core::surfaceSequenceBytes(body.vertexCount(), count) +
-          2.0 * 64 * 3 * 2 * sizeof(double) * count,
+      core::surfaceFilterBytes(body.vertexCount(), count),
       fmt::format("the body's surface ({} vertices) over {} frames", body.vertexCount(), count));
   core::Trajectories clip = core::Trajectories::uninitialized(positions.jointCount(), count);
   clip.data() = positions.data().middleRows(first, count);

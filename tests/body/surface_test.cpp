@@ -45,7 +45,7 @@ double largestDifference(const core::SurfaceSequence& a, const core::SurfaceSequ
   return worst;
 }
 
-TEST(SurfaceVolume, AUnitCubeEnclosesOneAndHasAreaSix) {
+TEST(SurfaceVolume, AUnitCubeEnclosesOne) {
   const std::vector<Eigen::Vector3f> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
                                           {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   // Counter-clockwise seen from outside.
@@ -53,7 +53,6 @@ TEST(SurfaceVolume, AUnitCubeEnclosesOneAndHasAreaSix) {
                                              {0, 1, 5}, {0, 5, 4}, {2, 3, 7}, {2, 7, 6},
                                              {1, 2, 6}, {1, 6, 5}, {0, 4, 7}, {0, 7, 3}};
   EXPECT_NEAR(core::enclosedVolume(t, v), 1, 1e-12);
-  EXPECT_NEAR(core::surfaceArea(t, v), 6, 1e-12);
   std::vector<Eigen::Vector3f> moved = v;
   for (auto& p : moved) p = 2 * p + Eigen::Vector3f(1000, -50, 3);
   EXPECT_NEAR(core::enclosedVolume(t, moved), 8, 1e-6) << "far from the origin too";

@@ -45,19 +45,19 @@ struct SurfaceSequence {
   }
 };
 
-// Bytes a sequence of `vertices` over `frames` holds (for the memory check before the work).
-double surfaceSequenceBytes(int vertices, int frames);
+// The memory a surface exaggeration of `vertices` over `frames` needs: the skinned and the
+// filtered sequence and a chunk of vertex trajectories (in doubles, with the filter's own
+// buffers) per core. For the memory check before the work (limits.h).
+double surfaceFilterBytes(int vertices, int frames);
 
 // The body skinned on every frame of `positions` (posesFromPositions, then skin; `scale` takes
 // the body's unit to the positions'), in the body's unit. Frames are done in parallel.
 SurfaceSequence skinSequence(const BodyMesh& body, const Trajectories& positions,
                              Skinning skinning = Skinning::DualQuaternion, double scale = 1);
 
-// The volume a closed, outward-oriented surface encloses (divergence theorem), and its area.
+// The volume a closed, outward-oriented surface encloses (divergence theorem).
 double enclosedVolume(std::span<const std::array<int, 3>> triangles,
                       std::span<const Eigen::Vector3f> vertices);
-double surfaceArea(std::span<const std::array<int, 3>> triangles,
-                   std::span<const Eigen::Vector3f> vertices);
 
 // Triangles of `now` that face against the same triangle of `reference` (their normals' dot
 // product is not positive: turned over, or collapsed to a line); triangles collapsed in the
