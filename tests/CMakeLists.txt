@@ -220,6 +220,12 @@ if(TRAJEX_BUILD_CLI AND TRAJEX_BUILD_VIS)
     COMMAND ${TRAJEX_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli/surface_test.py)
   set_tests_properties(cli.surface_read_by_numpy PROPERTIES LABELS cli
     ENVIRONMENT "TRAJEX_CLI=$<TARGET_FILE:trajex>;TRAJEX_PROJECT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+  # Bodies in Blender (Debian's blender, scripts/setup-deps --test): glTF imported and played, a
+  # surface cache on the Mesh Cache modifier.
+  add_test(NAME cli.bodies_in_blender
+    COMMAND ${TRAJEX_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli/blender_test.py)
+  set_tests_properties(cli.bodies_in_blender PROPERTIES LABELS cli
+    ENVIRONMENT "TRAJEX_CLI=$<TARGET_FILE:trajex>;TRAJEX_DEFAULT_DATA_DIR=${TRAJEX_DEFAULT_DATA_DIR};TRAJEX_PROJECT_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 
   # MP4 and WebM through FFmpeg, checked with ffprobe and decoded with ffmpeg (Debian's ffmpeg).
   trajex_add_test(vis_video_tests LABEL render SOURCES vis/video_test.cpp

@@ -4,32 +4,13 @@ joint names beside it, equal to the CSV path's numbers, byte-compatible with num
 import csv
 import io
 import json
-import os
-import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-TRAJEX = os.environ["TRAJEX_CLI"]
-PROJECT_DATA = Path(os.environ["TRAJEX_PROJECT_DATA_DIR"])
-
-
-def real_data():
-    """The real takes, or a skip (a failure under CI, which always has them)."""
-    folder = os.environ.get("TRAJEX_DATA_DIR") or os.environ.get("TRAJEX_DEFAULT_DATA_DIR", "")
-    if folder and Path(folder).is_dir():
-        return Path(folder)
-    if os.environ.get("CI", "") not in ("", "0", "false"):
-        pytest.fail("real mocap data not found (set TRAJEX_DATA_DIR); CI must have it")
-    pytest.skip("real mocap data not found: set TRAJEX_DATA_DIR to ../shared/data/mocap")
-
-
-def trajex(*args):
-    done = subprocess.run([TRAJEX, *map(str, args)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    return done.stdout
+from trajex_cli import PROJECT_DATA, real_data, trajex
 
 
 @pytest.fixture

@@ -4,27 +4,15 @@ recomputed from those files alone; and every bad request refused with exit code 
 naming the option, and no file written."""
 
 import json
-import os
-import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-TRAJEX = os.environ["TRAJEX_CLI"]
-WALK = Path(os.environ["TRAJEX_PROJECT_DATA_DIR"]) / "demo" / "walk.bvh"
+from trajex_cli import PROJECT_DATA, run, trajex
 
-
-def run(*args, env=None):
-    return subprocess.run([TRAJEX, *map(str, args)], capture_output=True, text=True,
-                          env={**os.environ, **(env or {})})
-
-
-def trajex(*args):
-    done = run(*args)
-    assert done.returncode == 0, done.stderr
-    return done.stdout
+WALK = PROJECT_DATA / "demo" / "walk.bvh"
 
 
 @pytest.fixture
