@@ -227,13 +227,22 @@ std::shared_ptr<const core::BodyMesh> SceneViewport::bodyOf(int i, const std::st
 
 SceneViewport::ShownSurface SceneViewport::surfaceOf(const std::shared_ptr<const Build>& b) {
   const auto& characters = document_.scene().characters;
-  if (!document_.showBodies() || !document_.exaggerateSurface() || !b->primaryPlaced ||
-      characters.empty() || !characters[0].exaggerate ||
-      characters[0].exaggerate->movesEndPoints()) {
+  // Why the box, when ticked, has nothing to draw: said once on the status bar, not per rebuild.
+  QString missing;
+  if (document_.exaggerateSurface() && !document_.showBodies())
+    missing = "Body surface: show the bodies (View ▸ Show bodies, B)";
+  else if (document_.exaggerateSurface() &&
+           (characters.empty() || !characters[0].exaggerate || !b->primaryPlaced ||
+            characters[0].exaggerate->movesEndPoints()))
+    missing = "Body surface: apply a whole-take filter (end points move the joints, not the body)";
+  if (!document_.exaggerateSurface() || !missing.isEmpty()) {
+    if (!missing.isEmpty() && missing != surfaceNote_) emit document_.message(missing);
+    surfaceNote_ = missing;
     surface_ = {};
     surfaceBuild_ = nullptr;
     return {};
   }
+  surfaceNote_.clear();
   if (surfaceBuild_ == b.get()) return surface_;
   surface_ = {};
   surfaceBuild_ = b.get();  // one attempt per build, whatever its outcome

@@ -7,6 +7,7 @@
 // data; the positions it draws are computed elsewhere (scene_edits.h, the build).
 
 #include <QObject>
+#include <QString>
 #include <map>
 #include <memory>
 #include <string>
@@ -101,6 +102,7 @@ class SceneViewport : public QObject {
   std::map<std::string, std::shared_ptr<const core::BodyMesh>> bodyCache_;
   ShownSurface surface_;
   const Build* surfaceBuild_ = nullptr;  // the build surface_ was worked out for
+  QString surfaceNote_;                  // why the last rebuild drew no surface, as said
   VtkViewWidget* view_;
   std::unique_ptr<vis::SceneView> scene_;
   std::vector<edits::Handle> handles_;

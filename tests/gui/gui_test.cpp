@@ -378,12 +378,21 @@ TEST_F(Gui, ShowBodiesDrawsTheCharactersWithBodies) {
 TEST_F(Gui, TheBodySurfaceOptionExaggeratesTheBodyItself) {
   open("asf-amc/02/02_05.amc");
   window->setShowTrajectories(false);
-  window->setExaggeration("cartoon", 0.1, 0.03, true);
-  window->seek(310);
-  window->setShowBodies(true);
-  settle();
   auto* surface = window->findChild<QCheckBox*>("surface");
   ASSERT_NE(surface, nullptr);
+  // Ticked before there is anything to draw, the status bar says what is missing.
+  surface->setChecked(true);
+  settle();
+  EXPECT_TRUE(window->statusBar()->currentMessage().contains("show the bodies"))
+      << window->statusBar()->currentMessage().toStdString();
+  window->setShowBodies(true);
+  settle();
+  EXPECT_TRUE(window->statusBar()->currentMessage().contains("apply a whole-take filter"))
+      << window->statusBar()->currentMessage().toStdString();
+  surface->setChecked(false);
+  window->setExaggeration("cartoon", 0.1, 0.03, true);
+  window->seek(310);
+  settle();
   const QImage rigid = window->view3d().grabFramebuffer();
   surface->setChecked(true);
   settle();
