@@ -3,7 +3,6 @@
 #include "common.h"
 #include "trajex/body/body_builder.h"
 #include "trajex/core/error.h"
-#include "trajex/core/limits.h"
 #include "trajex/ops/options.h"
 #include "trajex/vis/offscreen.h"
 #include "trajex/vis/palette.h"
@@ -82,12 +81,9 @@ void buildRenderScene(vis::SceneView& view, const ops::ShowInput& input, const S
       auto mesh = std::make_shared<const core::BodyMesh>(body::buildBody(c.skeleton, shape));
       const double scale = c.skeleton.lengthUnit().metresPerUnit / c.metresPerUnit;
       std::shared_ptr<const core::SurfaceSequence> surface;
-      if (c.surfaceFilter) {
-        core::checkMemory(core::surfaceFilterBytes(mesh->vertexCount(), c.shown.frameCount()),
-                          "the body's surface over the take (--surface)");
-        surface = std::make_shared<const core::SurfaceSequence>(core::filterSurface(
-            *mesh, core::skinSequence(*mesh, c.shown, show.skinning, scale), *c.surfaceFilter));
-      }
+      if (c.surfaceFilter)
+        surface = std::make_shared<const core::SurfaceSequence>(
+            core::exaggerateBodySurface(*mesh, c.shown, *c.surfaceFilter, show.skinning, scale));
       view.addBody(index, std::move(mesh), scale, show.skinning, std::move(surface));
     }
     view.setSkeletonVisible(index, show.skeleton);

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+
+#include "trajex/core/limits.h"
 
 namespace trajex::core {
 
@@ -26,21 +29,6 @@ Eigen::Vector3d corner(std::span<const Eigen::Vector3f> v, int i) {
   return v[i].cast<double>();
 }
 
-// Area-weighted unit vertex normals of one frame.
-void vertexNormals(std::span<const std::array<int, 3>> triangles,
-                   std::span<const Eigen::Vector3f> vertices, std::vector<Eigen::Vector3d>& out) {
-  out.assign(vertices.size(), Eigen::Vector3d::Zero());
-  for (const auto& t : triangles) {
-    const Eigen::Vector3d a = corner(vertices, t[0]);
-    const Eigen::Vector3d n = (corner(vertices, t[1]) - a).cross(corner(vertices, t[2]) - a);
-    for (int k = 0; k < 3; ++k) out[t[k]] += n;
-  }
-  for (Eigen::Vector3d& n : out) {
-    const double length = n.norm();
-    n = length > 0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero();
-  }
-}
-
 // Moves `vertices` along their normals so that they enclose `target`. With every vertex p at
 // p + δ·n, the enclosed volume Σ a·(b×c)/6 is a cubic in δ whose coefficients one pass over the
 // triangles gives; Newton's method solves it from δ = ΔV / V'(0) (V'(0) is about the area).
@@ -51,8 +39,10 @@ struct VolumeKept {
 VolumeKept keepVolume(std::span<const std::array<int, 3>> triangles,
                       std::span<Eigen::Vector3f> vertices, double target) {
   if (vertices.empty()) return {};
-  std::vector<Eigen::Vector3d> normals;
-  vertexNormals(triangles, vertices, normals);
+  std::vector<Eigen::Vector3f> unit(vertices.size());
+  surfaceNormals(triangles, vertices, unit);
+  std::vector<Eigen::Vector3d> normals(unit.size());
+  for (std::size_t k = 0; k < unit.size(); ++k) normals[k] = unit[k].cast<double>();
   const Eigen::Vector3d o = corner(vertices, 0);
   double v[4] = {0, 0, 0, 0};  // V(δ) = v0 + v1 δ + v2 δ² + v3 δ³, times 6
   for (const auto& t : triangles) {
@@ -137,16 +127,21 @@ SurfaceSequence skinSequence(const BodyMesh& body, const Trajectories& positions
 int flippedTriangles(std::span<const std::array<int, 3>> triangles,
                      std::span<const Eigen::Vector3f> reference,
                      std::span<const Eigen::Vector3f> now) {
-  int flipped = 0;
+  return checkFrame(triangles, reference, now).flipped;
+}
+
+void surfaceNormals(std::span<const std::array<int, 3>> triangles,
+                    std::span<const Eigen::Vector3f> vertices, std::span<Eigen::Vector3f> normals) {
+  std::fill(normals.begin(), normals.end(), Eigen::Vector3f::Zero());
   for (const auto& t : triangles) {
-    const Eigen::Vector3d a = corner(reference, t[0]);
-    const Eigen::Vector3d r = (corner(reference, t[1]) - a).cross(corner(reference, t[2]) - a);
-    if (r.squaredNorm() == 0) continue;  // nothing to compare with
-    const Eigen::Vector3d b = corner(now, t[0]);
-    const Eigen::Vector3d n = (corner(now, t[1]) - b).cross(corner(now, t[2]) - b);
-    if (!(n.dot(r) > 0)) ++flipped;
+    const Eigen::Vector3f n =
+        (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+    for (const int v : t) normals[v] += n;
   }
-  return flipped;
+  for (Eigen::Vector3f& n : normals) {
+    const float length = n.norm();
+    if (length > 0) n /= length;
+  }
 }
 
 double enclosedVolume(std::span<const std::array<int, 3>> triangles,
@@ -247,6 +242,16 @@ SurfaceSequence filterSurface(const BodyMesh& body, const SurfaceSequence& skinn
   });
   if (report) *report = std::move(r);
   return out;
+}
+
+SurfaceSequence exaggerateBodySurface(const BodyMesh& body, const Trajectories& positions,
+                                      const SurfaceFilterOptions& options, Skinning skinning,
+                                      double scale, SurfaceFilterReport* report) {
+  const int frames = positions.frameCount();
+  std::ostringstream what;
+  what << "the body's surface (" << body.vertexCount() << " vertices) over " << frames << " frames";
+  checkMemory(surfaceFilterBytes(body.vertexCount(), frames), what.str());
+  return filterSurface(body, skinSequence(body, positions, skinning, scale), options, report);
 }
 
 }  // namespace trajex::core

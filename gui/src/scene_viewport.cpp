@@ -12,10 +12,9 @@
 #include "document.h"
 #include "trajex/body/body_builder.h"
 #include "trajex/core/error.h"
-#include "trajex/core/limits.h"
 #include "trajex/core/retarget.h"
 #include "trajex/ops/compose.h"
-#include "trajex/ops/filter.h"
+#include "trajex/ops/surface.h"
 #include "trajex/vis/scene_view.h"
 #include "ui_steps.h"
 
@@ -249,20 +248,17 @@ SceneViewport::ShownSurface SceneViewport::surfaceOf(const std::shared_ptr<const
   ShownSurface shown;
   const std::shared_ptr<const core::BodyMesh> body = bodyOf(0, b->characters[0].name, b->primary);
   if (!body) return {};
-  const ops::FilterRequest filter = *ops::exaggerateRequest(*characters[0].exaggerate, "").filter;
-  core::SurfaceFilterOptions options;
-  options.mode = filter.mode;
+  ops::SurfaceRequest request;
+  request.filter = *ops::exaggerateRequest(*characters[0].exaggerate, "").filter;
+  ops::SurfaceResult result;
   try {
-    options.params = ops::filterParams(b->primary, b->primaryPlaced->frameCount(), filter);
-    core::checkMemory(core::surfaceFilterBytes(body->vertexCount(), b->primaryPlaced->frameCount()),
-                      "the body's surface over the take");
+    result = ops::exaggerateSurface(b->primary, *b->primaryPlaced, *body, request);
   } catch (const core::InputError& e) {
     emit document_.message(QString("No body surface: %1").arg(e.what()));
     return {};
   }
-  core::SurfaceFilterReport report;
-  shown.surface = std::make_shared<const core::SurfaceSequence>(
-      core::filterSurface(*body, core::skinSequence(*body, *b->primaryPlaced), options, &report));
+  const core::SurfaceFilterReport& report = result.report.perFrame;
+  shown.surface = std::make_shared<const core::SurfaceSequence>(std::move(result.surface));
   shown.positions = std::shared_ptr<const core::Trajectories>(b, &*b->primaryPlaced);
   shown.parents.assign(b->primary.skeleton.parents().begin(), b->primary.skeleton.parents().end());
   emit document_.message(

@@ -1,9 +1,6 @@
 #include "trajex/ops/surface.h"
 
-#include <fmt/core.h>
-
 #include "trajex/core/error.h"
-#include "trajex/core/limits.h"
 #include "trajex/ops/options.h"
 
 namespace trajex::ops {
@@ -20,15 +17,11 @@ SurfaceResult exaggerateSurface(const core::io::Take& take, const core::Trajecto
   options.mode = request.filter.mode;
   options.params = filterParams(take, count, request.filter);
   options.keepVolume = request.keepVolume;
-  core::checkMemory(
-      core::surfaceFilterBytes(body.vertexCount(), count),
-      fmt::format("the body's surface ({} vertices) over {} frames", body.vertexCount(), count));
   core::Trajectories clip = core::Trajectories::uninitialized(positions.jointCount(), count);
   clip.data() = positions.data().middleRows(first, count);
-  const core::SurfaceSequence skinned = core::skinSequence(body, clip, request.skinning);
   SurfaceResult out;
   SurfaceReport& r = out.report;
-  out.surface = core::filterSurface(body, skinned, options, &r.perFrame);
+  out.surface = core::exaggerateBodySurface(body, clip, options, request.skinning, 1, &r.perFrame);
   for (const Eigen::Vector3f& p : out.surface.positions)
     if (!p.allFinite())
       throw core::InputError(take.motionPath, 0, "the filtered surface is not finite");

@@ -182,7 +182,7 @@ struct BodyActors {
     if (exaggerated && exaggerated->frameCount > 0) {
       const auto shown = exaggerated->frame(std::clamp(frame, 0, exaggerated->frameCount - 1));
       positions.assign(shown.begin(), shown.end());
-      surfaceNormals();
+      core::surfaceNormals(body->triangles, positions, normals);  // none are skinned
     } else {
       const std::vector<core::JointPose> poses =
           core::posesFromPositions(*body, source, frame, scale);
@@ -198,16 +198,6 @@ struct BodyActors {
       }
     points->Modified();
     pointNormals->Modified();
-  }
-  // Area-weighted vertex normals of `positions` (a filtered surface has no skinned normals).
-  void surfaceNormals() {
-    std::fill(normals.begin(), normals.end(), Eigen::Vector3f::Zero());
-    for (const auto& t : body->triangles) {
-      const Eigen::Vector3f n =
-          (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-      for (const int v : t) normals[v] += n;
-    }
-    for (Eigen::Vector3f& n : normals) n.normalize();
   }
 };
 

@@ -55,6 +55,10 @@ double surfaceFilterBytes(int vertices, int frames);
 SurfaceSequence skinSequence(const BodyMesh& body, const Trajectories& positions,
                              Skinning skinning = Skinning::DualQuaternion, double scale = 1);
 
+// Area-weighted unit vertex normals of a surface (zero where no triangle around has area).
+void surfaceNormals(std::span<const std::array<int, 3>> triangles,
+                    std::span<const Eigen::Vector3f> vertices, std::span<Eigen::Vector3f> normals);
+
 // The volume a closed, outward-oriented surface encloses (divergence theorem).
 double enclosedVolume(std::span<const std::array<int, 3>> triangles,
                       std::span<const Eigen::Vector3f> vertices);
@@ -92,5 +96,12 @@ struct SurfaceFilterOptions {
 SurfaceSequence filterSurface(const BodyMesh& body, const SurfaceSequence& skinned,
                               const SurfaceFilterOptions& options,
                               SurfaceFilterReport* report = nullptr);
+
+// What every front end runs: the memory it needs checked (limits.h: an InputError naming the
+// surface), then skinSequence and filterSurface.
+SurfaceSequence exaggerateBodySurface(const BodyMesh& body, const Trajectories& positions,
+                                      const SurfaceFilterOptions& options,
+                                      Skinning skinning = Skinning::DualQuaternion,
+                                      double scale = 1, SurfaceFilterReport* report = nullptr);
 
 }  // namespace trajex::core
