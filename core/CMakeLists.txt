@@ -55,10 +55,10 @@ target_link_libraries(trajex_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 # glTF export: tinygltf (Debian's shared libtinygltf) writes the container, nlohmann-json (which
 # tinygltf's JSON is) makes names valid UTF-8.
 target_link_libraries(trajex_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
-# Eigen's FFT module runs on FFTW when it is there (several times faster than the built-in
+# The convolution's FFTs run on FFTW when it is there (several times faster than Eigen's built-in
 # kissfft on long takes); the results agree either way. FFTW is GPL-2+: set TRAJEX_FFTW=OFF
 # for a build without it.
-option(TRAJEX_FFTW "Use FFTW as the backend of Eigen's FFT module" ON)
+option(TRAJEX_FFTW "Use FFTW for the convolution FFTs (else Eigen's built-in kissfft)" ON)
 if(TRAJEX_FFTW)
   find_path(FFTW3_INCLUDE_DIR fftw3.h)
   find_library(FFTW3_LIBRARY fftw3)

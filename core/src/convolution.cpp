@@ -1,18 +1,20 @@
 #include "trajex/core/convolution.h"
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #ifdef TRAJEX_USE_FFTW
-#define EIGEN_FFTW_DEFAULT
 #include <fftw3.h>
 
 #include <mutex>
-#endif
+#else
 #include <unsupported/Eigen/FFT>
+#endif
 
 namespace trajex::core {
 
@@ -99,9 +101,8 @@ void direct(const std::vector<double>& p, const Kernel& kernel, std::span<double
   }
 }
 
-// FFTW's planner (which Eigen's FFT calls when a transform size is first used, and again when
-// its plans are destroyed) is not thread-safe unless told so, and batches filter several takes
-// at once.
+// FFTW's planner (called when a convolver makes its plans, and again when it destroys them) is
+// not thread-safe unless told so, and batches filter several takes at once.
 void makeFftPlanningThreadSafe() {
 #ifdef TRAJEX_USE_FFTW
   static std::once_flag once;
@@ -109,60 +110,134 @@ void makeFftPlanningThreadSafe() {
 #endif
 }
 
+// One block's forward and (unscaled) inverse transforms, in place on one buffer: a single
+// buffer keeps a block's working set in cache at twice the size three buffers would allow.
+#ifdef TRAJEX_USE_FFTW
+class BlockTransform {
+ public:
+  explicit BlockTransform(int size) : data_(fftw_alloc_complex(static_cast<std::size_t>(size))) {
+    if (!data_) throw std::bad_alloc();
+    makeFftPlanningThreadSafe();
+    // FFTW_ESTIMATE plans in microseconds; measured plans cost a tenth of a second per size,
+    // more than a whole command takes.
+    forward_ = fftw_plan_dft_1d(size, data_, data_, FFTW_FORWARD, FFTW_ESTIMATE);
+    backward_ = fftw_plan_dft_1d(size, data_, data_, FFTW_BACKWARD, FFTW_ESTIMATE);
+  }
+  BlockTransform(const BlockTransform&) = delete;
+  BlockTransform& operator=(const BlockTransform&) = delete;
+  ~BlockTransform() {
+    fftw_destroy_plan(forward_);
+    fftw_destroy_plan(backward_);
+    fftw_free(data_);
+  }
+  std::complex<double>* data() { return reinterpret_cast<std::complex<double>*>(data_); }
+  void forward() { fftw_execute(forward_); }
+  void inverse() { fftw_execute(backward_); }
+
+ private:
+  fftw_complex* data_;
+  fftw_plan forward_ = nullptr, backward_ = nullptr;
+};
+#else
+class BlockTransform {
+ public:
+  explicit BlockTransform(int size) : data_(size), scratch_(size) {
+    fft_.SetFlag(Eigen::FFT<double>::Unscaled);
+  }
+  std::complex<double>* data() { return data_.data(); }
+  void forward() { run(false); }
+  void inverse() { run(true); }
+
+ private:
+  void run(bool inverse) {
+    const auto n = static_cast<Eigen::Index>(data_.size());
+    if (inverse)
+      fft_.inv(scratch_.data(), data_.data(), n);
+    else
+      fft_.fwd(scratch_.data(), data_.data(), n);
+    std::swap(data_, scratch_);
+  }
+  Eigen::FFT<double> fft_;
+  std::vector<std::complex<double> > data_, scratch_;
+};
+#endif
+
 // Overlap-save FFT convolution of one or two padded channels at once: two real signals ride in
 // one complex transform (real and imaginary parts), since a symmetric kernel's spectrum is real.
-// Blocks of a power-of-two size several times the kernel length keep the transforms small and
-// in cache; each block yields size − 2·radius outputs.
+// Each block of `size` inputs yields size − 2·radius outputs; see blockSize for the size.
 class FftConvolver {
  public:
-  FftConvolver(const Kernel& kernel, int paddedLength) : radius_(kernel.radius) {
-    makeFftPlanningThreadSafe();
-    int size = 1024;
-    while (size < 4 * (2 * radius_ + 1)) size *= 2;
-    int whole = 1;
-    while (whole < paddedLength) whole *= 2;
-    size_ = std::min(size, whole);
-    std::vector<std::complex<double>> k(size_, 0.0);
+  FftConvolver(const Kernel& kernel, int paddedLength)
+      : radius_(kernel.radius),
+        size_(blockSize(kernel.radius, paddedLength)),
+        transform_(size_),
+        spectrum_(static_cast<std::size_t>(size_)) {
+    std::complex<double>* k = transform_.data();
+    std::fill(k, k + size_, 0.0);
     k[0] = kernel.at(0);
     for (int m = 1; m <= radius_; ++m) k[m] = k[size_ - m] = kernel.at(m);
-    std::vector<std::complex<double>> spectrum;
-    fft_.fwd(spectrum, k);
-    spectrum_.resize(size_);
-    for (int i = 0; i < size_; ++i) spectrum_[i] = spectrum[i].real();  // symmetric kernel
-    in_.resize(size_);
-    freq_.resize(size_);
-    out_.resize(size_);
+    transform_.forward();
+    // Symmetric kernel: a real spectrum; the inverse transform's 1/size folded in.
+    for (int i = 0; i < size_; ++i) spectrum_[i] = k[i].real() / size_;
+  }
+
+  // The block size: the power of two of least transform time per output, t(N)·N / (N − 2·radius),
+  // with t(N) the time per point of FFTW's estimated in-place plans, measured on these
+  // machines for N = 2⁸ … 2¹⁵ (ns): flat to 2048, then the working set leaves the first caches
+  // and a point costs up to four times as much. Never above the padded length's power of two.
+  static int blockSize(int radius, int paddedLength) {
+    static constexpr double kTimePerPoint[] = {1.48, 1.53, 1.80, 1.99, 2.84, 5.6, 5.9, 6.1};
+    constexpr int kSmallest = 256;
+    int whole = kSmallest;
+    while (whole < paddedLength) whole *= 2;
+    int best = 0;
+    double bestTime = 0;
+    int size = kSmallest;
+    for (std::size_t i = 0; size <= whole; ++i, size *= 2) {
+      if (size <= 2 * radius) continue;
+      const double perPoint = kTimePerPoint[std::min(i, std::size(kTimePerPoint) - 1)];
+      const double time = perPoint * size / (size - 2 * radius);
+      if (best == 0 || time < bestTime) {
+        best = size;
+        bestTime = time;
+      }
+    }
+    return best != 0 ? best : size;  // the first size longer than the kernel
   }
 
   // a (and b) are padded by radius on each side; ya (and yb) receive the unpadded outputs.
   void run(const std::vector<double>& a, const std::vector<double>* b, std::span<double> ya,
            std::span<double> yb) {
     const std::size_t n = ya.size();
-    const std::size_t hop = static_cast<std::size_t>(size_ - 2 * radius_);
+    const std::size_t size = static_cast<std::size_t>(size_);
+    const std::size_t hop = size - 2 * static_cast<std::size_t>(radius_);
     const std::size_t padded = a.size();
+    std::complex<double>* c = transform_.data();
+    const double* k = spectrum_.data();
     for (std::size_t start = 0; start < n; start += hop) {
       // Block inputs: padded samples [start, start + size); outputs [start, start + hop).
-      const std::size_t avail = std::min<std::size_t>(size_, padded - start);
-      for (std::size_t i = 0; i < avail; ++i) in_[i] = {a[start + i], b ? (*b)[start + i] : 0.0};
-      std::fill(in_.begin() + static_cast<std::ptrdiff_t>(avail), in_.end(), 0.0);
-      fft_.fwd(freq_, in_);
-      std::complex<double>* f = freq_.data();
-      const double* k = spectrum_.data();
-      for (int i = 0; i < size_; ++i) f[i] *= k[i];
-      fft_.inv(out_, freq_);
-      const std::size_t count = std::min(hop, n - start);
-      for (std::size_t i = 0; i < count; ++i) ya[start + i] = out_[radius_ + i].real();
+      const std::size_t avail = std::min(size, padded - start);
       if (b)
-        for (std::size_t i = 0; i < count; ++i) yb[start + i] = out_[radius_ + i].imag();
+        for (std::size_t i = 0; i < avail; ++i) c[i] = {a[start + i], (*b)[start + i]};
+      else
+        for (std::size_t i = 0; i < avail; ++i) c[i] = {a[start + i], 0.0};
+      std::fill(c + avail, c + size, 0.0);
+      transform_.forward();
+      for (std::size_t i = 0; i < size; ++i) c[i] *= k[i];
+      transform_.inverse();
+      const std::size_t count = std::min(hop, n - start);
+      const std::complex<double>* out = c + radius_;
+      for (std::size_t i = 0; i < count; ++i) ya[start + i] = out[i].real();
+      if (b)
+        for (std::size_t i = 0; i < count; ++i) yb[start + i] = out[i].imag();
     }
   }
 
  private:
   int radius_;
-  int size_ = 0;
-  Eigen::FFT<double> fft_;
+  int size_;
+  BlockTransform transform_;
   std::vector<double> spectrum_;
-  std::vector<std::complex<double>> in_, freq_, out_;
 };
 
 bool useDirect(const Kernel& kernel, ConvolutionMethod method) {
