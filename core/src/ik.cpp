@@ -280,7 +280,7 @@ class FrameSolver {
   // `budgetScale` multiplies the iteration budget (frames solved again because a foot moved too
   // fast there: a leg pulled past its reach converges slowly, and stopping early makes it jitter).
   int solve(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
-            bool coldStart, int budgetScale = 1) {
+            bool coldStart, int budgetScale = 1, bool polish = true) {
     const double poseWeight = options_.poseWeight * m_.scale * m_.scale;
     // A cold start (the first frame of a chunk) is far from the solution; later frames start
     // next to it. A larger budget for the first frame keeps the next ones from jumping.
@@ -293,7 +293,8 @@ class FrameSolver {
     // directions the positions do not see stay where the pull put them. Reachable targets are
     // then met to rounding (it converges quadratically there, so a step under kPolishedStep
     // leaves an error of its square); unreachable ones move only a little.
-    used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8, kPolishedStep);
+    if (polish)
+      used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8, kPolishedStep);
     return used;
   }
 
@@ -545,23 +546,35 @@ class FrameSolver {
     return c;
   }
 
+  // Scalar code: written with Eigen temporaries, every block re-read a 3-vector half-stored to
+  // the stack (a store-forwarding stall per block, a sixth of the assembly's time).
   void assembleCouplings() {
+    const int rotations = static_cast<int>(m_.activeJoints.size());
     for (int j : m_.activeJoints) {
       const int node = m_.active[j];
       const Eigen::Vector3d& q = relative_[j];
       const Eigen::Vector3d& s1 = subtreeFirstMoment_[j];
-      const Eigen::Matrix3d s2MinusQ = subtreeSecondMoment_[j] - s1 * q.transpose();
-      const Eigen::Vector3d s1MinusQ = s1 - subtreeWeight_[j] * q;
+      const Eigen::Matrix3d& s2 = subtreeSecondMoment_[j];
+      // Σ w (p − p_a)(p − p_j)ᵀ = (S2 − S1 qᵀ) − a (S1 − S0 q)ᵀ = base − a uᵀ.
+      double base[3][3], u[3];
+      for (int r = 0; r < 3; ++r) {
+        u[r] = s1[r] - subtreeWeight_[j] * q[r];
+        for (int c = 0; c < 3; ++c) base[r][c] = s2(r, c) - s1[r] * q[c];
+      }
+      const double trace = base[0][0] + base[1][1] + base[2][2];
       for (int i = 0; i < tree_.depth(node); ++i) {
         const int above = tree_.ancestor(node, i);
-        if (above >= static_cast<int>(m_.activeJoints.size())) {
-          tree_.coupling(node, i) = cross(s1MinusQ);
+        TreeBlockCholesky::Block block = tree_.coupling(node, i);
+        if (above >= rotations) {
+          block = cross(Eigen::Vector3d(u[0], u[1], u[2]));
           continue;
         }
-        // Σ w (p − p_a)(p − p_j)ᵀ = (S2 − S1 qᵀ) − a (S1 − S0 q)ᵀ.
+        // trace(m)·I − m with m = base − a uᵀ.
         const Eigen::Vector3d& a = relative_[m_.activeJoints[above]];
-        const Eigen::Matrix3d m = s2MinusQ - a * s1MinusQ.transpose();
-        tree_.coupling(node, i) = m.trace() * Eigen::Matrix3d::Identity() - m;
+        const double diagonal = trace - (a[0] * u[0] + a[1] * u[1] + a[2] * u[2]);
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            block(r, c) = (r == c ? diagonal : 0.0) - base[r][c] + a[r] * u[c];
       }
     }
   }
@@ -949,6 +962,9 @@ IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Tra
   std::vector<int> iterations(frames, 0);
   constexpr int kChunk = kIkChunkFrames;
   constexpr int kRunIn = kIkRunInFrames;
+  // The run-in's frames are discarded: only the last few, whose solution the first kept frame
+  // starts from, are polished.
+  constexpr int kPolishedRunIn = 2;
   const int chunks = (frames + kChunk - 1) / kChunk;
   // What becomes of each chunk: solved; taken from options.previous, which solved it for the
   // same goals and weights (its run-in frames included); or, outside options.solveOnly, kept
@@ -1043,7 +1059,8 @@ IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Tra
                       ? 0
                       : solver.solve(
                             {point.data(), w.data()}, reference, f == start,
-                            rework && rework->thorough[solving[k]] ? kReworkBudgetScale : 1);
+                            rework && rework->thorough[solving[k]] ? kReworkBudgetScale : 1,
+                            f >= first - kPolishedRunIn);
               for (int j = 0; j < n; ++j) {
                 Eigen::Quaterniond q = pose.local[j];
                 // Keep the sign continuous over time: q and −q are the same rotation.

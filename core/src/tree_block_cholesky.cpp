@@ -28,6 +28,15 @@ bool invertCholeskyFactor(const Eigen::Matrix3d& a, Eigen::Matrix3d& inverse) {
 
 }  // namespace
 
+// The factor's and the solve's loops run on AVX2 where the processor has it, chosen when the
+// program loads; without FMA (which AVX2 alone does not enable) both clones round alike, so the
+// result does not depend on the machine.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define TRAJEX_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TRAJEX_AVX2_CLONES
+#endif
+
 TreeBlockCholesky::TreeBlockCholesky(const std::vector<int>& parent) {
   const int n = static_cast<int>(parent.size());
   first_.resize(n);
@@ -49,8 +58,8 @@ TreeBlockCholesky::TreeBlockCholesky(const std::vector<int>& parent) {
   inverseFactor_.resize(n);
 }
 
-bool TreeBlockCholesky::factor(const std::vector<Eigen::Matrix3d>& diagonal,
-                               const Eigen::VectorXd& damping) {
+TRAJEX_AVX2_CLONES bool TreeBlockCholesky::factor(const std::vector<Eigen::Matrix3d>& diagonal,
+                                                  const Eigen::VectorXd& damping) {
   std::vector<Eigen::Matrix3d>& pivot = inverseFactor_;  // Schur complements, then C⁻¹
   for (int k = 0; k < nodeCount(); ++k) {
     pivot[k] = diagonal[k];
@@ -80,14 +89,21 @@ bool TreeBlockCholesky::factor(const std::vector<Eigen::Matrix3d>& diagonal,
       const int i = ancestor_[first_[k] + p];
       const int tail = width - 3 * (p + 1);
       double* target = strip(factorCoupling_, i);
-      // M_{k,a_p}, and the rest of k's strip after it (distinct from a_p's strip).
-      const Eigen::Matrix3d x = ConstBlock(row0 + 3 * p, Eigen::OuterStride<>(width));
-      pivot[i].noalias() -= x.transpose() * x;
+      // M_{k,a_p} as scalars (an Eigen 3×3 copy here was stored to the stack and re-read
+      // across two stores: a store-forwarding stall per block), and the rest of k's strip
+      // after it (distinct from a_p's strip).
+      const double x[3][3] = {{row0[3 * p], row0[3 * p + 1], row0[3 * p + 2]},
+                              {row1[3 * p], row1[3 * p + 1], row1[3 * p + 2]},
+                              {row2[3 * p], row2[3 * p + 1], row2[3 * p + 2]}};
+      Eigen::Matrix3d& pi = pivot[i];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          pi(a, b) -= x[0][a] * x[0][b] + x[1][a] * x[1][b] + x[2][a] * x[2][b];
       const double* __restrict r0 = row0 + 3 * (p + 1);
       const double* __restrict r1 = row1 + 3 * (p + 1);
       const double* __restrict r2 = row2 + 3 * (p + 1);
       for (int a = 0; a < 3; ++a) {
-        const double c0 = x(0, a), c1 = x(1, a), c2 = x(2, a);
+        const double c0 = x[0][a], c1 = x[1][a], c2 = x[2][a];
         double* __restrict out = target + a * tail;
         for (int e = 0; e < tail; ++e) out[e] -= c0 * r0[e] + c1 * r1[e] + c2 * r2[e];
       }
@@ -96,7 +112,7 @@ bool TreeBlockCholesky::factor(const std::vector<Eigen::Matrix3d>& diagonal,
   return true;
 }
 
-void TreeBlockCholesky::solve(Eigen::VectorXd& b) const {
+TRAJEX_AVX2_CLONES void TreeBlockCholesky::solve(Eigen::VectorXd& b) const {
   // Mᵀy = b, descendants first: y_k = C_k⁻¹ (b_k − Σ_{d below k} M_dkᵀ y_d).
   for (int k : order_) {
     const Eigen::Vector3d y = inverseFactor_[k] * b.segment<3>(3 * k);
