@@ -390,16 +390,14 @@ class Builder {
     for (int j : path(s_, neck, head)) cone(s_.parent(j), j, neckR, neckR);
     // Head: its top at the stature's allowance above the end site (or joint), as
     // core::standingStature measures it.
-    Vector3d up = Vector3d::UnitY();
-    const Vector3d& end = rest_.endSite[head];
-    Vector3d vertex;
-    if (!std::isnan(end.x())) {
-      const Vector3d toEnd = end - rest_.joint[head];
-      if (toEnd.norm() > 1e-6) up = toEnd.normalized();
-      vertex = end + up * 0.045 * stature_;
-    } else {
-      vertex = rest_.joint[head] + up * 0.16 * stature_;
-    }
+    // Up is the end site's direction, or without one the bone into the head (a Bandai Namco
+    // head joint sits on top of the neck, its end site of zero length at the joint).
+    const bool fromEndSite = core::headTopFromEndSite(s_, head);
+    const Vector3d base = fromEndSite ? rest_.endSite[head] : rest_.joint[head];
+    const int below = fromEndSite ? head : s_.parent(head);
+    const Vector3d along = below >= 0 ? Vector3d(base - rest_.joint[below]) : Vector3d::Zero();
+    const Vector3d up = along.norm() > 1e-9 ? along.normalized() : Vector3d::UnitY();
+    const Vector3d vertex = base + up * core::headTopAllowance(s_, head) * stature_;
     Piece skull;
     skull.kind = Piece::Kind::Ellipsoid;
     skull.a = vertex - up * headHeight / 2;

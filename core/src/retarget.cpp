@@ -246,7 +246,7 @@ double headTopStature(const Skeleton& s, const Motion& m, const Trajectories& po
   if (head < 0 || m.frameCount() == 0) return 0;
   const WorldMotion w = forwardKinematics(s, m, {.rotations = true});
   const double end = headEndSite(s, head);
-  const double allowance = end > 0 ? kHeadTopFromEndSite : kHeadTopFromJoint;
+  const double allowance = headTopAllowance(s, head);
   double floor = 1e300;
   for (int j = 0; j < s.jointCount(); ++j)
     if (isFootName(s.name(j))) floor = std::min(floor, positions.channel(j, 1).minCoeff());
@@ -350,6 +350,14 @@ const char* bodyPartName(BodyPart p) {
   return "?";
 }
 
+bool headTopFromEndSite(const Skeleton& s, int head) {
+  return headEndSite(s, head) > 0;
+}
+
+double headTopAllowance(const Skeleton& s, int head) {
+  return headTopFromEndSite(s, head) ? kHeadTopFromEndSite : kHeadTopFromJoint;
+}
+
 double standingStature(const Skeleton& s) {
   const std::vector<LegChain> legs = legChains(s);
   const int head = headJoint(s);
@@ -358,7 +366,7 @@ double standingStature(const Skeleton& s) {
   for (int j : hipToHead(s, legs.front().hip, head)) up += boneLength(s, j);
   const double end = headEndSite(s, head);
   up += end;
-  const double allowance = kAnkleHeight + (end > 0 ? kHeadTopFromEndSite : kHeadTopFromJoint);
+  const double allowance = kAnkleHeight + headTopAllowance(s, head);
   return up / (1 - allowance) * s.lengthUnit().metresPerUnit;
 }
 
@@ -489,7 +497,7 @@ RetargetResult retargetToProportions(const Skeleton& skeleton, const Motion& mot
           scale[j] * boneLength(s, j);
     const double end = headEndSite(s, head);
     fixed += end * partScale(BodyPart::Head);
-    const double allowance = kAnkleHeight + (end > 0 ? kHeadTopFromEndSite : kHeadTopFromJoint);
+    const double allowance = kAnkleHeight + headTopAllowance(s, head);
     const double wanted = target.statureMetres * (1 - allowance) / unit;
     if (!(trunk > 0) || !(wanted > fixed))
       throw InputError("cannot fit the child's trunk to the source skeleton");

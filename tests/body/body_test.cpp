@@ -133,11 +133,18 @@ TEST(BodyRealData, ABandaiNamcoTakeIsBuiltFromItsFirstFramesTranslations) {
   const core::BodyMesh mesh = body::buildBody(take.skeleton, shape, &report);
   expectGoodMesh(mesh);
   // Built in its first frame (its offsets are in joint axes only its rotations stand upright),
-  // knees and back a little bent; the head sits low (its head joint is at the neck, its end
-  // site at the chin, and the stature allows 0.045 H above that, as for CMU's forehead).
-  const double height = meshHeight(mesh, take.skeleton.lengthUnit().metresPerUnit);
-  EXPECT_GT(height, 0.85 * report.statureMetres);
-  EXPECT_LT(height, 1.02 * report.statureMetres);
+  // knees and back a little bent. Its head joint sits on top of the neck with an end site of
+  // zero length: the head is above it, its top 0.16 H up as the stature counts it (it was once
+  // built 0.045 H above the joint, as above CMU's forehead end site, and sank into the chest).
+  const double unit = take.skeleton.lengthUnit().metresPerUnit;
+  const double height = meshHeight(mesh, unit);
+  EXPECT_GT(height, 0.95 * report.statureMetres) << height;
+  EXPECT_LT(height, 1.02 * report.statureMetres) << height;
+  const int head = *core::landmarkJoint(take.skeleton, "head");
+  float top = mesh.vertices[0].y();
+  for (const auto& v : mesh.vertices) top = std::max(top, v.y());
+  EXPECT_NEAR((top - mesh.restJoints[head].y()) * unit, 0.16 * report.statureMetres,
+              0.02 * report.statureMetres);
   // The root on the floor below the hips carries no body: nothing is below the feet.
   const int toe = *core::landmarkJoint(take.skeleton, "left toe");
   float lowest = mesh.vertices[0].y();

@@ -71,6 +71,11 @@ enum class BodyPart { Trunk, Head, Leg, Foot, Arm, Hand, Shoulders, Hips, Other 
 // skeletons, as in Bandai Namco's, sits at the neck). Metres; 0 for a skeleton without legs or
 // head.
 double standingStature(const Skeleton& skeleton);
+// Where that allowance starts: the head's end site if it has one of nonzero length (Bandai
+// Namco's head has a zero-length end site at its joint), else the head joint; and the
+// allowance itself as a fraction of stature.
+bool headTopFromEndSite(const Skeleton& skeleton, int head);
+double headTopAllowance(const Skeleton& skeleton, int head);
 
 BodyPart bodyPartOf(const Skeleton& skeleton, int joint);   // of the bone ending at `joint`
 std::vector<BodyPart> bodyParts(const Skeleton& skeleton);  // bodyPartOf of every joint
