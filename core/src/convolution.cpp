@@ -112,16 +112,27 @@ void makeFftPlanningThreadSafe() {
 
 // One block's forward and (unscaled) inverse transforms, in place on one buffer: a single
 // buffer keeps a block's working set in cache at twice the size three buffers would allow.
+// Complex blocks carry two real channels (real and imaginary parts); real blocks one channel,
+// as size / 2 + 1 complex bins (FFTW's r2c / c2r, whose inner transform is half as long).
 #ifdef TRAJEX_USE_FFTW
+constexpr bool kRealBlocks = true;
 class BlockTransform {
  public:
-  explicit BlockTransform(int size) : data_(fftw_alloc_complex(static_cast<std::size_t>(size))) {
+  BlockTransform(int size, bool real)
+      : real_(real),
+        data_(fftw_alloc_complex(static_cast<std::size_t>(real ? size / 2 + 1 : size))) {
     if (!data_) throw std::bad_alloc();
     makeFftPlanningThreadSafe();
     // FFTW_ESTIMATE plans in microseconds; measured plans cost a tenth of a second per size,
     // more than a whole command takes.
-    forward_ = fftw_plan_dft_1d(size, data_, data_, FFTW_FORWARD, FFTW_ESTIMATE);
-    backward_ = fftw_plan_dft_1d(size, data_, data_, FFTW_BACKWARD, FFTW_ESTIMATE);
+    if (real) {
+      double* r = reinterpret_cast<double*>(data_);
+      forward_ = fftw_plan_dft_r2c_1d(size, r, data_, FFTW_ESTIMATE);
+      backward_ = fftw_plan_dft_c2r_1d(size, data_, r, FFTW_ESTIMATE);
+    } else {
+      forward_ = fftw_plan_dft_1d(size, data_, data_, FFTW_FORWARD, FFTW_ESTIMATE);
+      backward_ = fftw_plan_dft_1d(size, data_, data_, FFTW_BACKWARD, FFTW_ESTIMATE);
+    }
   }
   BlockTransform(const BlockTransform&) = delete;
   BlockTransform& operator=(const BlockTransform&) = delete;
@@ -130,23 +141,31 @@ class BlockTransform {
     fftw_destroy_plan(backward_);
     fftw_free(data_);
   }
+  // Complex blocks: the samples in, the spectrum, the result out. Real blocks: samples() in
+  // and out, spectrum() between.
   std::complex<double>* data() { return reinterpret_cast<std::complex<double>*>(data_); }
+  double* samples() { return reinterpret_cast<double*>(data_); }
   void forward() { fftw_execute(forward_); }
   void inverse() { fftw_execute(backward_); }
+  bool real() const { return real_; }
 
  private:
+  bool real_;
   fftw_complex* data_;
   fftw_plan forward_ = nullptr, backward_ = nullptr;
 };
 #else
+constexpr bool kRealBlocks = false;
 class BlockTransform {
  public:
-  explicit BlockTransform(int size) : data_(size), scratch_(size) {
+  BlockTransform(int size, bool /*real: FFTW only*/) : data_(size), scratch_(size) {
     fft_.SetFlag(Eigen::FFT<double>::Unscaled);
   }
   std::complex<double>* data() { return data_.data(); }
+  double* samples() { return nullptr; }
   void forward() { run(false); }
   void inverse() { run(true); }
+  bool real() const { return false; }
 
  private:
   void run(bool inverse) {
@@ -162,52 +181,83 @@ class BlockTransform {
 };
 #endif
 
-// Overlap-save FFT convolution of one or two padded channels at once: two real signals ride in
-// one complex transform (real and imaginary parts), since a symmetric kernel's spectrum is real.
-// Each block of `size` inputs yields size − 2·radius outputs; see blockSize for the size.
-class FftConvolver {
- public:
-  FftConvolver(const Kernel& kernel, int paddedLength)
-      : radius_(kernel.radius),
-        size_(blockSize(kernel.radius, paddedLength)),
-        transform_(size_),
-        spectrum_(static_cast<std::size_t>(size_)) {
-    std::complex<double>* k = transform_.data();
-    std::fill(k, k + size_, 0.0);
-    k[0] = kernel.at(0);
-    for (int m = 1; m <= radius_; ++m) k[m] = k[size_ - m] = kernel.at(m);
-    transform_.forward();
-    // Symmetric kernel: a real spectrum; the inverse transform's 1/size folded in.
-    for (int i = 0; i < size_; ++i) spectrum_[i] = k[i].real() / size_;
-  }
+// The block: its size and whether it is real (one channel) or complex (two).
+struct BlockChoice {
+  int size = 0;
+  bool real = false;
+};
 
-  // The block size: the power of two of least transform time per output, t(N)·N / (N − 2·radius),
-  // with t(N) the time per point of FFTW's estimated in-place plans, measured on these
-  // machines for N = 2⁸ … 2¹⁵ (ns): flat to 2048, then the working set leaves the first caches
-  // and a point costs up to four times as much. Never above the padded length's power of two.
-  static int blockSize(int radius, int paddedLength) {
-    static constexpr double kTimePerPoint[] = {1.48, 1.53, 1.80, 1.99, 2.84, 5.6, 5.9, 6.1};
-    constexpr int kSmallest = 256;
-    int whole = kSmallest;
-    while (whole < paddedLength) whole *= 2;
-    int best = 0;
-    double bestTime = 0;
-    int size = kSmallest;
-    for (std::size_t i = 0; size <= whole; ++i, size *= 2) {
-      if (size <= 2 * radius) continue;
-      const double perPoint = kTimePerPoint[std::min(i, std::size(kTimePerPoint) - 1)];
-      const double time = perPoint * size / (size - 2 * radius);
-      if (best == 0 || time < bestTime) {
-        best = size;
+// The block of least transform time per output sample, t(N)·N / (N − 2·radius), with t(N) the
+// time per sample of a forward and inverse transform of FFTW's estimated in-place plans,
+// measured on these machines for N = 2⁸ … 2¹⁵ (ns): complex blocks are the faster up to
+// 2048-4096, then their working set leaves the first caches and a sample costs three times as
+// much, while real blocks stay near 3 ns up to 16,384 — so wide kernels take long real blocks
+// and lose little to the overlap. Never above the padded length's power of two.
+BlockChoice chooseBlock(int radius, int paddedLength) {
+  static constexpr double kComplexTime[] = {1.5, 1.6, 1.99, 2.18, 2.96, 6.0, 6.3, 6.5};
+  static constexpr double kRealTime[] = {2.8, 2.8, 2.72, 2.65, 2.78, 3.04, 3.22, 4.71};
+  constexpr int kSmallest = 256;
+  int whole = kSmallest;
+  while (whole < paddedLength) whole *= 2;
+  BlockChoice best;
+  double bestTime = 0;
+  int size = kSmallest;
+  for (std::size_t i = 0; size <= whole; ++i, size *= 2) {
+    if (size <= 2 * radius) continue;
+    const std::size_t row = std::min(i, std::size(kComplexTime) - 1);
+    const double overlap = static_cast<double>(size) / (size - 2 * radius);
+    for (bool real : {false, true}) {
+      if (real && !kRealBlocks) continue;
+      const double time = (real ? kRealTime[row] : kComplexTime[row]) * overlap;
+      if (best.size == 0 || time < bestTime) {
+        best = {size, real};
         bestTime = time;
       }
     }
-    return best != 0 ? best : size;  // the first size longer than the kernel
   }
+  if (best.size == 0) best.size = size;  // the first size longer than the kernel
+  return best;
+}
+
+// Overlap-save FFT convolution of padded channels, one or two a block (see chooseBlock). The
+// kernel is symmetric, so its spectrum is real, and two real channels can ride in one complex
+// transform. Each block of `size` inputs yields size − 2·radius outputs.
+class FftConvolver {
+ public:
+  FftConvolver(const Kernel& kernel, int paddedLength)
+      : FftConvolver(kernel, chooseBlock(kernel.radius, paddedLength)) {}
 
   // a (and b) are padded by radius on each side; ya (and yb) receive the unpadded outputs.
   void run(const std::vector<double>& a, const std::vector<double>* b, std::span<double> ya,
            std::span<double> yb) {
+    if (!transform_.real()) return runComplex(a, b, ya, yb);
+    runReal(a, ya);
+    if (b) runReal(*b, yb);
+  }
+
+ private:
+  FftConvolver(const Kernel& kernel, BlockChoice block)
+      : radius_(kernel.radius), size_(block.size), transform_(block.size, block.real) {
+    const std::size_t size = static_cast<std::size_t>(size_);
+    // The kernel, centred on sample 0 and wrapped around.
+    std::vector<double> wrapped(size, 0.0);
+    wrapped[0] = kernel.at(0);
+    for (int m = 1; m <= radius_; ++m) wrapped[m] = wrapped[size - m] = kernel.at(m);
+    const std::complex<double>* bins = transform_.data();
+    if (transform_.real()) {
+      std::copy(wrapped.begin(), wrapped.end(), transform_.samples());
+      spectrum_.resize(size / 2 + 1);
+    } else {
+      std::copy(wrapped.begin(), wrapped.end(), transform_.data());
+      spectrum_.resize(size);
+    }
+    transform_.forward();
+    // A real spectrum; the inverse transform's 1/size folded in.
+    for (std::size_t i = 0; i < spectrum_.size(); ++i) spectrum_[i] = bins[i].real() / size_;
+  }
+
+  void runComplex(const std::vector<double>& a, const std::vector<double>* b, std::span<double> ya,
+                  std::span<double> yb) {
     const std::size_t n = ya.size();
     const std::size_t size = static_cast<std::size_t>(size_);
     const std::size_t hop = size - 2 * static_cast<std::size_t>(radius_);
@@ -233,7 +283,27 @@ class FftConvolver {
     }
   }
 
- private:
+  void runReal(const std::vector<double>& a, std::span<double> ya) {
+    const std::size_t n = ya.size();
+    const std::size_t size = static_cast<std::size_t>(size_);
+    const std::size_t hop = size - 2 * static_cast<std::size_t>(radius_);
+    const std::size_t padded = a.size();
+    double* x = transform_.samples();
+    std::complex<double>* c = transform_.data();
+    const double* k = spectrum_.data();
+    for (std::size_t start = 0; start < n; start += hop) {
+      const std::size_t avail = std::min(size, padded - start);
+      std::copy(a.begin() + static_cast<std::ptrdiff_t>(start),
+                a.begin() + static_cast<std::ptrdiff_t>(start + avail), x);
+      std::fill(x + avail, x + size, 0.0);
+      transform_.forward();
+      for (std::size_t i = 0; i < spectrum_.size(); ++i) c[i] *= k[i];
+      transform_.inverse();
+      const std::size_t count = std::min(hop, n - start);
+      std::copy(x + radius_, x + radius_ + count, ya.begin() + static_cast<std::ptrdiff_t>(start));
+    }
+  }
+
   int radius_;
   int size_;
   BlockTransform transform_;

@@ -206,6 +206,29 @@ TEST(Convolution, DirectAndFftAgree) {
   }
 }
 
+// Wide kernels are convolved on real (one-channel) blocks, long takes in several blocks: σ = 150
+// frames over 20,000 frames takes two real blocks of 16,384 per channel, 1001 frames one of 4,096.
+TEST(Convolution, WideKernelsOnRealBlocksAgreeWithDirect) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 1);
+  for (int n : {1001, 20000}) {
+    Trajectories x(3, n);
+    double walk = 0;
+    for (int c = 0; c < 9; ++c)
+      for (int i = 0; i < n; ++i) x.data()(i, c) = (walk += noise(rng)) * 10;
+    const double scale = x.data().cwiseAbs().maxCoeff();
+    const Kernel k = logKernel({150.0, SigmaUnit::Frames}, 120);
+    double tapScale = 0;
+    for (double v : k.taps) tapScale += std::abs(v);
+    for (Boundary b : {Boundary::Hold, Boundary::Reflect}) {
+      const Trajectories d = convolve(x, k, b, ConvolutionMethod::Direct);
+      const Trajectories f = convolve(x, k, b, ConvolutionMethod::Fft);
+      EXPECT_LT((d.data() - f.data()).cwiseAbs().maxCoeff(), 1e-9 * scale * tapScale)
+          << "n=" << n << " " << core::choiceName(b);
+    }
+  }
+}
+
 Trajectories randomTake(int joints, int frames, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> step(0, 0.3);
