@@ -6,13 +6,28 @@
 # every command some 50 ms of start-up. trajex_batch_full adds the render op (VTK) and the MPI
 # runner, for `trajex-full`, the program `trajex` hands such batches to (cli/src/full_program.h).
 set(TRAJEX_BATCH_SOURCES src/jobs.cpp src/run.cpp)
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of inputs for --resume
+# SHA-256 of inputs for --resume, from libcrypto opened when a batch first hashes a file (linked,
+# it added 3 ms to the start of every trajex command): its headers at build time, its soname
+# (libcrypto.so.3; 1.1 before OpenSSL 3) at run time.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+string(REGEX MATCH "^([0-9]+)\\.([0-9]+)" _trajex_openssl_version "${OPENSSL_VERSION}")
+if(CMAKE_MATCH_1 GREATER_EQUAL 3)
+  set(TRAJEX_LIBCRYPTO_SONAME "libcrypto.so.${CMAKE_MATCH_1}")
+else()
+  set(TRAJEX_LIBCRYPTO_SONAME "libcrypto.so.${CMAKE_MATCH_1}.${CMAKE_MATCH_2}")
+endif()
+function(trajex_batch_use_libcrypto target)
+  target_include_directories(${target} PRIVATE ${OPENSSL_INCLUDE_DIR})
+  target_compile_definitions(${target} PRIVATE TRAJEX_LIBCRYPTO_SONAME="${TRAJEX_LIBCRYPTO_SONAME}")
+  target_link_libraries(${target} PRIVATE ${CMAKE_DL_LIBS})
+endfunction()
 
 add_library(trajex_batch ${TRAJEX_BATCH_SOURCES})
 add_library(trajex::batch ALIAS trajex_batch)
 target_link_libraries(trajex_batch
   PUBLIC trajex::core trajex::segmentation
-  PRIVATE trajex::ops TBB::tbb OpenSSL::Crypto nlohmann_json::nlohmann_json)
+  PRIVATE trajex::ops TBB::tbb nlohmann_json::nlohmann_json)
+trajex_batch_use_libcrypto(trajex_batch)
 trajex_set_warnings(trajex_batch)
 trajex_install_library(trajex_batch)
 
@@ -25,7 +40,8 @@ if(TARGET trajex_vis OR TRAJEX_BATCH_HAS_MPI)
   target_include_directories(trajex_batch_full PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(trajex_batch_full
     PUBLIC trajex::core trajex::segmentation
-    PRIVATE trajex::ops TBB::tbb OpenSSL::Crypto nlohmann_json::nlohmann_json)
+    PRIVATE trajex::ops TBB::tbb nlohmann_json::nlohmann_json)
+  trajex_batch_use_libcrypto(trajex_batch_full)
   if(TARGET trajex_vis)
     target_link_libraries(trajex_batch_full PRIVATE trajex::vis)
     target_compile_definitions(trajex_batch_full PRIVATE TRAJEX_BATCH_HAS_VIS=1)

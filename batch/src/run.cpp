@@ -1,5 +1,6 @@
 // One take through one operation, its record for --resume, the summary, and the local runner.
 
+#include <dlfcn.h>
 #include <openssl/evp.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -129,19 +130,60 @@ std::string recordPath(const Job& job, const std::string& outDir) {
   return (fs::path(outDir) / job.relative).string() + ".trajex.json";
 }
 
+namespace {
+
+// OpenSSL's digest functions, from libcrypto opened on the first hash (batch --resume) rather
+// than linked: loaded at start, it cost every trajex command, `trajex --version` too, about
+// 3 ms and 120 page faults.
+struct Sha256Functions {
+  decltype(&EVP_MD_CTX_new) newContext;
+  decltype(&EVP_MD_CTX_free) freeContext;
+  decltype(&EVP_sha256) sha256;
+  decltype(&EVP_DigestInit_ex) init;
+  decltype(&EVP_DigestUpdate) update;
+  decltype(&EVP_DigestFinal_ex) final;
+};
+
+const Sha256Functions& sha256Functions() {
+  static const Sha256Functions functions = [] {
+    void* library = ::dlopen(TRAJEX_LIBCRYPTO_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!library)
+      throw std::runtime_error(std::string("cannot load OpenSSL's " TRAJEX_LIBCRYPTO_SONAME
+                                           " for the inputs' SHA-256: ") +
+                               ::dlerror());
+    auto symbol = [&]<class F>(F& f, const char* name) {
+      f = reinterpret_cast<F>(::dlsym(library, name));
+      if (!f) throw std::runtime_error(std::string(TRAJEX_LIBCRYPTO_SONAME " has no ") + name);
+    };
+    Sha256Functions f{};
+    symbol(f.newContext, "EVP_MD_CTX_new");
+    symbol(f.freeContext, "EVP_MD_CTX_free");
+    symbol(f.sha256, "EVP_sha256");
+    symbol(f.init, "EVP_DigestInit_ex");
+    symbol(f.update, "EVP_DigestUpdate");
+    symbol(f.final, "EVP_DigestFinal_ex");
+    return f;
+  }();
+  return functions;
+}
+
+}  // namespace
+
 std::string fileSha256(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::InputError(path, 0, "cannot open the file");
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
-  EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
+  const Sha256Functions& evp = sha256Functions();
+  std::unique_ptr<EVP_MD_CTX, decltype(evp.freeContext)> ctx(evp.newContext(), evp.freeContext);
+  if (!ctx || !evp.init(ctx.get(), evp.sha256(), nullptr))
+    throw std::runtime_error("OpenSSL could not start a SHA-256");
   std::vector<char> buffer(1 << 16);
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(in.gcount()));
+    evp.update(ctx.get(), buffer.data(), static_cast<std::size_t>(in.gcount()));
   }
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
-  EVP_DigestFinal_ex(ctx.get(), digest, &length);
+  evp.final(ctx.get(), digest, &length);
   static const char* hex = "0123456789abcdef";
   std::string out;
   for (unsigned int i = 0; i < length; ++i) {
