@@ -70,8 +70,8 @@ TextFile::~TextFile() {
 
 void TextFile::append(std::string& out, std::size_t bytes) {
   // No more room than the file has left (and a page to see its end in the same call): a small
-  // take read in 1 MiB chunks zeroed and faulted in a megabyte it never filled, a third of
-  // `trajex info`'s own time on the bundled walk.
+  // take read in 1 MiB chunks zeroed and faulted in a megabyte it never filled (0.7 ms of
+  // `trajex info` on the bundled walk).
   const std::size_t left = size_ > read_ ? size_ - read_ : 0;
   bytes = std::min(bytes, left + 4096);
   const std::size_t start = out.size();
