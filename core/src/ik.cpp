@@ -949,22 +949,6 @@ IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Tra
                         : options.footHoldScale,
                     rework ? rework->limitScale : std::vector<double>{}, goal, weight);
 
-  // Frames where every target's offset from the original position moves on as it came (its
-  // change from the frame before at least as large as the change of that change): the
-  // solution's correction is extrapolated there. Where the offset turns (a stretch's end frame,
-  // where the return begins) an extrapolated start overshoots, and the arm stretched past its reach
-  // lands on another solution: the velocity there jumped by 1.4× the seam test's bound.
-  std::vector<char> smoothOffsets(frames, 0);
-  for (int f = 2; f < frames; ++f) {
-    bool smooth = true;
-    for (int j = 0; j < n && smooth; ++j) {
-      const Eigen::Vector3d d0 = goal.position(j, f) - originalPositions.position(j, f);
-      const Eigen::Vector3d d1 = goal.position(j, f - 1) - originalPositions.position(j, f - 1);
-      const Eigen::Vector3d d2 = goal.position(j, f - 2) - originalPositions.position(j, f - 2);
-      smooth = (d0 - 2 * d1 + d2).norm() <= (d0 - d1).norm() + same;
-    }
-    smoothOffsets[f] = smooth;
-  }
   // Frames whose goals are the input's own positions keep the input pose exactly (it is the
   // solution: no residual, no pull): an edit confined to a few frames leaves every other frame
   // as it was, instead of carrying the solver's corrections on.
@@ -981,7 +965,6 @@ IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Tra
   // The run-in's frames are discarded: only the last few, whose solution the first kept frame
   // starts from, are polished.
   constexpr int kPolishedRunIn = 2;
-  constexpr double kCorrectionExtrapolation = 0.75;
   const int chunks = (frames + kChunk - 1) / kChunk;
   // What becomes of each chunk: solved; taken from options.previous, which solved it for the
   // same goals and weights (its run-in frames included); or, outside options.solveOnly, kept
@@ -1036,7 +1019,7 @@ IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Tra
           std::vector<Eigen::Quaterniond> reference(n);
           std::vector<Eigen::Vector3d> point(n);
           std::vector<double> w(n);
-          std::vector<Eigen::Quaterniond> previous(n), correction(n), lastCorrection(n);
+          std::vector<Eigen::Quaterniond> previous(n);
           std::vector<Eigen::Vector3d> previousTranslation(n);
           for (int k = range.begin(); k != range.end(); ++k) {
             if (cancelled) return;
@@ -1052,26 +1035,15 @@ IkResult solveIkPass(const Skeleton& skeleton, const Motion& original, const Tra
                 point[j] = goal.position(j, f);
                 w[j] = weight[static_cast<std::size_t>(f) * n + j];
               }
-              // Start: the original pose with the previous frames' correction carried over.
+              // Start: the original pose with the previous frame's correction carried over.
               for (int j = 0; j < n; ++j) {
                 pose.translation[j] = m0.localTranslation(j, f);
                 if (f == start) {
                   pose.local[j] = reference[j];
                 } else {
-                  // The correction the solve made to the previous frame, extrapolated by
-                  // three quarters of its change from the frame before: the correction drifts
-                  // smoothly, and from there the pulled solve settles a step sooner on three
-                  // frames in five. The whole change doubles any difference between two
-                  // frames' solutions, and on unreachable targets (where a solve stops short)
-                  // the dense and iterative solvers, which agree to 1e-9, drifted 0.03 apart.
-                  lastCorrection[j] = correction[j];
-                  correction[j] = m0.localRotation(j, f - 1).conjugate() * previous[j];
-                  Eigen::Quaterniond guess = correction[j];
-                  if (f > start + 1 && smoothOffsets[f])
-                    guess = correction[j] * Eigen::Quaterniond::Identity().slerp(
-                                                kCorrectionExtrapolation,
-                                                lastCorrection[j].conjugate() * correction[j]);
-                  pose.local[j] = (reference[j] * guess).normalized();
+                  const Eigen::Quaterniond correction =
+                      m0.localRotation(j, f - 1).conjugate() * previous[j];
+                  pose.local[j] = (reference[j] * correction).normalized();
                 }
               }
               for (int r : model.roots)
