@@ -57,6 +57,11 @@ Eigen::Vector3d logMap(const Eigen::Quaterniond& q0) {
 }
 
 constexpr double kPolishedStep = 1e-5;  // radians
+// The polish stops after a step that lowered the cost by less than this share of what is left:
+// the targets are then out of the bones' reach, the residual is theirs, and a further step
+// would move joints by a fraction of a millimetre (reachable targets lose most of their cost
+// per step, so they are still met to rounding).
+constexpr double kPolishGain = 0.01;
 
 // Everything about the skeleton the solver reuses on every frame.
 struct Model {
@@ -292,16 +297,19 @@ class FrameSolver {
     // Polish: Gauss-Newton on the positions alone, with a tiny Tikhonov term on the step so that
     // directions the positions do not see stay where the pull put them. Reachable targets are
     // then met to rounding (it converges quadratically there, so a step under kPolishedStep
-    // leaves an error of its square); unreachable ones move only a little.
+    // leaves an error of its square); unreachable ones move only a little, so their polish
+    // ends after a step that gained under kPolishGain of the cost (a second step there took a
+    // third of the solve's time).
     if (polish)
-      used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8, kPolishedStep);
+      used += minimise(targets, reference, 0.0, 2, 1e-8 * m_.scale * m_.scale, 1e-8, kPolishedStep,
+                       kPolishGain);
     return used;
   }
 
  private:
   int minimise(const FrameTargets& targets, const std::vector<Eigen::Quaterniond>& reference,
                double poseWeight, int maxIterations, double stepRegularisation,
-               double initialDamping, double settledStep) {
+               double initialDamping, double settledStep, double leastGain = 0) {
     const double tolerance = options_.tolerance * std::max(1.0, m_.scale);
     pose_.forward(m_);
     double cost = costOf(pose_, targets, reference, poseWeight);
@@ -310,7 +318,7 @@ class FrameSolver {
     while (iterations < maxIterations) {
       ++iterations;
       assemble(targets, poseWeight);
-      bool improved = false;
+      bool improved = false, gainedLittle = false;
       for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
         const bool solved = m_.dense
                                 ? solveDense(lambda, poseWeight, stepRegularisation)
@@ -325,6 +333,7 @@ class FrameSolver {
         const double trialCost = costOf(trial_, targets, reference, poseWeight);
         if (trialCost <= cost) {
           std::swap(pose_, trial_);
+          gainedLittle = cost - trialCost < leastGain * trialCost;
           cost = trialCost;
           lambda = std::max(lambda * 0.3, 1e-10);
           improved = true;
@@ -333,8 +342,10 @@ class FrameSolver {
         }
       }
       // Converged: no step helps, or the step is tiny, or it turned no joint by more than
-      // settledStep radians (and moved no root by more than that share of a bone).
-      if (!improved || step_.norm() < tolerance || largestMove() < settledStep) break;
+      // settledStep radians (and moved no root by more than that share of a bone), or it
+      // lowered the cost by less than leastGain of what is left.
+      if (!improved || gainedLittle || step_.norm() < tolerance || largestMove() < settledStep)
+        break;
     }
     return iterations;
   }

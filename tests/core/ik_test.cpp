@@ -192,10 +192,11 @@ TEST(Ik, ThreadCountDoesNotChangeTheResult) {
 }
 
 // Every joint of the branching skeleton solved both ways: the matrix-free solver must find the
-// same poses as the normal equations. Its steps agree with theirs to the conjugate gradients'
-// stopping tolerance, and a few Levenberg–Marquardt iterations per frame carry such
-// differences along the weakly held directions, so to far below what a viewer sees, not to
-// rounding.
+// same poses as the normal equations. Run to convergence, both land on one solution (their
+// steps agree to the conjugate gradients' stopping tolerance). With the usual settled stop
+// each frame ends where its steps turn joints by under settledStep, as the dense solve does
+// (IkRealData.SettledSolveIsAsCloseToConvergedAsFixedIterations): the iterative one must end
+// as close to the converged poses, and as close to the targets.
 TEST(Ik, IterativeSolverMatchesTheDenseOne) {
   const Skeleton s = branching();
   const Motion m = wanderingTake(s, 120, 5);
@@ -205,13 +206,28 @@ TEST(Ik, IterativeSolverMatchesTheDenseOne) {
   dense.linearSolver = IkLinearSolver::Dense;
   IkOptions iterative;
   iterative.linearSolver = IkLinearSolver::Iterative;
+  auto converging = [](IkOptions o) {
+    o.settledStep = 0;
+    o.maxIterations = 40;
+    return o;
+  };
   const IkResult a = solveIk(s, m, targets, dense);
   const IkResult b = solveIk(s, m, targets, iterative);
-  // The skeleton is about 8 units tall; both land within 1e-4 of it of each other.
-  EXPECT_LT((a.positions.data() - b.positions.data()).cwiseAbs().maxCoeff(), 1e-3);
+  const IkResult convergedA = solveIk(s, m, targets, converging(dense));
+  const IkResult convergedB = solveIk(s, m, targets, converging(iterative));
+  auto gap = [](const IkResult& x, const IkResult& y) {
+    return (x.positions.data() - y.positions.data()).cwiseAbs().maxCoeff();
+  };
+  // The skeleton is about 8 units tall.
+  EXPECT_LT(gap(convergedA, convergedB), 1e-6);
+  EXPECT_LT(gap(b, convergedA), 1.5 * gap(a, convergedA) + 1e-4);
+  EXPECT_LT(gap(a, convergedA), 0.02);
   EXPECT_LE(b.report.boneLengthError, 1e-9);
-  for (int j = 0; j < s.jointCount(); ++j)
-    EXPECT_NEAR(a.report.trackingRms[j], b.report.trackingRms[j], 1e-5) << s.name(j);
+  for (int j = 0; j < s.jointCount(); ++j) {
+    EXPECT_NEAR(convergedA.report.trackingRms[j], convergedB.report.trackingRms[j], 1e-8)
+        << s.name(j);
+    EXPECT_NEAR(a.report.trackingRms[j], b.report.trackingRms[j], 1e-3) << s.name(j);
+  }
 }
 
 // A straight chain of `depth` joints along +y, each with three rotation channels, the root
