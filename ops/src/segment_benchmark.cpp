@@ -402,20 +402,27 @@ BenchmarkBuildReport buildSegmentBenchmark(const BenchmarkBuildRequest& request)
   if (cmu86.candidates.size() < 2)
     throw core::InputError(labelsPath, 0, "expected the labels of 86_01 and 86_09");
 
-  // Subject 02: walk, run and jump whole, and 3–6 s of the 15 s punch. The punch take ends
-  // standing up from the guard (the root rises from 14.8 to 17.7 u after frame 1600): its
+  // Subject 02: walk and run whole, the jump of "jump, balance", and 3–6 s of the 15 s punch.
+  // 02_04 lands at frame 180, crouches and is back at its standing height (17.9 u) by 288; from
+  // there it stands and shifts its feet (the balance): its jump is frames 0–287. The punch take
+  // ends standing up from the guard (the root rises from 14.8 to 17.7 u after frame 1600): its
   // punches are frames 0–1599.
   Family cmu02{"cmu02", {}, {}, 6};
-  const std::pair<const char*, const char*> takes02[] = {
-      {"02_01", "walk"}, {"02_03", "run"}, {"02_04", "jump"}, {"02_05", "punch"}};
-  for (const auto& [trial, label] : takes02) {
+  struct Take02 {
+    const char* trial;
+    const char* label;
+    int end;  // one past the activity's last frame (0: the take's end)
+    double windowMinS, windowMaxS;
+  };
+  for (const Take02& t :
+       {Take02{"02_01", "walk", 0, 0, 0}, Take02{"02_03", "run", 0, 0, 0},
+        Take02{"02_04", "jump", 288, 0, 0}, Take02{"02_05", "punch", 1600, 3, 6}}) {
     const int source = static_cast<int>(cmu02.sources.size());
     cmu02.sources.push_back(
-        loadSource(data, fmt::format("asf-amc/02/{}.amc", trial), "asf-amc/02/02.asf", trial));
-    const bool window = std::string(label) == "punch";
+        loadSource(data, fmt::format("asf-amc/02/{}.amc", t.trial), "asf-amc/02/02.asf", t.trial));
     const int frames = cmu02.sources.back().take.motion.frameCount();
-    const int last = window ? std::min(frames, 1600) - 1 : frames - 1;
-    cmu02.candidates.push_back({source, label, 0, last, window ? 3.0 : 0, window ? 6.0 : 0});
+    const int last = (t.end > 0 ? std::min(frames, t.end) : frames) - 1;
+    cmu02.candidates.push_back({source, t.label, 0, last, t.windowMinS, t.windowMaxS});
   }
 
   // cgspeed subject 131 and Bandai Namco: windows of 2–4 s, so a take can come back to an

@@ -228,8 +228,8 @@ TEST_F(Batch, SegmentReportsF1ForLabelledTrials) {
   const auto s = summary(out);
   for (const auto& r : s["results"]) {
     if (r["take"] == "86/86_01") {
-      EXPECT_EQ(r["figures"]["segments"], 8);
-      EXPECT_NEAR(r["figures"]["f1"].get<double>(), 12.0 / 13, 1e-12);  // ±1 s: tp 6, fp 1
+      EXPECT_EQ(r["figures"]["segments"], 7);
+      EXPECT_NEAR(r["figures"]["f1"].get<double>(), 1.0, 1e-12);  // ±1 s: tp 6, fp 0
     } else {
       EXPECT_FALSE(r["figures"].contains("f1")) << "02_01 has no labels";
     }

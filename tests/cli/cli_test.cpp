@@ -643,7 +643,7 @@ TEST_F(Cli, SegmentAndEvaluateAgainstTheLabels) {
   const auto e = nlohmann::json::parse(r.out);
   for (const char* key : {"precision", "recall", "f1", "tp", "fp", "fn"})
     EXPECT_TRUE(e.contains(key)) << key;
-  EXPECT_GE(e["f1"].get<double>(), 0.9);  // measured 0.923 (tp 6, fp 1)
+  EXPECT_GE(e["f1"].get<double>(), 0.99);  // measured 1.00 (tp 6, fp 0)
   r = run("segment-eval --truth " + labels + " --trial 86_01 --pred " + csv.string());
   EXPECT_NE(r.out.find("precision"), std::string::npos);
   // Unknown trial, and segments of another take (frame counts disagree): clear errors.

@@ -1217,7 +1217,7 @@ TEST_F(Gui, ExportsACharacterAndTheSceneAsGltf) {
 
 TEST_F(Gui, SegmentsAreMadeEditedExportedAndScored) {
   open("asf-amc/86/86_01.amc");
-  window->runSegmentation("log", 3, 0.4);
+  window->runSegmentation("body", 1, 0.45);
   settle();
   ASSERT_EQ(window->session().segments().size(), 7u);
   const QString csv = tmp.filePath("s.csv");
@@ -1248,7 +1248,7 @@ TEST_F(Gui, SegmentsAreMadeEditedExportedAndScored) {
 // cuts and a playback range on the timeline, which jumps where it is clicked.
 TEST_F(Gui, SegmentsReadClearlyInThePanelPlotsExportsAndTimeline) {
   open("asf-amc/86/86_01.amc");
-  window->runSegmentation("log", 3, 0.4);
+  window->runSegmentation("body", 1, 0.45);
   settle();
   const auto& segments = window->session().segments();
   ASSERT_EQ(segments.size(), 7u);
@@ -1406,7 +1406,7 @@ TEST_F(Gui, MainWindowMatchesItsScreenshot) {
   open("asf-amc/02/02_05.amc");
   window->setExaggeration("cartoon", 0.1, 0, true);
   settle();
-  window->runSegmentation("log", 3, 0.4);
+  window->runSegmentation("body", 1, 0.45);
   window->seek(300);
   settle();
   const QString actual = tmp.filePath("main_window.png");

@@ -47,11 +47,13 @@ struct CueOptions {
   // Window lengths on each side of a frame, seconds; the cue is the mean of their T. Near the
   // take's ends a window is cut short, down to half its length.
   std::vector<double> windowsS{1.5, 2, 3, 4};
-  // The least spread a feature is taken to have, in its log units (0.3: about a third of an
-  // e-fold change of a joint's response).
-  double spreadFloor = 0.3;
+  // The least spread a feature is taken to have, in its log units (1: an e-fold change of a
+  // joint's response). The body cue's defaults (this floor, poseFloor and CutOptions::threshold)
+  // were chosen together on the tune half of the segmentation benchmark and 86_01 (README); the
+  // response alone (`log`) does best with a floor of 0.3 and a threshold of 0.65.
+  double spreadFloor = 1.0;
   // The same for the pose features of the body cue, in body heights.
-  double poseFloor = 0.05;
+  double poseFloor = 0.06;
 };
 
 // T_w of the features (frames × features) at one window length in frames, for every frame (0
@@ -77,7 +79,7 @@ Cue computeCue(const core::Skeleton& skeleton, const core::Trajectories& positio
 
 struct CutOptions {
   double minSegmentS = 1.0;  // no two cuts closer than this, none closer to the ends
-  double threshold = 0.65;   // the least cue value of a cut, in the cue's own units
+  double threshold = 0.45;   // the least cue value of a cut, in the cue's own units
   // A cut's topographic prominence (its height above the higher of the lowest points between
   // it and a higher peak on either side), in the cue's units: bumps on the flank of a larger
   // peak are not cuts of their own.
