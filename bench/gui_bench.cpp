@@ -18,6 +18,7 @@
 #include <functional>
 
 #include "main_window.h"
+#include "memory_reuse.h"
 #include "surface_format.h"
 #include "trajex/body/body_builder.h"
 #include "trajex/core/io/reader.h"
@@ -359,6 +360,7 @@ BENCHMARK(BM_EditStalls86_01)->Iterations(1)->Unit(benchmark::kSecond);
 }  // namespace
 
 int main(int argc, char** argv) {
+  gui::keepFreedMemoryForReuse();  // as trajex-gui does
   QSurfaceFormat::setDefaultFormat(gui::vtkSurfaceFormat());
   QApplication app(argc, argv);
   QApplication::setOrganizationName("trajex-bench");

@@ -9,10 +9,12 @@
 #include <cstdlib>
 
 #include "main_window.h"
+#include "memory_reuse.h"
 #include "surface_format.h"
 #include "trajex/core/version.h"
 
 int main(int argc, char** argv) {
+  trajex::gui::keepFreedMemoryForReuse();
   // VTK's OpenGL2 backend needs a 3.2 core profile context; it must be the default before the
   // first widget is made.
   QSurfaceFormat::setDefaultFormat(trajex::gui::vtkSurfaceFormat());
