@@ -43,6 +43,11 @@ trajex_add_test(core_unit_tests LABEL unit
   LIBS trajex::core)
 # ik_test.cpp checks the solver's tree Cholesky (core/src/tree_block_cholesky.h) on its own too.
 target_include_directories(core_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The convolution as a build without FFTW has it (TRAJEX_FFTW=OFF), checked in every build: its
+# source compiled again here without TRAJEX_USE_FFTW, ahead of the library's own.
+trajex_add_test(convolution_without_fftw_tests LABEL unit
+  SOURCES core/convolution_fallback_test.cpp ${PROJECT_SOURCE_DIR}/core/src/convolution.cpp
+  LIBS trajex::core)
 trajex_add_test(core_io_tests LABEL io
   SOURCES core/atomic_file_test.cpp core/bvh_io_test.cpp core/asf_amc_io_test.cpp core/malformed_test.cpp core/number_parse_test.cpp
     core/gltf_io_test.cpp

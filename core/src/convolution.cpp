@@ -101,20 +101,18 @@ void direct(const std::vector<double>& p, const Kernel& kernel, std::span<double
   }
 }
 
-// FFTW's planner (called when a convolver makes its plans, and again when it destroys them) is
-// not thread-safe unless told so, and batches filter several takes at once.
-void makeFftPlanningThreadSafe() {
-#ifdef TRAJEX_USE_FFTW
-  static std::once_flag once;
-  std::call_once(once, [] { fftw_make_planner_thread_safe(); });
-#endif
-}
-
 // One block's forward and (unscaled) inverse transforms, in place on one buffer: a single
 // buffer keeps a block's working set in cache at twice the size three buffers would allow.
 // Complex blocks carry two real channels (real and imaginary parts); real blocks one channel,
 // as size / 2 + 1 complex bins (FFTW's r2c / c2r, whose inner transform is half as long).
 #ifdef TRAJEX_USE_FFTW
+// FFTW's planner (called when a convolver makes its plans, and again when it destroys them) is
+// not thread-safe unless told so, and batches filter several takes at once.
+void makeFftPlanningThreadSafe() {
+  static std::once_flag once;
+  std::call_once(once, [] { fftw_make_planner_thread_safe(); });
+}
+
 constexpr bool kRealBlocks = true;
 class BlockTransform {
  public:
@@ -168,13 +166,15 @@ class BlockTransform {
   bool real() const { return false; }
 
  private:
+  // Eigen's transforms are out of place; the result is copied back, so that data() stays the
+  // one buffer a convolver holds on to across transforms (swapping the two would move it).
   void run(bool inverse) {
     const auto n = static_cast<Eigen::Index>(data_.size());
     if (inverse)
       fft_.inv(scratch_.data(), data_.data(), n);
     else
       fft_.fwd(scratch_.data(), data_.data(), n);
-    std::swap(data_, scratch_);
+    std::copy(scratch_.begin(), scratch_.end(), data_.begin());
   }
   Eigen::FFT<double> fft_;
   std::vector<std::complex<double> > data_, scratch_;
