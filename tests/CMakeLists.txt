@@ -60,7 +60,7 @@ trajex_add_test(core_realdata_tests LABEL realdata
   LIBS trajex::core)
 
 trajex_add_test(segmentation_tests LABEL realdata SOURCES segmentation/segmentation_test.cpp
-  segmentation/baseline_test.cpp
+  segmentation/baseline_test.cpp segmentation/transitions_test.cpp
   LIBS trajex::segmentation)
 
 trajex_add_test(scene_tests LABEL unit SOURCES core/scene_test.cpp LIBS trajex::ops)

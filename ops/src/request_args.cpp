@@ -139,6 +139,7 @@ segmentation::SegmentRequest segmentRequest(const SegmentMethodArgs& a) {
     request.cuts.minSegmentS = parseSeconds(a.minLength, "--min-length");
     request.cuts.threshold = numberWithin(a.threshold, kCutScoreBounds, "--threshold");
     request.cuts.prominence = numberWithin(a.prominence, kCutScoreBounds, "--prominence");
+    request.cuts.transitions.join = !a.keepTransitions;
     request.vote = a.vote;
     request.voting = {static_cast<int>(numberWithin(a.votes, kVotesBounds, "--votes")), 0.5};
   }

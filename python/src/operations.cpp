@@ -275,8 +275,8 @@ Scene compose(const Path& scenePath) {
 ops::SegmentMethodArgs segmentArgs(const std::string& method, const py::object& sigma,
                                    const py::object& window, double spreadFloor, double poseFloor,
                                    const std::string& minLength, double threshold,
-                                   double prominence, bool vote, int votes, double pcaKSigma,
-                                   double ppcaRise) {
+                                   double prominence, bool keepTransitions, bool vote, int votes,
+                                   double pcaKSigma, double ppcaRise) {
   ops::SegmentMethodArgs a;
   a.method = method;
   a.sigmas = stringList(sigma, "sigma");
@@ -286,6 +286,7 @@ ops::SegmentMethodArgs segmentArgs(const std::string& method, const py::object& 
   a.minLength = minLength;
   a.threshold = threshold;
   a.prominence = prominence;
+  a.keepTransitions = keepTransitions;
   a.vote = vote;
   a.votes = votes;
   a.pca.kSigma = pcaKSigma;
@@ -298,21 +299,23 @@ auto segmentKeywords() {
   py::list sigmas, windows;
   for (const std::string& s : d.sigmas) sigmas.append(s);
   for (double w : d.windows) windows.append(w);
-  return std::make_tuple(
-      py::arg("method") = d.method, py::arg("sigma") = sigmas, py::arg("window") = windows,
-      py::arg("spread_floor") = d.spreadFloor, py::arg("pose_floor") = d.poseFloor,
-      py::arg("min_length") = d.minLength, py::arg("threshold") = d.threshold,
-      py::arg("prominence") = d.prominence, py::arg("vote") = d.vote, py::arg("votes") = d.votes,
-      py::arg("pca_ksigma") = d.pca.kSigma, py::arg("ppca_rise") = d.ppca.peakRise);
+  return std::make_tuple(py::arg("method") = d.method, py::arg("sigma") = sigmas,
+                         py::arg("window") = windows, py::arg("spread_floor") = d.spreadFloor,
+                         py::arg("pose_floor") = d.poseFloor, py::arg("min_length") = d.minLength,
+                         py::arg("threshold") = d.threshold, py::arg("prominence") = d.prominence,
+                         py::arg("keep_transitions") = d.keepTransitions, py::arg("vote") = d.vote,
+                         py::arg("votes") = d.votes, py::arg("pca_ksigma") = d.pca.kSigma,
+                         py::arg("ppca_rise") = d.ppca.peakRise);
 }
 
 Segmentation segment(Take& take, const std::string& method, const py::object& sigma,
                      const py::object& window, double spreadFloor, double poseFloor,
-                     const std::string& minLength, double threshold, double prominence, bool vote,
-                     int votes, double pcaKSigma, double ppcaRise) {
-  const segmentation::SegmentRequest request =
-      ops::segmentRequest(segmentArgs(method, sigma, window, spreadFloor, poseFloor, minLength,
-                                      threshold, prominence, vote, votes, pcaKSigma, ppcaRise));
+                     const std::string& minLength, double threshold, double prominence,
+                     bool keepTransitions, bool vote, int votes, double pcaKSigma,
+                     double ppcaRise) {
+  const segmentation::SegmentRequest request = ops::segmentRequest(
+      segmentArgs(method, sigma, window, spreadFloor, poseFloor, minLength, threshold, prominence,
+                  keepTransitions, vote, votes, pcaKSigma, ppcaRise));
   const core::io::Take& k = take.take();
   const core::Trajectories& positions = take.positions();
   ops::SegmentResult r;
@@ -361,10 +364,11 @@ py::object segmentEvalBenchmark(const Path& benchmark, const std::string& half,
                                 const std::string& method, const py::object& sigma,
                                 const py::object& window, double spreadFloor, double poseFloor,
                                 const std::string& minLength, double threshold, double prominence,
-                                bool vote, int votes, double pcaKSigma, double ppcaRise) {
-  const segmentation::SegmentRequest request =
-      ops::segmentRequest(segmentArgs(method, sigma, window, spreadFloor, poseFloor, minLength,
-                                      threshold, prominence, vote, votes, pcaKSigma, ppcaRise));
+                                bool keepTransitions, bool vote, int votes, double pcaKSigma,
+                                double ppcaRise) {
+  const segmentation::SegmentRequest request = ops::segmentRequest(
+      segmentArgs(method, sigma, window, spreadFloor, poseFloor, minLength, threshold, prominence,
+                  keepTransitions, vote, votes, pcaKSigma, ppcaRise));
   const std::string folder = benchmark.string();
   ops::BenchmarkReport r;
   {

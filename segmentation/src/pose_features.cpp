@@ -23,7 +23,39 @@ std::vector<double> smoothed(const std::vector<double>& x, double sigmaFrames) {
   return y;
 }
 
+// The body's height: standing frames dominate most takes, so a high percentile of head over
+// the lower toe is the standing height even when the take also crouches or sits.
+double bodyHeight(const core::Trajectories& positions, int head, int leftToe, int rightToe) {
+  const int n = positions.frameCount();
+  std::vector<double> heights(static_cast<std::size_t>(n));
+  for (int f = 0; f < n; ++f)
+    heights[f] = positions.position(head, f).y() -
+                 std::min(positions.position(leftToe, f).y(), positions.position(rightToe, f).y());
+  const auto at = heights.begin() + static_cast<std::ptrdiff_t>(0.9 * (n - 1));
+  std::nth_element(heights.begin(), at, heights.end());
+  return *at;
+}
+
 }  // namespace
+
+std::optional<std::vector<double>> postureHeight(const core::Skeleton& skeleton,
+                                                 const core::Trajectories& positions) {
+  const auto pelvis = core::landmarkJoint(skeleton, "pelvis");
+  const auto head = core::landmarkJoint(skeleton, "head");
+  const auto leftToe = core::landmarkJoint(skeleton, "left toe");
+  const auto rightToe = core::landmarkJoint(skeleton, "right toe");
+  if (!pelvis || !head || !leftToe || !rightToe) return std::nullopt;
+  const int n = positions.frameCount();
+  if (n == 0) return std::vector<double>();
+  const double height = bodyHeight(positions, *head, *leftToe, *rightToe);
+  if (!(height > 0) || !std::isfinite(height)) return std::nullopt;
+  std::vector<double> out(static_cast<std::size_t>(n));
+  for (int f = 0; f < n; ++f)
+    out[f] = (positions.position(*pelvis, f).y() -
+              std::min(positions.position(*leftToe, f).y(), positions.position(*rightToe, f).y())) /
+             height;
+  return out;
+}
 
 std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
                                             const core::Trajectories& positions, double fps) {
@@ -40,16 +72,7 @@ std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
   const int n = positions.frameCount();
   if (n == 0) return Eigen::MatrixXd(0, 0);
 
-  // The body's height: standing frames dominate most takes, so a high percentile of head over
-  // toes is the standing height even when the take also crouches or sits.
-  std::vector<double> heights(static_cast<std::size_t>(n));
-  for (int f = 0; f < n; ++f)
-    heights[f] = positions.position(*head, f).y() - std::min(positions.position(*leftToe, f).y(),
-                                                             positions.position(*rightToe, f).y());
-  std::vector<double> sorted = heights;
-  const auto at = sorted.begin() + static_cast<std::ptrdiff_t>(0.9 * (n - 1));
-  std::nth_element(sorted.begin(), at, sorted.end());
-  const double height = *at;
+  const double height = bodyHeight(positions, *head, *leftToe, *rightToe);
   if (!(height > 0) || !std::isfinite(height)) return std::nullopt;
 
   // Facing: the hips' left-to-right direction, unwrapped and smoothed over 0.2 s so a twist of

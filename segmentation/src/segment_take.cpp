@@ -15,7 +15,9 @@ SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request
   cueOptions.kind = kind;
   if (!request.vote) {
     Cue cue = computeCue(in.skeleton, in.positions, fps, cueOptions);
-    std::vector<int> cuts = findCuts(cue, fps, request.cuts);
+    std::vector<int> cuts =
+        joinTransitions(findCuts(cue, fps, request.cuts), in.skeleton, in.positions, fps,
+                        request.cuts.minSegmentS, request.cuts.transitions);
     return {std::move(cue), std::move(cuts)};
   }
   std::vector<Cue> cues;
@@ -24,7 +26,9 @@ SegmentResult segmentByCue(const SegmentInput& in, const SegmentRequest& request
     one.sigmas = {sigma};
     cues.push_back(computeCue(in.skeleton, in.positions, fps, one));
   }
-  return {meanCue(cues), voteCuts(cues, fps, request.cuts, request.voting)};
+  return {meanCue(cues),
+          joinTransitions(voteCuts(cues, fps, request.cuts, request.voting), in.skeleton,
+                          in.positions, fps, request.cuts.minSegmentS, request.cuts.transitions)};
 }
 
 }  // namespace
@@ -74,7 +78,9 @@ SegmentResult segmentByExtrema(const SegmentInput& in, const SegmentRequest& req
     if (slope[f] >= slope[f - 1] && slope[f] > slope[f + 1]) candidates.values[f] = cue.values[f];
   CutOptions cutOptions = request.cuts;
   cutOptions.prominence = 0;  // isolated candidates: every one is its own peak
-  std::vector<int> cuts = findCuts(candidates, fps, cutOptions);
+  std::vector<int> cuts =
+      joinTransitions(findCuts(candidates, fps, cutOptions), in.skeleton, in.positions, fps,
+                      cutOptions.minSegmentS, cutOptions.transitions);
   return {std::move(cue), std::move(cuts)};
 }
 

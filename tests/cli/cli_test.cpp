@@ -688,11 +688,13 @@ TEST_F(Cli, SegmentWithTheBaselinesAndByVoting) {
     EXPECT_EQ(e.code, 0) << e.err;
     return e.code == 0 ? nlohmann::json::parse(e.out)["f1"].get<double>() : -1.0;
   };
-  // Measured: ppca 0.80, pca 0.46, three widths voting 0.80 (see the README's table).
+  // Measured: ppca 0.80, pca 0.46, three widths voting 1.00, and 0.80 with the cuts that
+  // close the sitting down and standing up kept (see the README's table).
   EXPECT_GE(f1("--method ppca"), 0.75);
   EXPECT_GE(f1("--method pca"), 0.4);
   EXPECT_LT(f1("--method ppca --ppca-rise 15"), 0.5);  // the paper's R over-cuts these features
-  EXPECT_GE(f1("--sigma 0.05s --sigma 0.1s --sigma 0.2s --vote"), 0.79);
+  EXPECT_GE(f1("--sigma 0.05s --sigma 0.1s --sigma 0.2s --vote"), 0.99);
+  EXPECT_LT(f1("--sigma 0.05s --sigma 0.1s --sigma 0.2s --vote --keep-transitions"), 0.81);
   EXPECT_EQ(run("segment " + amc + " --method ppca --threshold -1 -o x.csv").code, 2);
 }
 

@@ -155,3 +155,15 @@ def test_segment_and_score_against_labels(data, cli, tmp_path):
     cli.run("segment", take.file, "--method", "pca", "--pca-ksigma", 2, "-o", segments, "--json",
             js)
     assert_same_report(pca.report, json.loads(js.read_text()))
+
+
+def test_segment_keeps_transitions_when_asked(data, cli, tmp_path):
+    # 86_09 sits down and stands up; by default each transition joins the activity it leads
+    # into, as `trajex segment`; keep_transitions=True is `--keep-transitions`.
+    take = trajex.load(data / "asf-amc/86/86_09.amc")
+    joined = trajex.segment(take)
+    kept = trajex.segment(take, keep_transitions=True)
+    assert len(kept.cuts) == len(joined.cuts) + 2
+    js = tmp_path / "s.json"
+    cli.run("segment", take.file, "--keep-transitions", "-o", tmp_path / "s.csv", "--json", js)
+    assert_same_report(kept.report, json.loads(js.read_text()))

@@ -113,10 +113,10 @@ TEST_F(LabelledBaselines, CutBetweenConcatenatedRealMotions) {
 }
 
 TEST_F(LabelledBaselines, FilterResponseBeatsThePpcaBaseline) {
-  // The measured table of the README at ±1 s: body (the default) 1.00 / 0.80, ppca 0.71 /
+  // The measured table of the README at ±1 s: body (the default) 1.00 / 1.00, ppca 0.71 /
   // 0.80, pca 0.83 / 0.46 (86_01 / 86_09). Each bound sits just below the measured value.
   const std::map<std::string, std::array<double, 3>> lowest{{"86_01", {0.99, 0.7, 0.8}},
-                                                            {"86_09", {0.79, 0.75, 0.45}}};
+                                                            {"86_09", {0.99, 0.75, 0.45}}};
   int logWins = 0;
   for (const auto& [trial, bounds] : lowest) {
     SCOPED_TRACE(trial);

@@ -171,9 +171,9 @@ TEST_F(LabelledTakes, FilterResponseCutsMatchTheLabels) {
     const core::Trajectories p = core::jointPositions(take.skeleton, take.motion);
     const std::vector<int> truth = readTruthCuts(dir + "/segmentation/cmu86_segments.csv", trial);
     const std::vector<int> cuts = segmentTake(take.skeleton, take.motion, p, {}).cuts;
-    // ±1 s; measured 0.923 and 0.800: every labelled cut is found, and also the ends of 86_09's
-    // sitting down and standing up, which its labels fold into the activities around them.
-    EXPECT_GE(evaluateCuts(truth, cuts, 120).f1, 0.79);
+    // ±1 s; measured 1.00 on both: every labelled cut is found and no other (86_09's sitting
+    // down and standing up join the activities they lead into, transitions.h).
+    EXPECT_GE(evaluateCuts(truth, cuts, 120).f1, 0.99);
   }
 }
 

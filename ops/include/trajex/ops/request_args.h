@@ -131,6 +131,7 @@ struct SegmentMethodArgs {
   double prominence = segmentation::CutOptions{}.prominence;
   bool vote = false;
   int votes = 0;
+  bool keepTransitions = !segmentation::TransitionOptions{}.join;
   segmentation::PcaOptions pca;
   segmentation::PpcaOptions ppca;
 };

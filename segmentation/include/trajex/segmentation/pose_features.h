@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "trajex/core/skeleton.h"
 #include "trajex/core/trajectories.h"
@@ -20,5 +21,11 @@ namespace trajex::segmentation {
 // drowning the pose). Nothing when the skeleton lacks the pelvis, hips, head or toes.
 std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
                                             const core::Trajectories& positions, double fps);
+
+// How far the body stands up, frame by frame: the pelvis's height above the lower toe in body
+// heights (as poseFeatures divides). Standing is about half a height, sitting or crouching less.
+// Nothing when the skeleton lacks the pelvis, head or toes.
+std::optional<std::vector<double>> postureHeight(const core::Skeleton& skeleton,
+                                                 const core::Trajectories& positions);
 
 }  // namespace trajex::segmentation

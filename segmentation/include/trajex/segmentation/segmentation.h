@@ -29,6 +29,7 @@
 #include "trajex/core/motion.h"
 #include "trajex/core/skeleton.h"
 #include "trajex/core/trajectories.h"
+#include "trajex/segmentation/transitions.h"
 
 namespace trajex::segmentation {
 
@@ -84,6 +85,10 @@ struct CutOptions {
   // it and a higher peak on either side), in the cue's units: bumps on the flank of a larger
   // peak are not cuts of their own.
   double prominence = 0.0;
+  // Sitting down, standing up: a segment that only moves the body from one posture to another
+  // joins the activity it leads into (transitions.h). Applied by the cue methods after the cuts
+  // are found.
+  TransitionOptions transitions;
 };
 
 // 0-based frames where the take is cut; each cut is the last frame of a segment.
