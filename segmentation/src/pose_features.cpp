@@ -38,27 +38,8 @@ double bodyHeight(const core::Trajectories& positions, int head, int leftToe, in
 
 }  // namespace
 
-std::optional<std::vector<double>> postureHeight(const core::Skeleton& skeleton,
-                                                 const core::Trajectories& positions) {
-  const auto pelvis = core::landmarkJoint(skeleton, "pelvis");
-  const auto head = core::landmarkJoint(skeleton, "head");
-  const auto leftToe = core::landmarkJoint(skeleton, "left toe");
-  const auto rightToe = core::landmarkJoint(skeleton, "right toe");
-  if (!pelvis || !head || !leftToe || !rightToe) return std::nullopt;
-  const int n = positions.frameCount();
-  if (n == 0) return std::vector<double>();
-  const double height = bodyHeight(positions, *head, *leftToe, *rightToe);
-  if (!(height > 0) || !std::isfinite(height)) return std::nullopt;
-  std::vector<double> out(static_cast<std::size_t>(n));
-  for (int f = 0; f < n; ++f)
-    out[f] = (positions.position(*pelvis, f).y() -
-              std::min(positions.position(*leftToe, f).y(), positions.position(*rightToe, f).y())) /
-             height;
-  return out;
-}
-
-std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
-                                            const core::Trajectories& positions, double fps) {
+std::optional<BodyPose> bodyPose(const core::Skeleton& skeleton,
+                                 const core::Trajectories& positions, double fps) {
   const auto pelvis = core::landmarkJoint(skeleton, "pelvis");
   const auto leftHip = core::landmarkJoint(skeleton, "left hip");
   const auto rightHip = core::landmarkJoint(skeleton, "right hip");
@@ -70,10 +51,13 @@ std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
   for (const core::Landmark& l : core::landmarks())
     if (const auto j = core::landmarkJoint(skeleton, l); j && *j != *pelvis) joints.push_back(*j);
   const int n = positions.frameCount();
-  if (n == 0) return Eigen::MatrixXd(0, 0);
+  BodyPose out;
+  out.pelvis = *pelvis;
+  if (n == 0) return out;
 
-  const double height = bodyHeight(positions, *head, *leftToe, *rightToe);
-  if (!(height > 0) || !std::isfinite(height)) return std::nullopt;
+  out.height = bodyHeight(positions, *head, *leftToe, *rightToe);
+  if (!(out.height > 0) || !std::isfinite(out.height)) return std::nullopt;
+  const double height = out.height;
 
   // Facing: the hips' left-to-right direction, unwrapped and smoothed over 0.2 s so a twist of
   // the pelvis within a step does not spin the frame.
@@ -89,19 +73,37 @@ std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
   facing = smoothed(facing, 0.2 * fps);
 
   const int count = static_cast<int>(joints.size());
-  // Pose (3 per landmark), pelvis speed and height, and landmark speeds.
-  Eigen::MatrixXd out(n, 3 * count + 2 + count);
+  out.landmarks.resize(n, 3 * count);
+  out.standing.resize(static_cast<std::size_t>(n));
   for (int f = 0; f < n; ++f) {
     const double c = std::cos(facing[f]), s = std::sin(facing[f]);
     const Eigen::Vector3d p0 = positions.position(*pelvis, f);
     for (int k = 0; k < count; ++k) {
       const Eigen::Vector3d r = positions.position(joints[k], f) - p0;
-      out(f, 3 * k) = (c * r.x() + s * r.z()) / height;
-      out(f, 3 * k + 1) = r.y() / height;
-      out(f, 3 * k + 2) = (-s * r.x() + c * r.z()) / height;
+      out.landmarks(f, 3 * k) = (c * r.x() + s * r.z()) / height;
+      out.landmarks(f, 3 * k + 1) = r.y() / height;
+      out.landmarks(f, 3 * k + 2) = (-s * r.x() + c * r.z()) / height;
     }
-    out(f, 3 * count + 1) = p0.y() / height;
+    out.standing[f] = (p0.y() - std::min(positions.position(*leftToe, f).y(),
+                                         positions.position(*rightToe, f).y())) /
+                      height;
   }
+  return out;
+}
+
+std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
+                                            const core::Trajectories& positions, double fps) {
+  const std::optional<BodyPose> body = bodyPose(skeleton, positions, fps);
+  if (!body) return std::nullopt;
+  const int n = positions.frameCount();
+  if (n == 0) return Eigen::MatrixXd(0, 0);
+  const double height = body->height;
+  const int count = static_cast<int>(body->landmarks.cols()) / 3;
+  // Pose (3 per landmark), pelvis speed and height, and landmark speeds.
+  Eigen::MatrixXd out(n, 3 * count + 2 + count);
+  out.leftCols(3 * count) = body->landmarks;
+  for (int f = 0; f < n; ++f)
+    out(f, 3 * count + 1) = positions.position(body->pelvis, f).y() / height;
   // Speeds by central differences (one-sided at the ends) of the smoothed series.
   auto speedOf = [&](auto&& coordinate, int column, double weight) {
     std::vector<std::vector<double>> axes(3, std::vector<double>(static_cast<std::size_t>(n)));
@@ -120,8 +122,9 @@ std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
     }
   };
   // The pelvis travels over the ground: its horizontal speed only.
-  speedOf([&](int f, int a) { return a == 1 ? 0.0 : positions.position(*pelvis, f)[a] / height; },
-          3 * count, 1.0);
+  speedOf(
+      [&](int f, int a) { return a == 1 ? 0.0 : positions.position(body->pelvis, f)[a] / height; },
+      3 * count, 1.0);
   for (int k = 0; k < count; ++k)
     speedOf([&](int f, int a) { return out(f, 3 * k + a); }, 3 * count + 2 + k, 0.2);
   return out;

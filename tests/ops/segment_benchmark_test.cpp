@@ -266,8 +266,8 @@ TEST_F(SegmentBenchmark, TheSameSeedWritesTheSameBytes) {
 }
 
 // The default segmentation scored on both halves (the defaults were chosen on the tune half and
-// 86_01, README). Measured at ±1 s: tune F1 0.946 with 1 cut in 1.10 steady minutes, test F1
-// 0.903 (tp 28, fp 1, fn 5) with none in 0.82; each bound sits just below, so a change that
+// 86_01, README). Measured at ±1 s: tune F1 0.946 and no cut in 1.10 steady minutes, test F1
+// 0.903 (tp 28, fp 1, fn 5) and none in 0.82; each bound sits just below, so a change that
 // loses a join or cuts steady motion fails here.
 TEST_F(SegmentBenchmark, TheDefaultsScoreAsTheReadmeSays) {
   TRAJEX_REQUIRE_REAL_DATA(data);
@@ -276,7 +276,7 @@ TEST_F(SegmentBenchmark, TheDefaultsScoreAsTheReadmeSays) {
   const ops::BenchmarkReport test = ops::evaluateBenchmark(folder.string(), "test", defaults);
   EXPECT_GE(tune.within1.f1, 0.94);
   EXPECT_GE(test.within1.f1, 0.9);
-  EXPECT_LE(tune.steadyCuts, 1);
+  EXPECT_EQ(tune.steadyCuts, 0);
   EXPECT_EQ(test.steadyCuts, 0);
   // The cmu86 joins, the family closest to the labelled takes, are nearly all found.
   EXPECT_GE(test.families.at("cmu86").within1.recall, 0.9);

@@ -17,6 +17,12 @@ namespace {
 
 constexpr double kFps = 120;
 
+// A smooth step from a to b over frames [from, to].
+double ramp(int f, int from, int to, double a, double b) {
+  const double t = std::clamp((f - from) / double(to - from), 0.0, 1.0);
+  return a + (b - a) * t * t * (3 - 2 * t);
+}
+
 // The bundled walk's skeleton with every joint at the origin but the head (1.7 m up), the toes
 // (on the floor) and the pelvis, whose height follows `pelvis` (in body heights): a posture
 // series made to order.
@@ -25,23 +31,21 @@ struct Posture {
   core::Trajectories positions;
 };
 
+// With `hand`, the right wrist's height over the pelvis too (in body heights; otherwise it
+// stays at the origin).
 template <typename Height>
-Posture posture(int frames, Height pelvis) {
+Posture posture(int frames, Height pelvis, double (*hand)(int) = nullptr) {
   const core::io::Take take = core::io::readTake(test::projectDataDir() + "/demo/walk.bvh");
   Posture out{take.skeleton, core::Trajectories(take.skeleton.jointCount(), frames)};
   const int head = *core::landmarkJoint(take.skeleton, "head");
   const int hips = *core::landmarkJoint(take.skeleton, "pelvis");
+  const int wrist = *core::landmarkJoint(take.skeleton, "right wrist");
   for (int f = 0; f < frames; ++f) {
     out.positions.setPosition(head, f, {0, 1.7, 0});
     out.positions.setPosition(hips, f, {0, 1.7 * pelvis(f), 0});
+    if (hand) out.positions.setPosition(wrist, f, {0.2, 1.7 * (pelvis(f) + hand(f)), 0});
   }
   return out;
-}
-
-// A smooth step from a to b over frames [from, to].
-double ramp(int f, int from, int to, double a, double b) {
-  const double t = std::clamp((f - from) / double(to - from), 0.0, 1.0);
-  return a + (b - a) * t * t * (3 - 2 * t);
 }
 
 TEST(Transitions, ASitDownJoinsTheActivityItLeadsInto) {
@@ -97,6 +101,32 @@ TEST(Transitions, AtTheTakesStartTheClosingCutMovesToTheRamp) {
   ASSERT_EQ(joined.size(), 3u);
   EXPECT_NEAR(joined[0], 625, 35);
   EXPECT_EQ(joined[1], 1010);
+}
+
+TEST(Transitions, SettlingIntoAPoseJoinsTheActivityItLeadsInto) {
+  // Seated and still, then the right hand rises to the brow over 70–170 and stays there (86_09's
+  // look-around): the take's first segment is the hand's way up, and with the cut at the ramp
+  // too near the start (0.6 s) the take is one activity.
+  const Posture p = posture(
+      2400, [](int) { return 0.40; }, [](int f) { return ramp(f, 70, 170, 0.0, 0.5); });
+  EXPECT_EQ(joinTransitions({180, 1500}, p.skeleton, p.positions, kFps, 1.0),
+            std::vector<int>{1500});
+  // The same hand waving up and down is an activity of its own.
+  const Posture wave = posture(
+      2400, [](int) { return 0.40; },
+      [](int f) { return 0.25 + 0.25 * std::sin(2 * std::numbers::pi * f / 60.0); });
+  EXPECT_EQ(joinTransitions({180, 1500}, wave.skeleton, wave.positions, kFps, 1.0),
+            (std::vector<int>{180, 1500}));
+}
+
+TEST(Transitions, APoseReachedEarlyAndHeldIsAnActivity) {
+  // Sitting down over 600–700 and then seated, still, until the cut at 1199 where the body
+  // stands up again: the height moves one way, but it arrives in the segment's first fifth, so
+  // the segment is the seated activity and both its cuts stand.
+  const Posture p = posture(
+      2400, [](int f) { return ramp(f, 600, 700, 0.55, 0.40) + ramp(f, 1200, 1300, 0.0, 0.15); });
+  const std::vector<int> cuts{599, 1199, 1800};
+  EXPECT_EQ(joinTransitions(cuts, p.skeleton, p.positions, kFps, 1.0), cuts);
 }
 
 TEST(Transitions, SkeletonsWithoutTheLandmarksKeepEveryCut) {

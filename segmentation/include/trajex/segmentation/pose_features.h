@@ -22,10 +22,16 @@ namespace trajex::segmentation {
 std::optional<Eigen::MatrixXd> poseFeatures(const core::Skeleton& skeleton,
                                             const core::Trajectories& positions, double fps);
 
-// How far the body stands up, frame by frame: the pelvis's height above the lower toe in body
-// heights (as poseFeatures divides). Standing is about half a height, sitting or crouching less.
-// Nothing when the skeleton lacks the pelvis, head or toes.
-std::optional<std::vector<double>> postureHeight(const core::Skeleton& skeleton,
-                                                 const core::Trajectories& positions);
+// The pose part of those features, and how far the body stands up: the pelvis's height above
+// the lower toe in body heights (about half a height standing, less sitting or crouching).
+struct BodyPose {
+  Eigen::MatrixXd landmarks;     // frames × 3·landmarks, as in poseFeatures
+  std::vector<double> standing;  // per frame
+  double height = 0;             // the body's height, in the take's units
+  int pelvis = 0;                // the pelvis joint
+};
+// Nothing when the skeleton lacks the pelvis, hips, head or toes.
+std::optional<BodyPose> bodyPose(const core::Skeleton& skeleton,
+                                 const core::Trajectories& positions, double fps);
 
 }  // namespace trajex::segmentation

@@ -8,12 +8,14 @@
 // sit, its stand_and_clap as they start to rise). So a segment whose posture only moves one
 // way, far enough, is a transition: its two cuts become one, where its ramp begins.
 //
-// The posture is the pelvis's height over the lower toe in body heights (pose_features.h),
-// smoothed over 0.1 s. A segment is a transition when that height changes by at least
-// `leastChange` from its first frame to its last and the change is at least `leastMonotony` of
-// the path the height travels on the way (its total variation): a walk's or a jump's bobbing
-// travels far and ends where it began, a sit-down travels once. The ramp begins at the last
-// frame before the height has moved `rampStart` of the change.
+// Two measures of the posture (pose_features.h), their paths measured at 10 Hz: how far the body stands
+// up (the pelvis's height over the lower toe, in body heights), and the whole pose (the
+// landmarks relative to the pelvis, facing one way, in body heights). A segment is a
+// transition when either measure moves one way: at least its least change from the first frame
+// to the last, at least its least monotony of the path it travels on the way (a walk's bob or
+// a jump travels far and ends where it began; a sit-down travels once), and arriving in the
+// segment's second half (a pose reached early and then held is an activity: holding it). The
+// ramp begins at the last frame before the measure has moved `rampStart` of its change.
 
 #include <vector>
 
@@ -23,10 +25,18 @@
 namespace trajex::segmentation {
 
 struct TransitionOptions {
-  bool join = true;            // false: every cut stands
-  double leastChange = 0.05;   // body heights, first frame to last
-  double leastMonotony = 0.9;  // |last − first| / total variation
-  double rampStart = 0.1;      // the ramp begins where the height has moved this part of its change
+  bool join = true;  // false: every cut stands
+  // Standing up or sitting down. 86_09's two transitions change by 0.09 and 0.12 heights with a
+  // monotony of 0.97 and 1.00; the benchmark's segments that are not transitions reach 0.65 at
+  // most (README).
+  double leastStandingChange = 0.05;
+  double leastStandingMonotony = 0.75;
+  // Settling into a pose (a hand raised to the brow, 0.66); at most 0.34 in the benchmark's
+  // segments that are not transitions.
+  double leastPoseChange = 0.3;
+  double leastPoseMonotony = 0.5;
+  double earliestArrival = 0.5;  // part of the segment before the body has arrived
+  double rampStart = 0.1;        // the ramp begins where a measure has moved this part of its change
 };
 
 // The cuts (0-based, each the last frame of a segment, sorted) with each transition's two cuts
