@@ -42,8 +42,8 @@ void addSegmentMethodOptions(CLI::App& command, SegmentMethodArgs& args) {
       ->check(numberFrom(ops::kCutScoreBounds))
       ->capture_default_str();
   command.add_flag("--keep-transitions", args.keepTransitions,
-                   "Keep the cut that closes a sit-down or stand-up (by default such a "
-                   "transition joins the activity it leads into)");
+                   "Keep both cuts around a sit-down, a stand-up or a settling into a pose (by "
+                   "default such a transition's two cuts become one where it begins)");
   command.add_flag("--vote", args.vote,
                    "With several --sigma: each width cuts on its own and the cuts are voted on");
   command.add_option("--votes", args.votes, "Votes a cut needs with --vote (default: a majority)")

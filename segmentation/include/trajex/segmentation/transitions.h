@@ -8,14 +8,15 @@
 // sit, its stand_and_clap as they start to rise). So a segment whose posture only moves one
 // way, far enough, is a transition: its two cuts become one, where its ramp begins.
 //
-// Two measures of the posture (pose_features.h), their paths measured at 10 Hz: how far the body stands
-// up (the pelvis's height over the lower toe, in body heights), and the whole pose (the
-// landmarks relative to the pelvis, facing one way, in body heights). A segment is a
-// transition when either measure moves one way: at least its least change from the first frame
-// to the last, at least its least monotony of the path it travels on the way (a walk's bob or
-// a jump travels far and ends where it began; a sit-down travels once), and arriving in the
-// segment's second half (a pose reached early and then held is an activity: holding it). The
-// ramp begins at the last frame before the measure has moved `rampStart` of its change.
+// Two measures of the posture (pose_features.h): how far the body stands up (the pelvis's
+// height over the lower toe, in body heights), and the whole pose (the landmarks relative to the
+// pelvis, facing one way, in body heights). A segment is a transition when either measure moves
+// one way: at least its least change from the first frame to the last, at least its least
+// monotony of the path it travels on the way, the path measured at 10 Hz so that marker jitter
+// adds nothing (a walk's bob or a jump travels far and ends where it began; a sit-down travels
+// once), and arriving (within a tenth of the change of where it ends) in the segment's second
+// half: a pose reached early and then held is an activity, holding it. The ramp begins at the
+// last frame before the measure has moved `rampStart` of its change.
 
 #include <vector>
 
@@ -36,7 +37,7 @@ struct TransitionOptions {
   double leastPoseChange = 0.3;
   double leastPoseMonotony = 0.5;
   double earliestArrival = 0.5;  // part of the segment before the body has arrived
-  double rampStart = 0.1;        // the ramp begins where a measure has moved this part of its change
+  double rampStart = 0.1;  // the ramp begins where a measure has moved this part of its change
 };
 
 // The cuts (0-based, each the last frame of a segment, sorted) with each transition's two cuts
