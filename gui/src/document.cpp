@@ -218,7 +218,8 @@ void Document::removeCharacter(int index) {
         QString("Remove %1").arg(QString::fromStdString(session_.scene().characters[index].name)));
 }
 
-void Document::runSegmentation(const QString& method, double minLengthS, double threshold) {
+void Document::runSegmentation(const QString& method, double minLengthS, double threshold,
+                               bool joinTransitions) {
   auto build = session_.sharedBuild();
   if (!build) return;
   struct Outcome {
@@ -227,9 +228,10 @@ void Document::runSegmentation(const QString& method, double minLengthS, double 
   };
   const std::string m = method.toStdString();
   session_.run<Outcome>(
-      [build, m, minLengthS, threshold] {
+      [build, m, minLengthS, threshold, joinTransitions] {
         try {
-          return Outcome{edits::segmentPrimary(*build, m, minLengthS, threshold), {}};
+          return Outcome{edits::segmentPrimary(*build, m, minLengthS, threshold, joinTransitions),
+                         {}};
         } catch (const std::exception& e) {
           return Outcome{std::nullopt, QString::fromStdString(e.what())};
         }

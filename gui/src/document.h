@@ -86,7 +86,10 @@ class Document : public QObject {
   void placeCharacter(int index, double dx, double dz, double headingDeg, double timeOffsetS);
   void removeCharacter(int index);
   // Segments the first take on a worker thread; the result is one undo step when it arrives.
-  void runSegmentation(const QString& method, double minLengthS, double threshold);
+  // joinTransitions: a sit-down, stand-up or settling into a pose joins the activity it leads
+  // into (segmentation/transitions.h).
+  void runSegmentation(const QString& method, double minLengthS, double threshold,
+                       bool joinTransitions = true);
   void mergeSegmentWithNext(int index);
   void splitSegmentAt(int frame);
   void deleteSegment(int index);

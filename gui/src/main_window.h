@@ -68,8 +68,9 @@ class MainWindow : public QMainWindow {
   }
   void removeCharacter(int index) { document_.removeCharacter(index); }
   // On a worker thread: the segments arrive (one undo step) when it is done.
-  void runSegmentation(const QString& method, double minLengthS, double threshold) {
-    document_.runSegmentation(method, minLengthS, threshold);
+  void runSegmentation(const QString& method, double minLengthS, double threshold,
+                       bool joinTransitions = true) {
+    document_.runSegmentation(method, minLengthS, threshold, joinTransitions);
   }
   void mergeSegmentWithNext(int index) { document_.mergeSegmentWithNext(index); }
   void splitSegmentAt(int frame) { document_.splitSegmentAt(frame); }

@@ -190,11 +190,12 @@ VideoSchedule videoSchedule(int first, int last, double frameTime) {
 }
 
 Segmentation segmentPrimary(const Build& build, const std::string& method, double minLengthS,
-                            double threshold) {
+                            double threshold, bool joinTransitions) {
   segmentation::SegmentRequest request;
   request.method = core::parseChoice<segmentation::SegmentMethod>(method, "method");
   request.cuts.minSegmentS = minLengthS;
   request.cuts.threshold = threshold;
+  request.cuts.transitions.join = joinTransitions;
   ops::SegmentResult r = ops::segment(build.primary, build.primaryPositions, request);
   Segmentation out;
   for (const auto& s : r.segments)

@@ -96,7 +96,7 @@ struct Segmentation {
   std::vector<SegmentEntry> segments;
 };
 Segmentation segmentPrimary(const Build& build, const std::string& method, double minLengthS,
-                            double threshold);
+                            double threshold, bool joinTransitions = true);
 
 using Segments = std::vector<SegmentEntry>;
 std::optional<Segments> mergedWithNext(const Segments& segments, int index);

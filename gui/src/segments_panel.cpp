@@ -1,5 +1,6 @@
 #include "segments_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -41,6 +42,13 @@ SegmentsPanel::SegmentsPanel(Document& document, QWidget* parent)
       "Least significance of a cut: how far the motion's mean moves at the cut, in units of "
       "its own spread");
   form->addRow("Threshold", threshold_);
+  joinTransitions_ = new QCheckBox("Join transitions", this);
+  joinTransitions_->setObjectName("joinTransitions");
+  joinTransitions_->setChecked(defaults.transitions.join);
+  joinTransitions_->setToolTip(
+      "A sit-down, a stand-up or a settling into a pose joins the activity it leads into: its "
+      "two cuts become one where it begins");
+  form->addRow(joinTransitions_);
   auto* run = new QPushButton("Segment the first take", this);
   form->addRow(run);
   layout->addLayout(form);
@@ -69,7 +77,8 @@ SegmentsPanel::SegmentsPanel(Document& document, QWidget* parent)
   layout->addWidget(evaluation_);
 
   connect(run, &QPushButton::clicked, this, [this] {
-    document_.runSegmentation(method_->currentText(), minLength_->value(), threshold_->value());
+    document_.runSegmentation(method_->currentText(), minLength_->value(), threshold_->value(),
+                              joinTransitions_->isChecked());
   });
   connect(merge, &QPushButton::clicked, this,
           [this] { document_.mergeSegmentWithNext(table_->currentRow()); });

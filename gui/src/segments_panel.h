@@ -6,6 +6,7 @@
 
 #include <QWidget>
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -30,6 +31,7 @@ class SegmentsPanel : public QWidget {
   QComboBox* method_;
   QDoubleSpinBox* minLength_;
   QDoubleSpinBox* threshold_;
+  QCheckBox* joinTransitions_;
   QTableWidget* table_;
   QLabel* evaluation_;
   bool refreshing_ = false;

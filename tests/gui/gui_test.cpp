@@ -1242,6 +1242,30 @@ TEST_F(Gui, SegmentsAreMadeEditedExportedAndScored) {
   EXPECT_TRUE(fs::exists(tmp.filePath("clips/86_01_01_walk.bvh").toStdString()));
 }
 
+// 86_09 sits down and stands up: with the panel's "Join transitions" (the default) each joins
+// the activity it leads into and the five segments match the labels; unticked, the sit-down
+// and the stand-up are segments of their own.
+TEST_F(Gui, TheSegmentsPanelJoinsTransitionsUnlessAskedNotTo) {
+  open("asf-amc/86/86_09.amc");
+  auto* join = window->findChild<QCheckBox*>("joinTransitions");
+  ASSERT_NE(join, nullptr);
+  EXPECT_TRUE(join->isChecked());
+  QPushButton* run = nullptr;
+  for (auto* b : window->findChildren<QPushButton*>())
+    if (b->text() == "Segment the first take") run = b;
+  ASSERT_NE(run, nullptr);
+  run->click();
+  settle();
+  EXPECT_EQ(window->session().segments().size(), 5u);
+  const QString labels = QString::fromStdString(dataDir() + "/segmentation/cmu86_segments.csv");
+  const QString score = window->compareWithLabels(labels, "86_09", 1.0);
+  EXPECT_TRUE(score.contains("F1 1.00")) << score.toStdString();
+  join->setChecked(false);
+  run->click();
+  settle();
+  EXPECT_EQ(window->session().segments().size(), 7u);
+}
+
 // Segments read as a user expects: rows and labels numbered alike, renamed segments exported
 // under their new names, the score line only while it is about the segments shown, a label
 // file's cuts drawn, each band's label over its own band in the plot, and the segments, label
