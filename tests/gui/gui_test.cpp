@@ -89,6 +89,13 @@ std::string dataDir() {
   return env ? env : TRAJEX_DEFAULT_DATA_DIR;
 }
 
+// The push button a user reads as `text`, or nullptr.
+QPushButton* buttonLabelled(QWidget* window, const QString& text) {
+  for (QPushButton* b : window->findChildren<QPushButton*>())
+    if (b->text() == text) return b;
+  return nullptr;
+}
+
 class Gui : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -805,9 +812,7 @@ TEST_F(Gui, UnitsAreShownAsChosenAndThePanelShowsWhatIsInEffect) {
   EXPECT_DOUBLE_EQ(strength->value(), 1);
   strength->stepUp();
   EXPECT_GT(strength->value(), 1);
-  QPushButton* apply = nullptr;
-  for (QPushButton* b : window->findChildren<QPushButton*>())
-    if (b->text() == "Apply") apply = b;
+  QPushButton* apply = buttonLabelled(window.get(), "Apply");
   ASSERT_NE(apply, nullptr);
   apply->click();
   settle();
@@ -1250,9 +1255,7 @@ TEST_F(Gui, TheSegmentsPanelJoinsTransitionsUnlessAskedNotTo) {
   auto* join = window->findChild<QCheckBox*>("joinTransitions");
   ASSERT_NE(join, nullptr);
   EXPECT_TRUE(join->isChecked());
-  QPushButton* run = nullptr;
-  for (auto* b : window->findChildren<QPushButton*>())
-    if (b->text() == "Segment the first take") run = b;
+  QPushButton* run = buttonLabelled(window.get(), "Segment the first take");
   ASSERT_NE(run, nullptr);
   run->click();
   settle();
