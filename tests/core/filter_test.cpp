@@ -4,8 +4,10 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <thread>
 
+#include "convolution_checks.h"
 #include "trajex/core/convolution.h"
 #include "trajex/core/endpoint_fit.h"
 #include "trajex/core/error.h"
@@ -186,23 +188,15 @@ TEST(Convolution, DirectAndFftAgree) {
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 1);
   for (int n : {1, 7, 250, 1001}) {
-    Trajectories x(3, n);  // 9 channels: an odd count exercises the unpaired FFT channel
-    double walk = 0;
-    for (int c = 0; c < 9; ++c)
-      for (int i = 0; i < n; ++i) x.data()(i, c) = (walk += noise(rng)) * 10;
-    const double scale = x.data().cwiseAbs().maxCoeff();
+    const Trajectories x = test::randomWalks(n, rng, noise);
     for (double sigma : {0.7, 5.0, 40.0})
-      for (Boundary b : {Boundary::Hold, Boundary::Mirror, Boundary::Linear, Boundary::Reflect}) {
+      for (Boundary b : {Boundary::Hold, Boundary::Mirror, Boundary::Linear, Boundary::Reflect})
         for (const Kernel& k : {seedKernel({sigma, SigmaUnit::Frames}, 120),
-                                logKernel({sigma, SigmaUnit::Frames}, 120)}) {
-          const Trajectories d = convolve(x, k, b, ConvolutionMethod::Direct);
-          const Trajectories f = convolve(x, k, b, ConvolutionMethod::Fft);
-          double tapScale = 0;
-          for (double v : k.taps) tapScale += std::abs(v);
-          EXPECT_LT((d.data() - f.data()).cwiseAbs().maxCoeff(), 1e-9 * scale * tapScale)
-              << "n=" << n << " sigma=" << sigma << " " << core::choiceName(b);
-        }
-      }
+                                logKernel({sigma, SigmaUnit::Frames}, 120)})
+          test::expectFftMatchesDirect(x, k, b,
+                                       "n=" + std::to_string(n) +
+                                           " sigma=" + std::to_string(sigma) + " " +
+                                           std::string(core::choiceName(b)));
   }
 }
 
@@ -212,20 +206,11 @@ TEST(Convolution, WideKernelsOnRealBlocksAgreeWithDirect) {
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0, 1);
   for (int n : {1001, 20000}) {
-    Trajectories x(3, n);
-    double walk = 0;
-    for (int c = 0; c < 9; ++c)
-      for (int i = 0; i < n; ++i) x.data()(i, c) = (walk += noise(rng)) * 10;
-    const double scale = x.data().cwiseAbs().maxCoeff();
+    const Trajectories x = test::randomWalks(n, rng, noise);
     const Kernel k = logKernel({150.0, SigmaUnit::Frames}, 120);
-    double tapScale = 0;
-    for (double v : k.taps) tapScale += std::abs(v);
-    for (Boundary b : {Boundary::Hold, Boundary::Reflect}) {
-      const Trajectories d = convolve(x, k, b, ConvolutionMethod::Direct);
-      const Trajectories f = convolve(x, k, b, ConvolutionMethod::Fft);
-      EXPECT_LT((d.data() - f.data()).cwiseAbs().maxCoeff(), 1e-9 * scale * tapScale)
-          << "n=" << n << " " << core::choiceName(b);
-    }
+    for (Boundary b : {Boundary::Hold, Boundary::Reflect})
+      test::expectFftMatchesDirect(
+          x, k, b, "n=" + std::to_string(n) + " " + std::string(core::choiceName(b)));
   }
 }
 
